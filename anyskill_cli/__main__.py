@@ -1,0 +1,3 @@
+from anyskill_cli.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""Simulation backends behind one small vectorised interface (`interface.VecEnv`)."""

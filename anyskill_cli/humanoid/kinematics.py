@@ -1,0 +1,75 @@
+"""Forward kinematics of the humanoid in numpy, batched over frames (no simulator needed).
+
+Conventions: root rotation as a matrix (..., 3, 3); DoF positions (..., 28) in the MuJoCo hinge
+convention of `spec`; outputs are world body positions (..., 15, 3) and rotations (..., 15, 3, 3).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from anyskill_cli.geometry.rotations import axis_rotation
+from anyskill_cli.humanoid import spec
+
+
+def local_rotations(dof: np.ndarray) -> np.ndarray:
+    """Local rotation of every body relative to its parent (..., 15, 3, 3); identity for the root and hands."""
+    shape = dof.shape[:-1]
+    out = np.broadcast_to(np.eye(3), shape + (spec.NUM_BODIES, 3, 3)).copy()
+    for body, start, n in spec.JOINT_BODIES:
+        b = spec.BODIES[body]
+        m = axis_rotation(b.axes[0], dof[..., start])
+        for k in range(1, n):
+            m = m @ axis_rotation(b.axes[k], dof[..., start + k])
+        out[..., body, :, :] = m
+    return out
+
+
+def forward(root_pos: np.ndarray, root_rot: np.ndarray, dof: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World positions (..., 15, 3) and rotations (..., 15, 3, 3) of all bodies."""
+    local = local_rotations(dof)
+    shape = dof.shape[:-1]
+    pos = np.zeros(shape + (spec.NUM_BODIES, 3))
+    rot = np.zeros(shape + (spec.NUM_BODIES, 3, 3))
+    pos[..., 0, :] = root_pos
+    rot[..., 0, :, :] = root_rot
+    for i in range(1, spec.NUM_BODIES):
+        p = spec.PARENTS[i]
+        pos[..., i, :] = pos[..., p, :] + np.einsum("...ij,j->...i", rot[..., p, :, :], spec.OFFSETS[i])
+        rot[..., i, :, :] = rot[..., p, :, :] @ local[..., i, :, :]
+    return pos, rot
+
+
+def _geom_points() -> list[tuple[int, np.ndarray, float]]:
+    """(body, points in the body frame, radius) describing each geom's extreme points."""
+    out = []
+    for i, b in enumerate(spec.BODIES):
+        for g in b.geoms:
+            if g.kind == "sphere":
+                out.append((i, np.array([g.pos]), g.size[0]))
+            elif g.kind == "capsule":
+                out.append((i, np.array([g.fromto[:3], g.fromto[3:]]), g.size[0]))
+            else:
+                corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * np.array(g.size)
+                out.append((i, corners + np.array(g.pos), 0.0))
+    return out
+
+
+GEOM_POINTS = _geom_points()
+
+
+def lowest_points(body_pos: np.ndarray, body_rot: np.ndarray) -> np.ndarray:
+    """Height of the lowest point of each body's geometry (..., 15) (inf for bodies without geoms)."""
+    low = np.full(body_pos.shape[:-1], np.inf)
+    for body, pts, radius in GEOM_POINTS:
+        world_z = body_pos[..., body, None, 2] + np.einsum("...j,kj->...k", body_rot[..., body, 2, :], pts)
+        low[..., body] = np.minimum(low[..., body], world_z.min(-1) - radius)
+    return low
+
+
+def foot_corners(body_pos: np.ndarray, body_rot: np.ndarray, foot: int) -> np.ndarray:
+    """World positions (..., 8, 3) of the corners of a foot's box."""
+    for body, pts, _ in GEOM_POINTS:
+        if body == foot:
+            return body_pos[..., foot, None, :] + np.einsum("...ij,kj->...ki", body_rot[..., foot, :, :], pts)
+    raise ValueError(f"body {foot} has no box")

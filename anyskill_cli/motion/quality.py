@@ -1,0 +1,124 @@
+"""Quality metrics of a retargeted clip against its (normalised, scaled) source.
+
+All metrics are plain functions of arrays so they can be tested on hand-built motions:
+- max_penetration_m: deepest point of any body geometry below the floor.
+- foot_skate_mps: mean horizontal speed of a foot while it is flagged as planted; the source's
+  value uses the same frames and the source's ankle joints, scaled to the humanoid's size.
+- segment_angle_error_deg: angle between each limb / spine segment of the result and the same
+  segment of the source, both in their own heading frame (mean and p95 over frames x segments).
+- keypoint_error_m: hands, feet and head relative to the root, against the source with its limb
+  lengths scaled to the humanoid's (mean over frames x keypoints).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from anyskill_cli.geometry.rotations import axis_rotation, frame_from_axes, heading_angle, normalize
+from anyskill_cli.humanoid import kinematics, spec
+
+B = {name: i for i, name in enumerate(spec.BODY_NAMES)}
+# (result start body, result end body, source start role, source end role)
+SEGMENTS = [
+    ("pelvis", "torso", "mid_hip", "torso"),
+    ("torso", "head", "torso", "head"),
+] + [
+    (f"{s}_{a}", f"{s}_{b}", f"{s}_{a}", f"{s}_{b}")
+    for s in ("left", "right")
+    for a, b in (("upper_arm", "lower_arm"), ("lower_arm", "hand"), ("thigh", "shin"), ("shin", "foot"))
+]
+KEYPOINTS = ("head", "left_hand", "right_hand", "left_foot", "right_foot")
+
+
+def _heading_inv(frames: np.ndarray) -> np.ndarray:
+    return axis_rotation("z", -heading_angle(frames))
+
+
+def max_penetration(body_pos: np.ndarray, body_rot: np.ndarray) -> float:
+    return float(max(0.0, -kinematics.lowest_points(body_pos, body_rot).min()))
+
+
+def horizontal_speed(points: np.ndarray, fps: float) -> np.ndarray:
+    return np.linalg.norm(np.gradient(points[..., :2], 1.0 / fps, axis=0), axis=-1)
+
+
+def foot_skate(feet: np.ndarray, contacts: np.ndarray, fps: float) -> float:
+    """Mean horizontal speed (m/s) of feet (T, 2, 3) over the frames flagged in contacts (T, 2)."""
+    if len(feet) < 2 or not contacts.any():
+        return 0.0
+    speed = horizontal_speed(feet, fps)
+    return float(speed[contacts].mean())
+
+
+def source_frames(points: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    pelvis = frame_from_axes(points["torso"] - points["mid_hip"], points["left_thigh"] - points["right_thigh"], "zy")
+    torso = frame_from_axes(points["head"] - points["torso"], points["left_upper_arm"] - points["right_upper_arm"], "zy")
+    return pelvis, torso
+
+
+def segment_errors(body_pos: np.ndarray, body_rot: np.ndarray, points: dict[str, np.ndarray]) -> np.ndarray:
+    """Angles (T, n_segments) in degrees between result and source segments, heading frames."""
+    pelvis_src, _ = source_frames(points)
+    h_res = _heading_inv(body_rot[:, 0])
+    h_src = _heading_inv(pelvis_src)
+    out = []
+    for rb, re, sb, se in SEGMENTS:
+        a = normalize(np.einsum("tij,tj->ti", h_res, body_pos[:, B[re]] - body_pos[:, B[rb]]))
+        b = normalize(np.einsum("tij,tj->ti", h_src, points[se] - points[sb]))
+        out.append(np.degrees(np.arccos(np.clip(np.sum(a * b, -1), -1, 1))))
+    return np.stack(out, -1)
+
+
+def scaled_source_keypoints(points: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Source keypoints relative to its root, rebuilt along the source's segment directions with the
+    humanoid's segment lengths and attachment offsets (world orientation, root at the origin)."""
+    pelvis, torso_f = source_frames(points)
+    d = lambda a, b: normalize(points[b] - points[a])  # noqa: E731
+    off = spec.OFFSETS
+    torso = d("mid_hip", "torso") * off[B["torso"], 2]
+    out = {"head": torso + d("torso", "head") * off[B["head"], 2]}
+    for s in ("left", "right"):
+        ua = torso + np.einsum("tij,j->ti", torso_f, off[B[f"{s}_upper_arm"]])
+        la = ua + d(f"{s}_upper_arm", f"{s}_lower_arm") * -off[B[f"{s}_lower_arm"], 2]
+        out[f"{s}_hand"] = la + d(f"{s}_lower_arm", f"{s}_hand") * -off[B[f"{s}_hand"], 2]
+        th = np.einsum("tij,j->ti", pelvis, off[B[f"{s}_thigh"]])
+        sh = th + d(f"{s}_thigh", f"{s}_shin") * -off[B[f"{s}_shin"], 2]
+        out[f"{s}_foot"] = sh + d(f"{s}_shin", f"{s}_foot") * -off[B[f"{s}_foot"], 2]
+    return out
+
+
+def keypoint_errors(body_pos: np.ndarray, body_rot: np.ndarray, points: dict[str, np.ndarray]) -> np.ndarray:
+    """Distances (T, 5) between result and scaled-source keypoints, relative to the root, heading frames."""
+    pelvis_src, _ = source_frames(points)
+    src = scaled_source_keypoints(points)
+    h_res = _heading_inv(body_rot[:, 0])
+    h_src = _heading_inv(pelvis_src)
+    out = []
+    for k in KEYPOINTS:
+        a = np.einsum("tij,tj->ti", h_res, body_pos[:, B[k]] - body_pos[:, 0])
+        b = np.einsum("tij,tj->ti", h_src, src[k])
+        out.append(np.linalg.norm(a - b, axis=-1))
+    return np.stack(out, -1)
+
+
+def clip_report(ret, source_name: str, convention: str) -> dict:
+    """The per-clip quality record written to report.json."""
+    seg = segment_errors(ret.body_pos, ret.body_rot, ret.source_points)
+    key = keypoint_errors(ret.body_pos, ret.body_rot, ret.source_points)
+    feet = ret.body_pos[:, list(spec.FOOT_IDS)]
+    src_feet = np.stack([ret.source_points["right_foot"], ret.source_points["left_foot"]], 1)
+    return {
+        "source": source_name,
+        "convention": convention,
+        "frames": int(len(ret.root_pos)),
+        "scale": round(float(ret.scale), 6),
+        "up_axis": ret.up_axis,
+        "max_penetration_m": round(max_penetration(ret.body_pos, ret.body_rot), 5),
+        "foot_skate_mps": round(foot_skate(feet, ret.contacts, ret.fps), 5),
+        "source_foot_skate_mps": round(foot_skate(src_feet, ret.contacts, ret.fps), 5),
+        "contact_fraction": [round(float(x), 3) for x in ret.contacts.mean(0)],
+        "segment_angle_error_deg": {"mean": round(float(seg.mean()), 3), "p95": round(float(np.percentile(seg, 95)), 3), "max": round(float(seg.max()), 3)},
+        "keypoint_error_m": {"mean": round(float(key.mean()), 4), "p95": round(float(np.percentile(key, 95)), 4)},
+        "limit_clamps": int(ret.limit_clamps),
+        "notes": ret.notes,
+    }
