@@ -36,7 +36,8 @@ def _geom_volume(g: spec.Geom) -> float:
 
 def _geom_xml(body: spec.Body, g: spec.Geom, k: int, mass: float) -> str:
     name = f"{body.name}_geom{k}" if len(body.geoms) > 1 else f"{body.name}_geom"
-    common = f'name="{name}" mass="{mass:.6g}" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1"'
+    rgba = "0.85 0.55 0.35 1" if body.name in ("head", "left_hand", "right_hand") else ("0.3 0.5 0.8 1" if "left" in body.name else ("0.8 0.35 0.3 1" if "right" in body.name else "0.75 0.75 0.75 1"))
+    common = f'name="{name}" mass="{mass:.6g}" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="{rgba}"'
     if g.kind == "sphere":
         return f'<geom type="sphere" size="{_f(*g.size)}" pos="{_f(*g.pos)}" {common}/>'
     if g.kind == "capsule":
@@ -86,9 +87,11 @@ def build_xml() -> str:
   <visual>
     <global offwidth="1280" offheight="720"/>
     <quality shadowsize="0"/>
+    <headlight ambient="0.45 0.45 0.45" diffuse="0.6 0.6 0.6" specular="0.1 0.1 0.1"/>
   </visual>
   <asset>
-    <texture name="grid" type="2d" builtin="checker" rgb1=".35 .4 .45" rgb2=".25 .3 .35" width="256" height="256"/>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1=".75 .85 .95" rgb2=".95 .97 1" width="64" height="64"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1=".62 .66 .7" rgb2=".5 .54 .58" width="256" height="256"/>
     <material name="grid" texture="grid" texrepeat="1 1" texuniform="true" reflectance="0"/>
   </asset>
   <worldbody>

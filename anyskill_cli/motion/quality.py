@@ -118,6 +118,7 @@ def clip_report(ret, source_name: str, convention: str) -> dict:
         "source_foot_skate_mps": round(foot_skate(src_feet, ret.contacts, ret.fps), 5),
         "contact_fraction": [round(float(x), 3) for x in ret.contacts.mean(0)],
         "segment_angle_error_deg": {"mean": round(float(seg.mean()), 3), "p95": round(float(np.percentile(seg, 95)), 3), "max": round(float(seg.max()), 3)},
+        "segment_angle_histogram_deg": np.histogram(seg, bins=np.arange(0, 181))[0].tolist(),
         "keypoint_error_m": {"mean": round(float(key.mean()), 4), "p95": round(float(np.percentile(key, 95)), 4)},
         "limit_clamps": int(ret.limit_clamps),
         "notes": ret.notes,

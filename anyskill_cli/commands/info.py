@@ -1,0 +1,57 @@
+"""`anyskill info`: versions, the working GL backend, devices and CLIP weights. Never raises."""
+
+from __future__ import annotations
+
+import argparse
+import importlib.metadata as md
+import os
+import platform
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser("info", help="print versions, the GL backend that works, devices and CLIP weight status")
+    p.add_argument("--no-probe", action="store_true", help="skip the (subprocess) rendering probe")
+    p.set_defaults(func=main)
+    return p
+
+
+def _version(dist: str) -> str:
+    try:
+        return md.version(dist)
+    except md.PackageNotFoundError:
+        return "not installed"
+    except Exception as exc:  # noqa: BLE001 - info must never fail
+        return f"unknown ({exc})"
+
+
+def main(args: argparse.Namespace) -> int:
+    from anyskill_cli import __version__
+
+    print(f"anyskill        {__version__}")
+    print(f"python          {platform.python_version()} ({platform.machine()}, {os.cpu_count()} cpus)")
+    for dist in ("numpy", "mujoco", "torch", "pybullet", "opencv-python-headless", "open_clip_torch", "imageio-ffmpeg", "trimesh", "mcap", "PyYAML"):
+        print(f"{dist:15s} {_version(dist)}")
+    if not args.no_probe:
+        try:
+            from anyskill_cli.render.gl import BACKENDS, probe
+
+            working = [b for b in BACKENDS if probe(b)[0]]
+            chosen = os.environ.get("MUJOCO_GL")
+            print(f"gl backends     {', '.join(working) or 'none (install Mesa: libegl1 libgl1-mesa-dri libosmesa6)'}"
+                  + (f" (MUJOCO_GL={chosen})" if chosen else ""))
+        except Exception as exc:  # noqa: BLE001
+            print(f"gl backends     probe failed: {exc}")
+    try:
+        import torch
+
+        cuda = torch.cuda.is_available()
+        print(f"devices         cpu{', cuda:' + torch.cuda.get_device_name(0) if cuda else ''} (torch threads {torch.get_num_threads()})")
+    except Exception as exc:  # noqa: BLE001
+        print(f"devices         torch unavailable ({exc})")
+    try:
+        from anyskill_cli.clip_weights import weights_status
+
+        print(f"clip weights    {weights_status()}")
+    except Exception as exc:  # noqa: BLE001
+        print(f"clip weights    unknown ({type(exc).__name__})")
+    return 0

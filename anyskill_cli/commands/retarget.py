@@ -1,0 +1,47 @@
+"""`anyskill retarget INPUT... --out DIR`: mocap clips -> a motion library for the humanoid."""
+
+from __future__ import annotations
+
+import argparse
+
+from anyskill_cli.config import add_dataclass_flags, flags_to_overrides, load_config
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    from anyskill_cli.stages.retarget import RetargetConfig
+
+    p = sub.add_parser(
+        "retarget",
+        help="retarget BVH / ASF-AMC clips to the 15-body humanoid (categories, weights, quality report)",
+        description="Retarget BVH or ASF/AMC clips (files or directories) into a motion library: "
+        "DIR/library.toml, DIR/clips/*.npz and DIR/report.json.",
+    )
+    p.add_argument("inputs", nargs="+", metavar="INPUT", help="mocap files (.bvh, .amc) or directories")
+    add_dataclass_flags(p, RetargetConfig, skip=("inputs",))
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=main)
+    return p
+
+
+def main(args: argparse.Namespace) -> int:
+    from anyskill_cli.stages.retarget import RetargetConfig, run
+
+    overrides = flags_to_overrides(args, RetargetConfig)
+    overrides["inputs"] = args.inputs
+    cfg = load_config(RetargetConfig, None, overrides)
+    res = run(cfg, progress=not args.quiet)
+    o = res.overall
+    print(f"retargeted {o['clips']} clips ({o['duration_s']:.1f} s of motion at {cfg.fps:g} fps) into {res.out}/")
+    print(f"  conventions: {', '.join(o['conventions'])}")
+    seg = o["segment_angle_error_deg"]
+    print(f"  max penetration {o['max_penetration_m'] * 100:.2f} cm | foot skate {o['foot_skate_mps']:.3f} m/s "
+          f"(source {o['source_foot_skate_mps']:.3f}) | segment error mean {seg['mean']:.2f} deg, p95 <= {seg['p95_upper_bound']:.0f} deg "
+          f"| keypoint error {o['keypoint_error_m']['mean'] * 100:.1f} cm | {o['limit_clamps']} clamped values")
+    for level in ("primary", "secondary"):
+        groups = o["groups"][level]
+        cells = "  ".join(f"{g} {v['clips']} ({v['before'] * 100:.0f}% -> {v['after'] * 100:.0f}%)" for g, v in groups.items())
+        print(f"  {level:9s} clips (share by count -> by weight): {cells}")
+    print(f"  index {res.out / 'library.toml'}, report {res.out / 'report.json'}")
+    for f in res.failed:
+        print(f"  skipped: {f['error']}")
+    return 1 if res.failed else 0

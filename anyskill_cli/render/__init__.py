@@ -1,0 +1,1 @@
+"""Headless rendering (MuJoCo offscreen) and browser-playable video writing."""
