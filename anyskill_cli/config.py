@@ -133,6 +133,7 @@ def add_dataclass_flags(parser: argparse.ArgumentParser, cls: type, skip: tuple[
         flag = "--" + f.name.replace("_", "-")
         help_ = f.metadata.get("help", "")
         default = f.default if f.default is not dataclasses.MISSING else None
+        default = "none" if default in (None, "") else default
         if tp is bool:
             parser.add_argument(flag, dest=f.name, default=None, action=argparse.BooleanOptionalAction, help=f"{help_} (default {default})")
         elif tp in (int, float, str) or typing.get_origin(tp) is typing.Union:

@@ -1,0 +1,1 @@
+"""Benchmarks: `anyskill bench <name>` (each prints a table and ends with one JSON line)."""

@@ -1,0 +1,35 @@
+"""`anyskill bench <name>`: benchmarks (not tests). Each prints a table and ends with one JSON line."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+
+BENCHES = {
+    "retarget": "retarget the whole mocap set; source frames per second per core",
+    "sim": "raw physics vs full environment step, threads, PyBullet beside MuJoCo",
+    "llc": "end-to-end train-llc throughput and time shares",
+}
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser("bench", help="run a benchmark: " + ", ".join(BENCHES))
+    s = p.add_subparsers(dest="bench_name", metavar="NAME", required=True)
+    for name, help_ in BENCHES.items():
+        try:
+            module = importlib.import_module(f"anyskill_cli.bench.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"anyskill_cli.bench.{name}":
+                continue
+            raise
+        b = s.add_parser(name, help=help_)
+        module.add_arguments(b)
+        b.set_defaults(func=lambda a, m=module: _run(m, a))
+    return p
+
+
+def _run(module, args: argparse.Namespace) -> int:
+    figures = module.run(args)
+    print(json.dumps(figures))
+    return 0

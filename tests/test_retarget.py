@@ -1,0 +1,69 @@
+"""Acceptance of the retargeter on the whole real mocap set (one retarget run per session)."""
+
+import numpy as np
+
+from anyskill_cli.humanoid import spec
+from anyskill_cli.motion.clipfile import load_clip
+
+
+def test_quality_on_all_shared_mocap(full_library):
+    res = full_library
+    assert not res.failed, res.failed
+    assert len(res.clips) == 100
+    o = res.overall
+    assert o["max_penetration_m"] <= 0.01
+    assert o["segment_angle_error_deg"]["mean"] <= 6.0
+    assert o["segment_angle_error_deg"]["p95_upper_bound"] <= 15.0
+    for c in res.clips:
+        r = c["report"]
+        assert r["max_penetration_m"] <= 0.01, c["name"]
+        # no worse than the source's own skate on the same frames (1 mm/s tolerance)
+        assert r["foot_skate_mps"] <= r["source_foot_skate_mps"] + 1e-3, c["name"]
+
+
+def test_every_dof_inside_its_range(full_library):
+    for c in full_library.clips:
+        clip = load_clip(full_library.out / c["file"])
+        assert (clip.dof_pos >= spec.DOF_LOWER - 1e-5).all() and (clip.dof_pos <= spec.DOF_UPPER + 1e-5).all(), c["name"]
+        assert clip.fps == 30.0
+
+
+def _aligned_rms(a: np.ndarray, b: np.ndarray) -> float:
+    best = np.inf
+    for off in range(-4, 5):
+        x, y = (a[off:], b) if off >= 0 else (a, b[-off:])
+        n = min(len(x), len(y))
+        best = min(best, float(np.sqrt(((x[:n] - y[:n]) ** 2).sum(-1).mean())))
+    return best
+
+
+def test_same_trial_in_both_formats_agrees(full_library):
+    out = full_library.out / "clips"
+    for amc, bvh in (("cmu_amc_07_07_05-walk", "cmu_bvh_07_05"), ("cmu_amc_09_09_06-run", "cmu_bvh_09_06")):
+        a = load_clip(out / f"{amc}.npz").body_pos
+        b = load_clip(out / f"{bvh}.npz").body_pos
+        assert _aligned_rms(a, b) < 0.02
+
+
+def test_planted_feet_stay_on_the_floor(full_library):
+    from anyskill_cli.geometry.rotations import quat_to_matrix
+    from anyskill_cli.humanoid import kinematics
+
+    clip = load_clip(full_library.out / "clips" / "cmu_bvh_07_05.npz")
+    low = kinematics.lowest_points(clip.body_pos.astype(float), quat_to_matrix(clip.body_quat.astype(float)))
+    for k, foot in enumerate(spec.FOOT_IDS):
+        planted = clip.contacts[:, k]
+        assert planted.mean() > 0.3  # a walk spends a good share of time on each foot
+        gap = np.abs(low[planted, foot])
+        # sole on the floor: no sinking, no floating (the last frames of a stance, as the heel
+        # lifts and the leg reaches full extension, may leave it up to 2 cm)
+        assert np.median(gap) < 0.001 and np.percentile(gap, 90) < 0.01 and gap.max() < 0.02
+
+
+def test_group_distribution_rebalanced(full_library):
+    groups = full_library.overall["groups"]
+    for level in ("primary", "secondary"):
+        shares = [g for g in groups[level].values() if g["clips"] > 0]
+        rare = min(shares, key=lambda g: g["clips"])
+        common = max(shares, key=lambda g: g["clips"])
+        assert rare["after"] > rare["before"] and common["after"] < common["before"]
