@@ -48,10 +48,5 @@ def main(args: argparse.Namespace) -> int:
         print(f"devices         cpu{', cuda:' + torch.cuda.get_device_name(0) if cuda else ''} (torch threads {torch.get_num_threads()})")
     except Exception as exc:  # noqa: BLE001
         print(f"devices         torch unavailable ({exc})")
-    try:
-        from anyskill_cli.clip_weights import weights_status
-
-        print(f"clip weights    {weights_status()}")
-    except Exception as exc:  # noqa: BLE001
-        print(f"clip weights    unknown ({type(exc).__name__})")
+    print("clip weights    not used yet (train-hlc / eval are not implemented in this version)")
     return 0

@@ -77,8 +77,10 @@ class Problem:
 
 
 def prompts_dir() -> Path:
-    """The repository's `prompts/` data folder."""
-    return Path(__file__).resolve().parents[2] / "prompts"
+    """The `prompts/` data folder (source tree, or <prefix>/share/anyskill when installed)."""
+    from anyskill_cli.paths import data_dir
+
+    return data_dir("prompts")
 
 
 def shipped_files() -> list[Path]:
