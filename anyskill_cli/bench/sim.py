@@ -1,0 +1,98 @@
+"""`anyskill bench sim`: raw MuJoCo physics vs the full environment step, threads, PyBullet beside.
+
+For each N: the full env step (physics, PD, observations, histories, resets, terminations) with one
+thread and with every core, then raw physics on the same MjData (mj_step with the same substeps,
+single-threaded, nothing else), all in env steps per second. Actions are the standing pose's
+targets plus noise (sigma 0.3), so characters stand, stumble, fall and get reset as in training.
+Targets: full step at N=64 >= 0.6x raw physics; both cores >= 1.6x one thread.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--envs", default="16,64,256", help="comma-separated numbers of envs")
+    p.add_argument("--steps", type=int, default=30, help="timed control steps per measurement")
+    p.add_argument("--pybullet-envs", type=int, default=4, help="envs for the PyBullet measurement (0 = skip)")
+    p.add_argument("--motions", default="", help="motion library for reference-state resets (default: standing resets only)")
+
+
+def _actions(env, rng, n):
+    import numpy as np
+
+    stand = (0.0 - env.action_offset) / env.action_scale
+    return np.clip(stand + 0.3 * rng.standard_normal((n, env.num_actions)), -1.0, 1.0)
+
+
+def _env_rate(cfg, lib, steps: int, warmup: int = 5) -> tuple[float, object]:
+    import numpy as np
+
+    from anyskill_cli.envs import make_env
+
+    env = make_env(cfg, lib)
+    env.reset()
+    rng = np.random.default_rng(0)
+    acts = [_actions(env, rng, cfg.num_envs) for _ in range(warmup + steps)]
+    for a in acts[:warmup]:
+        env.step(a)
+    t0 = time.perf_counter()
+    for a in acts[warmup:]:
+        env.step(a)
+    return cfg.num_envs * steps / (time.perf_counter() - t0), env
+
+
+def _raw_rate(env, steps: int, substeps: int) -> float:
+    import mujoco
+
+    m, datas = env.backend.model, env.backend.datas
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        for d in datas:
+            mujoco.mj_step(m, d, substeps)
+    return len(datas) * steps / (time.perf_counter() - t0)
+
+
+def run(args: argparse.Namespace) -> dict:
+    from anyskill_cli.envs import EnvConfig
+
+    lib = None
+    if args.motions:
+        from anyskill_cli.motion.library import MotionLibrary
+
+        lib = MotionLibrary.load(args.motions)
+    cores = os.cpu_count() or 1
+    rows = []
+    for n in [int(x) for x in args.envs.split(",") if x]:
+        base = dict(num_envs=n, init_fall_prob=0.0)
+        one, env1 = _env_rate(EnvConfig(num_threads=1, **base), lib, args.steps)
+        env1.close()
+        many, env = _env_rate(EnvConfig(num_threads=cores, **base), lib, args.steps)
+        raw = _raw_rate(env, args.steps, env.cfg.substeps)
+        env.close()
+        rows.append({"envs": n, "raw_physics": round(raw, 1), "env_1thread": round(one, 1), "env_all_cores": round(many, 1),
+                     "env_vs_raw": round(many / raw, 3), "env_1thread_vs_raw": round(one / raw, 3), "cores_speedup": round(many / one, 3)})
+    pyb = None
+    if args.pybullet_envs > 0:
+        nb = args.pybullet_envs
+        rate, env = _env_rate(EnvConfig(backend="pybullet", num_envs=nb, init_fall_prob=0.0), lib, max(5, args.steps // 3), warmup=2)
+        env.close()
+        mj, env = _env_rate(EnvConfig(num_envs=nb, num_threads=1, init_fall_prob=0.0), lib, args.steps)
+        env.close()
+        pyb = {"envs": nb, "pybullet_env": round(rate, 1), "mujoco_env_1thread": round(mj, 1), "mujoco_vs_pybullet": round(mj / rate, 2)}
+    substeps = EnvConfig().substeps
+    print(f"env steps per second ({substeps} physics steps each, {cores} cores); raw = mj_step alone, one thread")
+    print(f"{'N':>5s} {'raw':>9s} {'env 1 thr':>10s} {'env all':>9s} {'env/raw':>8s} {'cores x':>8s}")
+    for r in rows:
+        print(f"{r['envs']:5d} {r['raw_physics']:9.1f} {r['env_1thread']:10.1f} {r['env_all_cores']:9.1f} {r['env_vs_raw']:8.2f} {r['cores_speedup']:8.2f}")
+    if pyb:
+        print(f"PyBullet, N={pyb['envs']}: {pyb['pybullet_env']:.1f} env steps/s vs MuJoCo (1 thread) {pyb['mujoco_env_1thread']:.1f} "
+              f"({pyb['mujoco_vs_pybullet']:.1f}x)")
+    at64 = next((r for r in rows if r["envs"] == 64), None)
+    if at64:
+        ok = at64["env_vs_raw"] >= 0.6 and at64["cores_speedup"] >= 1.6
+        print(f"targets at N=64 (env >= 0.6x raw, cores >= 1.6x): {'met' if ok else 'NOT met'}")
+    return {"bench": "sim", "cores": cores, "substeps": substeps, "rows": rows, "pybullet": pyb}

@@ -1,0 +1,44 @@
+"""`anyskill crosscheck --motions DIR --out OUT`: the same motions in MuJoCo and PyBullet, and their divergence."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "crosscheck",
+        help="track a motion library by PD in MuJoCo and PyBullet; report falls, errors and divergence",
+        description="Start every clip (or the first --clips) from its first reference frame, track it by PD in each "
+        "engine and write OUT/crosscheck.json plus one PNG per clip.",
+    )
+    p.add_argument("--motions", help="motion library directory (made by `anyskill retarget`)")
+    p.add_argument("--out", help="output directory (default: crosscheck)")
+    p.add_argument("--clips", type=int, help="number of clips to check (default: all)")
+    p.add_argument("--seconds", type=float, help="seconds of each clip to track (default 4)")
+    p.add_argument("--checkpoint", help="a low-level controller checkpoint (not supported yet)")
+    p.add_argument("--config", help="TOML file with crosscheck settings")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting, e.g. --set pb_substeps=4")
+    p.set_defaults(func=main)
+    return p
+
+
+def main(args: argparse.Namespace) -> int:
+    from anyskill_cli.config import load_config, parse_set
+    from anyskill_cli.envs.crosscheck import CrosscheckConfig, run
+
+    overrides = {k: getattr(args, k) for k in ("motions", "out", "clips", "seconds", "checkpoint") if getattr(args, k) is not None}
+    overrides.update(parse_set(args.set))
+    cfg = load_config(CrosscheckConfig, args.config, overrides)
+    report = run(cfg)
+    engines = list(cfg.backends)
+    print(f"cross-checked {len(report['clips'])} clips in {', '.join(engines)} -> {cfg.out}/crosscheck.json")
+    for c in report["clips"]:
+        cells = "  ".join(
+            f"{b}: fall {e['fall_time_s'] if e['fall_time_s'] is not None else '-'} s, err {e['body_pos_error_m']['mean'] * 100:.1f} cm, "
+            f"|tau| {e['mean_abs_torque_nm']:.1f}"
+            for b, e in c["engines"].items()
+        )
+        div = f"  divergence {c['divergence']['body_pos_m']['mean'] * 100:.1f} cm" if "divergence" in c else ""
+        print(f"  {c['name']} ({c['tracked_s']:.1f} s)  {cells}{div}")
+    return 0

@@ -1,0 +1,221 @@
+"""The engine-independent part of the vectorised humanoid env: actions, observations, histories,
+resets, terminations, timeouts and recovery windows. A backend (MuJoCo, PyBullet) only moves
+physics: it sets states, steps N characters with PD targets, and reports their body states.
+
+Termination (DESIGN.md section 4): a non-foot body whose geometry touches the floor (lowest point
+within `contact_tolerance`) while its origin is below `termination_height` (`head_termination_height`
+for the head), after `termination_grace_steps` control steps. It is computed from the kinematic
+state, so both engines (and reference motions) are judged by the same rule.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+
+from anyskill_cli.envs import observations as O
+from anyskill_cli.envs import resets
+from anyskill_cli.envs.config import EnvConfig
+from anyskill_cli.envs.interface import AMP_DIM, DISC_FRAMES, ENC_FRAMES, NUM_ACTIONS, OBS_DIM
+from anyskill_cli.humanoid import spec
+
+
+class Backend(Protocol):
+    num_envs: int
+
+    def set_state(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None: ...
+
+    def step(self, targets: np.ndarray, substeps: int) -> None: ...
+
+    def body_state(self, ids: np.ndarray | None = None) -> O.BodyState: ...
+
+    def torques(self) -> np.ndarray: ...
+
+    def close(self) -> None: ...
+
+
+def termination_heights(cfg: EnvConfig) -> np.ndarray:
+    """Per-body height thresholds (15,); feet get -inf (they may touch the ground)."""
+    h = np.full(spec.NUM_BODIES, cfg.termination_height)
+    h[spec.HEAD_ID] = cfg.head_termination_height
+    h[list(spec.FOOT_IDS)] = -np.inf
+    return h
+
+
+def fallen(st: O.BodyState, heights: np.ndarray, tolerance: float) -> np.ndarray:
+    """(n,) bool: some non-foot body touches the floor below its termination height."""
+    touching = O.lowest_points(st.body_pos, st.body_rot) < tolerance
+    return np.any(touching & (st.body_pos[..., 2] < heights), axis=-1)
+
+
+class HumanoidVecEnv:
+    """`interface.VecEnv` over a physics backend. Attributes beyond the interface:
+    cfg, motion_lib, rng (np.random.Generator; `seed()` re-seeds), backend, progress (N,) control
+    steps into the episode, recovery (N,) steps left in a recovery window, fall_states."""
+
+    num_actions = NUM_ACTIONS
+    obs_dim = OBS_DIM
+    amp_dim = AMP_DIM
+
+    def __init__(self, cfg: EnvConfig, backend: Backend, motion_lib=None):
+        cfg.validate()
+        self.cfg = cfg
+        self.backend = backend
+        self.motion_lib = motion_lib
+        self.num_envs = cfg.num_envs
+        self.control_dt = cfg.control_dt
+        self.episode_length = cfg.episode_length
+        self.rng = np.random.default_rng(cfg.seed)
+        self.action_scale, self.action_offset = spec.action_scale_offset()
+        self._heights = termination_heights(cfg)
+        self.fall_states: tuple[np.ndarray, np.ndarray] | None = None
+        n = self.num_envs
+        self.progress = np.zeros(n, dtype=np.int64)
+        self.recovery = np.zeros(n, dtype=np.int64)
+        self._had_recovery = np.zeros(n, dtype=bool)
+        self._obs = np.zeros((n, OBS_DIM), np.float32)
+        self._amp = np.zeros((n, AMP_DIM), np.float32)
+        self._hist = np.zeros((n, ENC_FRAMES, AMP_DIM), np.float32)
+        self._state: O.BodyState | None = None
+        self._needs_reset = True
+
+    # --- interface -------------------------------------------------------------------------------
+    def seed(self, seed: int) -> None:
+        self.rng = np.random.default_rng(seed)
+
+    def reset(self) -> dict[str, np.ndarray]:
+        if self.cfg.init_fall_prob > 0 and self.fall_states is None:
+            self.collect_fall_states()
+        self.reset_idx(np.arange(self.num_envs))
+        return self.observe()
+
+    def observe(self) -> dict[str, np.ndarray]:
+        return {
+            "obs": self._obs,
+            "amp": self._amp,
+            "amp_hist10": np.ascontiguousarray(self._hist[:, -DISC_FRAMES:]),
+            "amp_hist60": self._hist,
+        }
+
+    def step(self, actions: np.ndarray) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, dict[str, Any]]:
+        if self._needs_reset:
+            self.reset()
+        a = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
+        self.backend.step(self.action_offset + self.action_scale * a, self.cfg.substeps)
+        st = self.backend.body_state()
+        self._state = st
+        obs, amp = O.frames_from_body_state(st)
+        # New arrays every step: observations handed out earlier are never modified.
+        self._obs, self._amp = obs, amp
+        self._hist = np.concatenate([self._hist[:, 1:], amp[:, None]], axis=1)
+        self.progress += 1
+
+        fell = fallen(st, self._heights, self.cfg.contact_tolerance) & (self.progress > self.cfg.termination_grace_steps)
+        in_recovery = self.recovery > 0
+        self.recovery = np.maximum(self.recovery - 1, 0)
+        start = np.zeros(self.num_envs, dtype=bool)
+        if self.cfg.recovery_steps > 0 and self.cfg.recovery_episode_prob > 0:
+            # At most one window per episode: a character still down when it closes terminates.
+            lucky = self.rng.random(self.num_envs) < self.cfg.recovery_episode_prob
+            start = fell & ~in_recovery & ~self._had_recovery & lucky
+            self.recovery[start] = self.cfg.recovery_steps
+            self._had_recovery |= start
+        terminated = fell & ~in_recovery & ~start
+        unstable = getattr(self.backend, "unstable", None)
+        if unstable is not None:
+            terminated |= unstable
+        timeout = (self.progress >= self.episode_length) & ~terminated
+        done = terminated | timeout
+        info: dict[str, Any] = {
+            "terminated": terminated,
+            "timeout": timeout,
+            "final_obs": self.observe(),
+            "episode_length": self.progress.copy(),
+            "recovering": self.recovery > 0,
+        }
+        ids = np.flatnonzero(done)
+        if len(ids):
+            self.reset_idx(ids)
+        return self.observe(), np.zeros(self.num_envs, np.float32), done, info
+
+    def reset_idx(self, ids: np.ndarray) -> None:
+        ids = np.asarray(ids, dtype=np.int64)
+        if len(ids) == 0:
+            return
+        k = len(ids)
+        p_ref = self.cfg.init_ref_prob if self.motion_lib is not None else 0.0
+        p_fall = self.cfg.init_fall_prob if self.fall_states is not None else 0.0
+        u = self.rng.random(k)
+        is_ref = u < p_ref
+        is_fall = (u >= p_ref) & (u < p_ref + p_fall)
+        qpos, qvel = resets.standing_states(k, self.rng, self.cfg.random_heading)
+        hist = None
+        if is_ref.any():
+            r = np.flatnonzero(is_ref)
+            qp, qv, clips, times = resets.reference_states(self.motion_lib, len(r), self.rng)
+            qpos[r], qvel[r] = qp, qv
+            hist = np.empty((k, ENC_FRAMES, AMP_DIM), np.float32)
+            hist[r] = O.demo_windows(self.motion_lib, clips, times, ENC_FRAMES, dt=self.control_dt)
+        if is_fall.any():
+            f = np.flatnonzero(is_fall)
+            pick = self.rng.integers(0, len(self.fall_states[0]), len(f))
+            qp, qv = self.fall_states[0][pick], self.fall_states[1][pick]
+            yaw = self.rng.uniform(-np.pi, np.pi, len(f)) if self.cfg.random_heading else np.zeros(len(f))
+            qpos[f], qvel[f] = resets.rotate_about_z(qp, qv, yaw)
+        self.backend.set_state(ids, qpos, qvel)
+        st = self.backend.body_state(ids)
+        obs, amp = O.frames_from_body_state(st)
+        if hist is None:
+            hist = np.empty((k, ENC_FRAMES, AMP_DIM), np.float32)
+        static = ~is_ref
+        hist[static] = amp[static, None]
+        self._obs = self._obs.copy()
+        self._amp = self._amp.copy()
+        self._hist = self._hist.copy()
+        self._obs[ids], self._amp[ids], self._hist[ids] = obs, amp, hist
+        self.progress[ids] = 0
+        self.recovery[ids] = np.where(is_fall, self.cfg.recovery_steps, 0)
+        self._had_recovery[ids] = is_fall
+        self._needs_reset = False
+
+    def close(self) -> None:
+        self.backend.close()
+
+    # --- fall states -----------------------------------------------------------------------------
+    def collect_fall_states(self) -> tuple[np.ndarray, np.ndarray]:
+        """Drop the characters from random poses under random held PD targets; store where they end up."""
+        n, want = self.num_envs, self.cfg.num_fall_states
+        qs, vs = [], []
+        all_ids = np.arange(n)
+        while sum(len(q) for q in qs) < want:
+            qpos, qvel = resets.drop_states(n, self.rng)
+            self.backend.set_state(all_ids, qpos, qvel)
+            # One random pose target per drop, held: the body falls and settles into a random lying
+            # pose (new random targets every step would keep it bouncing).
+            a = self.rng.uniform(-0.5, 0.5, (n, NUM_ACTIONS))
+            for _ in range(self.cfg.fall_drop_steps):
+                self.backend.step(self.action_offset + self.action_scale * a, self.cfg.substeps)
+            q, v = self.backend.qpos_qvel()
+            ok = np.isfinite(q).all(1) & np.isfinite(v).all(1) & ~getattr(self.backend, "unstable", np.zeros(n, bool))
+            qs.append(q[ok])
+            vs.append(v[ok])
+        self.fall_states = (np.concatenate(qs)[:want], np.concatenate(vs)[:want])
+        self._needs_reset = True
+        return self.fall_states
+
+    # --- helpers for tests and tools -------------------------------------------------------------
+    @property
+    def body_states(self) -> O.BodyState:
+        """World kinematic state of all N characters after the last step or reset."""
+        return self.backend.body_state()
+
+    def set_states(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        """Place characters kinematically (no physics step) and refresh their observations."""
+        ids = np.asarray(ids, dtype=np.int64)
+        self.backend.set_state(ids, qpos, qvel)
+        obs, amp = O.frames_from_body_state(self.backend.body_state(ids))
+        self._obs, self._amp, self._hist = self._obs.copy(), self._amp.copy(), self._hist.copy()
+        self._obs[ids], self._amp[ids] = obs, amp
+        self._hist[ids] = np.concatenate([self._hist[ids, 1:], amp[:, None]], axis=1)
+        self._needs_reset = False

@@ -1,0 +1,166 @@
+"""MuJoCo backend: N MjData over one MjModel, stepped by a thread pool (MuJoCo releases the GIL).
+
+Physics: anyskill_cli/assets/humanoid.xml at 120 Hz, `implicitfast`, PD inside the engine
+(position actuators, kp and kv from spec, force-limited to the torque limits). A control step sets
+ctrl once and runs `substeps` physics steps.
+
+Why a thread pool and not `mujoco.rollout`: both reach about 1.7x with 2 threads on this model
+(measured on 2 cores: rollout 1 -> 2 threads 17.4k -> 29.7k steps/s, pool 16.4k -> 28.9k), but the
+pool keeps each MjData alive between control steps, so the solver warm start carries over and the
+kinematics MuJoCo already computed can be read back. Each physics step is split as
+mj_step2 (actuation, constraints, integration) followed by mj_step1 (kinematics, collision and
+velocities of the new state): the same work as mj_step, but afterwards xpos, xmat and cvel describe
+the current state, so observations need no numpy forward kinematics and no extra mj_forward.
+
+Solver settings (chosen with `anyskill crosscheck` on the retargeted walk / wave / bow clips and
+`anyskill bench sim`): Newton, 10 iterations, 10 line-search iterations, the file's defaults.
+Newton with 50 iterations gives identical cross-check figures (mean body error 1.199 m over the
+three 4 s clips, the same fall times), so 10 is converged; CG with 10 iterations drifts further
+(1.263 m, wave and bow lost 0.3 s and 0.13 s earlier) and PGS with 50 iterations lands in between
+(1.206 m) at a higher cost. These are EnvConfig fields (mj_solver, mj_iterations,
+mj_ls_iterations) applied to model.opt at load time.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from anyskill_cli.envs import observations as O
+from anyskill_cli.envs.config import EnvConfig
+from anyskill_cli.humanoid import spec
+
+_SOLVERS = {"pgs": 0, "cg": 1, "newton": 2}
+_PARENTS_OF_JOINTS = spec.PARENTS[O.JOINT_BODY_IDS]
+
+
+def asset_path() -> str:
+    from anyskill_cli.humanoid.mjcf import ASSET
+
+    return str(ASSET)
+
+
+def load_model(cfg: EnvConfig | None = None):
+    """The humanoid MjModel with the config's time step and solver settings."""
+    import mujoco
+
+    cfg = cfg or EnvConfig()
+    model = mujoco.MjModel.from_xml_path(asset_path())
+    model.opt.timestep = cfg.physics_dt
+    model.opt.solver = _SOLVERS[cfg.mj_solver]
+    model.opt.iterations = cfg.mj_iterations
+    model.opt.ls_iterations = cfg.mj_ls_iterations
+    return model
+
+
+def default_threads(n: int, requested: int = 0) -> int:
+    return max(1, min(n, requested or os.cpu_count() or 1))
+
+
+class MuJoCoBackend:
+    """Steps N humanoids; keeps their state and MuJoCo's kinematics in (N, ...) arrays."""
+
+    def __init__(self, cfg: EnvConfig):
+        import mujoco
+
+        self._mj = mujoco
+        self.num_envs = n = cfg.num_envs
+        self.model = load_model(cfg)
+        self.datas = [mujoco.MjData(self.model) for _ in range(n)]
+        self.num_threads = default_threads(n, cfg.num_threads)
+        self._chunks = [c for c in np.array_split(np.arange(n), self.num_threads) if len(c)]
+        self._pool = ThreadPoolExecutor(self.num_threads) if self.num_threads > 1 else None
+        nb = spec.NUM_BODIES
+        self.qpos = np.zeros((n, O.NQ))
+        self.qvel = np.zeros((n, O.NV))
+        self._xpos = np.zeros((n, nb, 3))
+        self._xmat = np.zeros((n, nb, 9))
+        self._cvel = np.zeros((n, nb, 6))
+        self._com = np.zeros((n, 3))
+        self._tau = np.zeros((n, spec.NUM_DOFS))
+        # MuJoCo resets a diverging MjData to the model's default state and counts a warning;
+        # such envs are flagged so the env terminates them instead of trusting the teleport.
+        self.unstable = np.zeros(n, dtype=bool)
+        self._badqacc = int(mujoco.mjtWarning.mjWARN_BADQACC)
+        for i, d in enumerate(self.datas):
+            mujoco.mj_step1(self.model, d)
+            self._read(i, d)
+
+    def _read(self, i: int, d) -> None:
+        self.qpos[i] = d.qpos
+        self.qvel[i] = d.qvel
+        self._xpos[i] = d.xpos[1:]
+        self._xmat[i] = d.xmat[1:]
+        self._cvel[i] = d.cvel[1:]
+        self._com[i] = d.subtree_com[1]
+        self._tau[i] = d.actuator_force
+
+    def _map(self, fn, ids: np.ndarray | None = None) -> None:
+        if ids is not None:
+            fn(ids)
+        elif self._pool is None:
+            fn(np.arange(self.num_envs))
+        else:
+            for f in [self._pool.submit(fn, c) for c in self._chunks]:
+                f.result()
+
+    def step(self, targets: np.ndarray, substeps: int) -> None:
+        m, datas, step1, step2, bad = self.model, self.datas, self._mj.mj_step1, self._mj.mj_step2, self._badqacc
+
+        def work(chunk: np.ndarray) -> None:
+            for i in chunk:
+                d = datas[i]
+                d.ctrl[:] = targets[i]
+                for _ in range(substeps):
+                    step2(m, d)
+                    step1(m, d)
+                self.unstable[i] = d.warning[bad].number > 0
+                self._read(i, d)
+
+        self._map(work)
+
+    def set_state(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        mj = self._mj
+        for k, i in enumerate(ids):
+            d = self.datas[i]
+            mj.mj_resetData(self.model, d)
+            d.qpos[:] = qpos[k]
+            d.qvel[:] = qvel[k]
+            mj.mj_step1(self.model, d)
+            self.unstable[i] = False
+            self._read(i, d)
+
+    def qpos_qvel(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.qpos.copy(), self.qvel.copy()
+
+    def torques(self) -> np.ndarray:
+        """Actuator torques (N, 28) of the last physics step."""
+        return self._tau.copy()
+
+    def body_state(self, ids: np.ndarray | None = None) -> O.BodyState:
+        sel = slice(None) if ids is None else ids
+        pos = self._xpos[sel]
+        rot = self._xmat[sel].reshape(pos.shape[0], spec.NUM_BODIES, 3, 3)
+        cvel = self._cvel[sel]
+        ang = cvel[..., :3]
+        # cvel is the spatial velocity at the subtree centre of mass; move it to each body origin.
+        lin = cvel[..., 3:] + np.cross(ang, pos - self._com[sel][:, None])
+        rp = rot[:, _PARENTS_OF_JOINTS]
+        joint_rot = np.swapaxes(rp, -1, -2) @ rot[:, O.JOINT_BODY_IDS]
+        qpos, qvel = self.qpos[sel], self.qvel[sel]
+        return O.BodyState(pos, rot, lin, ang.copy(), joint_rot, qpos[:, 7:].copy(), qvel[:, 6:].copy())
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+
+
+def make_mujoco_env(cfg: EnvConfig, motion_lib=None):
+    from anyskill_cli.envs.base import HumanoidVecEnv
+
+    env = HumanoidVecEnv(cfg, MuJoCoBackend(cfg), motion_lib)
+    env.model = env.backend.model
+    return env
