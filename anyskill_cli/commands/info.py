@@ -6,6 +6,7 @@ import argparse
 import importlib.metadata as md
 import os
 import platform
+from pathlib import Path
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -35,18 +36,18 @@ def main(args: argparse.Namespace) -> int:
         try:
             from anyskill_cli.render.gl import BACKENDS, probe
 
-            working = [b for b in BACKENDS if probe(b)[0]]
+            from concurrent.futures import ThreadPoolExecutor
+
+            with ThreadPoolExecutor(len(BACKENDS)) as pool:  # probes run side by side
+                results = list(pool.map(lambda b: probe(b, timeout=15.0)[0], BACKENDS))
+            working = [b for b, ok in zip(BACKENDS, results) if ok]
             chosen = os.environ.get("MUJOCO_GL")
             print(f"gl backends     {', '.join(working) or 'none (install Mesa: libegl1 libgl1-mesa-dri libosmesa6)'}"
                   + (f" (MUJOCO_GL={chosen})" if chosen else ""))
         except Exception as exc:  # noqa: BLE001
             print(f"gl backends     probe failed: {exc}")
-    try:
-        import torch
-
-        cuda = torch.cuda.is_available()
-        print(f"devices         cpu{', cuda:' + torch.cuda.get_device_name(0) if cuda else ''} (torch threads {torch.get_num_threads()})")
-    except Exception as exc:  # noqa: BLE001
-        print(f"devices         torch unavailable ({exc})")
+    # Importing torch takes seconds; the NVIDIA driver's proc entry tells whether a GPU is there.
+    gpus = sorted(p.name for p in Path("/proc/driver/nvidia/gpus").glob("*")) if Path("/proc/driver/nvidia/gpus").is_dir() else []
+    print(f"devices         cpu ({os.cpu_count()} cores)" + (f", {len(gpus)} NVIDIA GPU(s)" if gpus else ", no GPU"))
     print("clip weights    not used yet (train-hlc / eval are not implemented in this version)")
     return 0
