@@ -9,6 +9,7 @@ The result is expressed as joints at bone starts (BVH semantics) so one retarget
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -147,35 +148,12 @@ def read_amc(path: str | Path, skeleton: AsfSkeleton | str | Path, fps: float = 
     index = {name: j for j, name in enumerate(names)}
     widths = {"root": len(skel.root_order)}
     widths.update({b.name: len(b.dof) for b in skel.bones.values()})
-    frames: list[dict[str, list[float]]] = []
-    for n, raw in enumerate(lines, 1):
-        s = raw.strip()
-        if not s or s.startswith("#") or s.startswith(":"):
-            continue
-        tok = s.split()
-        if tok[0].isdigit() and len(tok) == 1:
-            frames.append({})
-            continue
-        if not frames:
-            raise InputFileError(path, f"expected a frame number, got {s[:40]!r} (is this an AMC file?)", line=n)
-        if tok[0] not in index:
-            raise InputFileError(path, f"bone {tok[0]!r} is not in the skeleton {skel.path}", line=n)
-        try:
-            vals = [float(v) for v in tok[1:]]
-        except ValueError:
-            raise InputFileError(path, f"non-numeric value for bone {tok[0]!r}", line=n) from None
-        if len(vals) != widths[tok[0]]:
-            raise InputFileError(path, f"bone {tok[0]!r} has {len(vals)} values, its DOF list has {widths[tok[0]]}", line=n)
-        frames[-1][tok[0]] = vals
-    if frames and len(frames[-1]) < len(frames[0]):
-        frames.pop()  # a truncated last frame
-    if len(frames) < 2:
-        raise InputFileError(path, "fewer than 2 complete frames (truncated or not an AMC file)")
-    T, J = len(frames), len(names)
+    frames = _amc_frames(path, lines, index, widths, skel.path)
+    T, J = next(iter(frames.values())).shape[0], len(names)
     unit = np.pi / 180 if skel.degrees else 1.0
 
     def column(bone: str, width: int) -> np.ndarray:
-        return np.array([f.get(bone, [0.0] * width) for f in frames], dtype=np.float64).reshape(T, width)
+        return frames.get(bone, np.zeros((T, width)))
 
     rotations = np.empty((T, J, 3, 3))
     translations = np.zeros((T, J, 3))
@@ -213,6 +191,63 @@ def read_amc(path: str | Path, skeleton: AsfSkeleton | str | Path, fps: float = 
         str(path), "amc", names, parents, offsets, rotations, translations, fps, end_sites,
         unit_hint=(1.0 / skel.length_unit) * 0.0254,
     )
+
+
+def _amc_frames(path: Path, lines: list[str], index: dict[str, int], widths: dict[str, int], skel_path: str) -> dict[str, np.ndarray]:
+    """Per-bone value arrays (T, dof) of an AMC file.
+
+    Frames are blocks of "bone v1 v2 ..." lines after a frame number. The names are checked line
+    by line (cheap string work); the numbers of each bone are parsed in one C-level call.
+    """
+    values: dict[str, list[str]] = {}
+    counts: dict[str, int] = {}
+    frame_count = 0
+    block: set[str] = set()
+    first_block: set[str] | None = None
+    for n, raw in enumerate(lines, 1):
+        s = raw.strip()
+        if not s or s[0] in "#:":
+            continue
+        head, _, rest = s.partition(" ")
+        if head.isdigit() and not rest:
+            if frame_count == 1:
+                first_block = set(block)
+            elif frame_count > 1 and block != first_block:
+                raise InputFileError(path, f"frame {frame_count} lists bones {sorted(block ^ first_block)[:3]} differently from frame 1", line=n)
+            frame_count += 1
+            block = set()
+            continue
+        if frame_count == 0:
+            raise InputFileError(path, f"expected a frame number, got {s[:40]!r} (is this an AMC file?)", line=n)
+        if head not in index:
+            raise InputFileError(path, f"bone {head!r} is not in the skeleton {skel_path}", line=n)
+        parts = rest.split()
+        if len(parts) != widths[head]:
+            raise InputFileError(path, f"bone {head!r} has {len(parts)} values, its DOF list has {widths[head]}", line=n)
+        values.setdefault(head, []).append(rest)
+        counts[head] = counts.get(head, 0) + 1
+        block.add(head)
+    if frame_count > 1 and first_block is not None and block != first_block:
+        frame_count -= 1  # a truncated last frame
+    if frame_count < 2:
+        raise InputFileError(path, "fewer than 2 complete frames (truncated or not an AMC file)")
+    out = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        for bone, rows in values.items():
+            try:
+                flat = np.fromstring(" ".join(rows[:frame_count]), dtype=np.float64, sep=" ")
+            except ValueError:  # numpy >= 2.x raises on unparsable text; the slow path says where
+                flat = np.zeros(0)
+            if flat.size != frame_count * widths[bone] or not np.isfinite(flat).all():
+                for k, r in enumerate(rows[:frame_count]):
+                    try:
+                        [float(v) for v in r.split()]
+                    except ValueError:
+                        raise InputFileError(path, f"non-numeric value for bone {bone!r} in frame {k + 1}") from None
+                raise InputFileError(path, f"could not parse the values of bone {bone!r}")
+            out[bone] = flat.reshape(frame_count, widths[bone])
+    return out
 
 
 def find_asf(amc: Path) -> Path:

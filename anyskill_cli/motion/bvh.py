@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -142,20 +143,25 @@ def read_bvh(path: str | Path) -> SourceMotion:
     if len(data_lines) < frames:
         raise err(f"header says {frames} frames but only {len(data_lines)} data lines follow (truncated file?)", len(lines))
     data_lines = data_lines[:frames]
-    flat = " ".join(l for _, l in data_lines).split()
-    if len(flat) != frames * width:
+    # Fast path: C-level parsing of the whole block; any mismatch falls back to a per-line
+    # check that names the offending line.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        try:
+            flat = np.fromstring(" ".join(l for _, l in data_lines), dtype=np.float64, sep=" ")
+        except ValueError:  # numpy >= 2.x raises on unparsable text; the slow path says where
+            flat = np.zeros(0)
+    if flat.size != frames * width:
         for n, l in data_lines:
-            if len(l.split()) != width:
-                raise err(f"frame has {len(l.split())} values, expected {width}", n)
-    try:
-        data = np.array(flat, dtype=np.float64).reshape(frames, width)
-    except ValueError:
-        for n, l in data_lines:
+            vals = l.split()
+            if len(vals) != width:
+                raise err(f"frame has {len(vals)} values, expected {width}", n)
             try:
-                [float(v) for v in l.split()]
+                [float(v) for v in vals]
             except ValueError:
                 raise err("non-numeric value in frame data", n) from None
-        raise
+        raise err("could not parse the frame data", data_lines[0][0])
+    data = flat.reshape(frames, width)
     if not np.all(np.isfinite(data)):
         bad = int(np.argwhere(~np.isfinite(data))[0, 0])
         raise err("non-finite value in frame data", data_lines[bad][0])
