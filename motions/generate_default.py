@@ -63,17 +63,44 @@ def idle(t: float) -> dict:
     }
 
 
+WALK_PERIOD = 1.1  # s per stride (two steps)
+
+
+def _walk_leg(p: float) -> tuple[float, float]:
+    """Hip flexion and knee bend (degrees) of a leg at phase p: swing while cos p > 0."""
+    flex = 22 * math.sin(p)
+    knee = 55 * max(0.0, math.cos(p)) ** 2 + 4
+    return flex, knee
+
+
+def _walk_root(t: float) -> tuple[float, float]:
+    """Root height and forward position that keep the stance foot still on the floor."""
+    def stance(ph: float) -> float:
+        return ph if math.cos(ph) <= 0 else ph + math.pi
+
+    steps = max(1, int(t * 600))
+    dt = t / steps
+    z = 0.0
+    for k in range(steps):  # forward speed = how fast the stance foot moves back relative to the hip
+        ph = stance(2 * math.pi * (k + 0.5) * dt / WALK_PERIOD)
+        f0 = leg(*_walk_leg(ph))[0]
+        f1 = leg(*_walk_leg(ph + 2 * math.pi * dt / WALK_PERIOD))[0]
+        z += max(0.0, f0 - f1)
+    fwd, up = leg(*_walk_leg(stance(2 * math.pi * t / WALK_PERIOD)))
+    return ANKLE_H - up, z
+
+
 def walk(t: float) -> dict:
-    period, speed = 1.1, 110.0  # s per stride, cm/s
-    ph = 2 * math.pi * t / period
-    out = {"Hips": (0, 0, 4 * math.sin(ph)), "pos": (0, HIPS_Y - 2 + 2 * math.cos(2 * ph), speed * t)}
+    ph = 2 * math.pi * t / WALK_PERIOD
+    height, forward = _walk_root(t)
+    out = {"Hips": (0, 0, 4 * math.sin(ph)), "pos": (0, height, forward)}
     for side, sign in (("Left", 1), ("Right", -1)):
         p = ph if sign > 0 else ph + math.pi
-        flex = 22 * math.sin(p)
-        knee = 55 * max(0.0, math.sin(p + 0.9)) ** 2 + 5
+        flex, knee = _walk_leg(p)
         out[f"{side}UpLeg"] = (0, -flex, 0)
         out[f"{side}Leg"] = (0, knee, 0)
-        out[f"{side}Foot"] = (0, -(knee - flex) * 0.5 - 5 * math.cos(p), 0)
+        swing = max(0.0, math.cos(p))
+        out[f"{side}Foot"] = (0, flex - knee + 10 * swing, 0)  # flat in stance, toes up in swing
         out[f"{side}Arm"] = (sign * 7, 18 * math.sin(p), 0)
         out[f"{side}ForeArm"] = (0, -20 - 8 * max(0.0, -math.sin(p)), 0)
     out["Spine"] = (0, 3, -3 * math.sin(ph))
@@ -105,7 +132,7 @@ def squat(t: float) -> dict:
     lp = legs_planted(flex, knee)
     out = {"Hips": (0, 20 * d, 0), "pos": (0, lp["height"], -lp["back"]), "Spine": (0, 15 * d, 0), "Spine1": (0, 10 * d, 0)}
     for side, sign in (("Left", 1), ("Right", -1)):
-        out[f"{side}UpLeg"] = (0, -flex + 20 * d, 0)  # the pelvis tilt (hips x) is undone at the hip
+        out[f"{side}UpLeg"] = (0, -flex - 20 * d, 0)  # the pelvis tilt (hips x) is undone at the hip
         out[f"{side}Leg"] = (0, knee, 0)
         out[f"{side}Foot"] = (0, lp["ankle"], 0)
         out[f"{side}Arm"] = (sign * 8, -80 * d, 0)
@@ -128,7 +155,7 @@ def jump(t: float) -> dict:
     arms = -60 * crouch + (-150 * smooth((t - 0.85) / 0.2) * (1 - smooth((t - 1.45) / 0.4)))
     for side, sign in (("Left", 1), ("Right", -1)):
         air = 1.0 if t_off <= t <= t_off + flight else 0.0
-        out[f"{side}UpLeg"] = (0, -flex + 15 * crouch - 10 * air, 0)
+        out[f"{side}UpLeg"] = (0, -flex - 15 * crouch - 10 * air, 0)
         out[f"{side}Leg"] = (0, knee + 20 * air, 0)
         out[f"{side}Foot"] = (0, lp["ankle"] + 25 * air, 0)
         out[f"{side}Arm"] = (sign * 8, arms, 0)
