@@ -1,0 +1,35 @@
+"""`anyskill play-llc RUN_DIR --motions DIR --out DIR`: videos of a trained low-level controller and
+the latent-retrieval evaluation (does a rollout under E(clip k) encode back near clip k?)."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    from anyskill_cli.config import add_dataclass_flags
+    from anyskill_cli.llc.play import PlayLLCConfig
+
+    p = sub.add_parser(
+        "play-llc",
+        help="roll out a trained low-level controller under each clip's latent: videos + latent retrieval",
+        description="For every clip k: z = E(window of clip k), roll the policy out with z held, write "
+        "OUT/<clip>.mp4, encode the rollout's own 2-s windows and report how often the nearest demo "
+        "encoding belongs to clip k (retrieval accuracy; chance is 1/number of clips). OUT/eval_info.json.",
+    )
+    p.add_argument("run", metavar="RUN_DIR", help="train-llc run directory (or a checkpoint .pt)")
+    add_dataclass_flags(p, PlayLLCConfig, skip=("run",))
+    p.set_defaults(func=main)
+    return p
+
+
+def main(args: argparse.Namespace) -> int:
+    from anyskill_cli.config import flags_to_overrides, load_config
+    from anyskill_cli.llc.play import PlayLLCConfig, run
+
+    overrides = flags_to_overrides(args, PlayLLCConfig)
+    overrides["run"] = args.run
+    cfg = load_config(PlayLLCConfig, None, overrides)
+    res = run(cfg)
+    print(res.summary())
+    return 0

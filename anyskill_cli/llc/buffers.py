@@ -1,0 +1,166 @@
+"""Demo motion table, demo and replay buffers, and rollout storage.
+
+The demo table holds every clip's motion frames resampled at the control rate, so a window of
+K frames ending at frame j is a gather of frames j-K+1..j (clamped at the clip's first frame):
+encoder (60-frame) and discriminator (10-frame) demo windows cost one indexing op. Demo buffer
+entries are (clip, end of the 60-frame window, end of a 10-frame window inside it).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+
+class DemoTable:
+    """Per-clip motion frames at the control rate. `frames[k]`: (F_k, A) tensors; weights (K,)."""
+
+    def __init__(self, frames: list[torch.Tensor], weights: torch.Tensor, names: list[str] | None = None):
+        if not frames:
+            raise ValueError("a demo table needs at least one clip")
+        self.data = torch.cat([f.to(torch.float32) for f in frames])
+        self.lengths = torch.tensor([f.shape[0] for f in frames], dtype=torch.long)
+        self.starts = torch.cat([torch.zeros(1, dtype=torch.long), self.lengths.cumsum(0)[:-1]])
+        w = torch.as_tensor(weights, dtype=torch.float64)
+        self.weights = w / w.sum()
+        self.names = names or [f"clip{i}" for i in range(len(frames))]
+
+    @property
+    def num_clips(self) -> int:
+        return int(self.lengths.shape[0])
+
+    @property
+    def amp_dim(self) -> int:
+        return int(self.data.shape[1])
+
+    def windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int) -> torch.Tensor:
+        """Windows of k frames ending at frame `ends` of `clips`, oldest first: (B, k, A)."""
+        offs = torch.arange(-(k - 1), 1)
+        idx = (ends[:, None] + offs[None, :]).clamp(min=0)
+        idx = torch.minimum(idx, self.lengths[clips][:, None] - 1)
+        return self.data[self.starts[clips][:, None] + idx]
+
+    def sample_clips(self, n: int, gen: torch.Generator) -> torch.Tensor:
+        return torch.multinomial(self.weights, n, replacement=True, generator=gen)
+
+    def sample_ends(self, clips: torch.Tensor, k: int, gen: torch.Generator) -> torch.Tensor:
+        """Uniform window ends so the whole k-frame window lies in the clip (when it is long enough)."""
+        lo = torch.clamp(torch.full_like(clips, k - 1), max=self.lengths[clips] - 1)
+        hi = self.lengths[clips] - 1
+        u = torch.rand(clips.shape, generator=gen, dtype=torch.float64)
+        return lo + (u * (hi - lo + 1).to(torch.float64)).long().clamp(max=hi - lo)
+
+    def sample_latent_sources(self, n: int, enc_frames: int, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+        """(clip, end) of n encoder windows: clip by weight, window uniform."""
+        clips = self.sample_clips(n, gen)
+        return clips, self.sample_ends(clips, enc_frames, gen)
+
+    def shift_ends(self, clips: torch.Tensor, ends: torch.Tensor, max_shift: int, k: int,
+                   gen: torch.Generator) -> torch.Tensor:
+        """Ends moved by up to +-max_shift frames, kept inside the clip (alignment pairs)."""
+        shift = torch.randint(-max_shift, max_shift + 1, ends.shape, generator=gen)
+        lo = torch.clamp(torch.full_like(clips, k - 1), max=self.lengths[clips] - 1)
+        return torch.minimum(torch.maximum(ends + shift, lo), self.lengths[clips] - 1)
+
+
+class DemoBuffer:
+    """Fixed-size FIFO of demo samples (clip, end60, end10); refreshed with new draws every update."""
+
+    def __init__(self, table: DemoTable, capacity: int, enc_frames: int, disc_frames: int):
+        self.table = table
+        self.capacity = capacity
+        self.enc_frames = enc_frames
+        self.disc_frames = disc_frames
+        self.clips = torch.zeros(capacity, dtype=torch.long)
+        self.end60 = torch.zeros(capacity, dtype=torch.long)
+        self.end10 = torch.zeros(capacity, dtype=torch.long)
+        self.pos = 0
+        self.size = 0
+
+    def _draw(self, n: int, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        clips, end60 = self.table.sample_latent_sources(n, self.enc_frames, gen)
+        span = self.enc_frames - self.disc_frames  # the 10-frame window lies inside the 60-frame one
+        back = torch.randint(0, span + 1, (n,), generator=gen)
+        lo = torch.clamp(torch.full_like(clips, self.disc_frames - 1), max=self.table.lengths[clips] - 1)
+        end10 = torch.maximum(end60 - back, torch.minimum(lo, end60))
+        return clips, end60, end10
+
+    def refresh(self, n: int, gen: torch.Generator) -> None:
+        n = min(n, self.capacity)
+        c, e60, e10 = self._draw(n, gen)
+        idx = (self.pos + torch.arange(n)) % self.capacity
+        self.clips[idx], self.end60[idx], self.end10[idx] = c, e60, e10
+        self.pos = int((self.pos + n) % self.capacity)
+        self.size = min(self.size + n, self.capacity)
+
+    def sample(self, n: int, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        i = torch.randint(0, self.size, (n,), generator=gen)
+        return self.clips[i], self.end60[i], self.end10[i]
+
+    def state_dict(self) -> dict:
+        return {"clips": self.clips, "end60": self.end60, "end10": self.end10, "pos": self.pos, "size": self.size}
+
+    def load_state_dict(self, d: dict) -> None:
+        self.clips.copy_(d["clips"]), self.end60.copy_(d["end60"]), self.end10.copy_(d["end10"])
+        self.pos, self.size = int(d["pos"]), int(d["size"])
+
+
+class ReplayBuffer:
+    """FIFO of past policy windows (raw frames, (cap, 10, A)) with their latents (cap, Z)."""
+
+    def __init__(self, capacity: int, frames: int, amp_dim: int, latent_dim: int):
+        self.capacity = capacity
+        self.windows = torch.zeros(capacity, frames, amp_dim)
+        self.latents = torch.zeros(capacity, latent_dim)
+        self.pos = 0
+        self.size = 0
+
+    def push(self, windows: torch.Tensor, latents: torch.Tensor) -> None:
+        n = windows.shape[0]
+        if n >= self.capacity:
+            windows, latents, n = windows[-self.capacity:], latents[-self.capacity:], self.capacity
+        idx = (self.pos + torch.arange(n)) % self.capacity
+        self.windows[idx] = windows
+        self.latents[idx] = latents
+        self.pos = int((self.pos + n) % self.capacity)
+        self.size = min(self.size + n, self.capacity)
+
+    def sample(self, n: int, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+        i = torch.randint(0, self.size, (n,), generator=gen)
+        return self.windows[i], self.latents[i]
+
+    def state_dict(self) -> dict:
+        return {"windows": self.windows[: self.size].clone(), "latents": self.latents[: self.size].clone(),
+                "pos": self.pos, "size": self.size}
+
+    def load_state_dict(self, d: dict) -> None:
+        n = int(d["size"])
+        self.windows[:n] = d["windows"]
+        self.latents[:n] = d["latents"]
+        self.pos, self.size = int(d["pos"]), n
+
+
+@dataclass
+class Rollout:
+    """One update's transitions, (T, N, ...) tensors. Raw (unnormalised) observations."""
+
+    obs: torch.Tensor  # (T, N, O) observation the action was taken from
+    latents: torch.Tensor  # (T, N, Z) latent held at that step
+    src_clip: torch.Tensor  # (T, N) long  demo window the latent was encoded from
+    src_end: torch.Tensor  # (T, N) long
+    actions: torch.Tensor  # (T, N, 28)
+    stochastic: torch.Tensor  # (T, N) bool  sampled (True) or mean action (False)
+    amp10: torch.Tensor  # (T, N, 10, A) motion window after the step (pre-reset where done)
+    next_obs: torch.Tensor  # (T, N, O) observation after the step (final_obs where done)
+    task_reward: torch.Tensor  # (T, N)
+    done: torch.Tensor  # (T, N) bool
+    terminated: torch.Tensor  # (T, N) bool
+    timeout: torch.Tensor  # (T, N) bool
+
+    @classmethod
+    def empty(cls, t: int, n: int, obs_dim: int, latent_dim: int, num_actions: int, frames: int, amp_dim: int) -> "Rollout":
+        z = torch.zeros
+        return cls(z(t, n, obs_dim), z(t, n, latent_dim), z(t, n, dtype=torch.long), z(t, n, dtype=torch.long),
+                   z(t, n, num_actions), z(t, n, dtype=torch.bool), z(t, n, frames, amp_dim), z(t, n, obs_dim),
+                   z(t, n), z(t, n, dtype=torch.bool), z(t, n, dtype=torch.bool), z(t, n, dtype=torch.bool))

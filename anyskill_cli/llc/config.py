@@ -1,0 +1,104 @@
+"""`TrainLLCConfig`: every setting of `anyskill train-llc`, with its help text.
+
+Defaults are the published values (DESIGN.md section 4); `pipelines/llc_paper.toml` spells them
+out, `pipelines/llc_cpu.toml` shrinks them for a 2-core CPU, `pipelines/llc_tiny.toml` for tests.
+Keys prefixed `env_` are passed to the environment's EnvConfig with the prefix removed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+from anyskill_cli.config import field
+from anyskill_cli.errors import AnyskillError
+
+
+@dataclass
+class TrainLLCConfig:
+    # run
+    motions: str = field("", "motion library directory (made by `anyskill retarget ... --out DIR`)")
+    out: str = field("", "run directory (default runs/train_llc/<time>)")
+    resume: str = field("", "run directory or checkpoint to continue from, bit for bit")
+    seed: int = field(0, "random seed (networks, actions, latents, buffers, environment)")
+    max_updates: int = field(14500, "number of PPO updates to run (the published run is about 14,500)")
+    threads: int = field(0, "torch CPU threads (0: leave torch's default)")
+    backend: str = field("mujoco", "simulation backend passed to make_env")
+    # environment (handed to EnvConfig without the env_ prefix, when it has that field)
+    num_envs: int = field(1024, "parallel environments")
+    horizon: int = field(32, "control steps per environment per update")
+    env_episode_length: int = field(300, "episode length in control steps")
+    env_init_ref_prob: float = field(0.5, "probability of reference-state init from a random motion time")
+    env_init_fall_prob: float = field(0.1, "probability of starting from a stored fall state (else standing)")
+    env_recovery_steps: int = field(60, "recovery window: steps a fallen env gets to stand up")
+    env_recovery_episode_prob: float = field(0.2, "probability that a fall opens a recovery window instead of ending the episode")
+    env_num_threads: int = field(0, "physics threads (0: one per core)")
+    env_extra: dict[str, Any] = field({}, 'further EnvConfig fields as JSON, e.g. --set env_extra=\'{"random_heading": false}\'')
+    # networks
+    latent_dim: int = field(64, "latent size (unit sphere S^{d-1})")
+    enc_hidden: list[int] = field([1024, 1024, 512], "encoder hidden layers (60-frame window -> latent)")
+    style_hidden: list[int] = field([512, 256], "z-branch hidden layers of actor and discriminator")
+    style_dim: int = field(64, "z-branch output (tanh style vector)")
+    actor_hidden: list[int] = field([1024, 1024, 512], "actor hidden layers")
+    critic_hidden: list[int] = field([1024, 1024, 512], "critic hidden layers")
+    disc_hidden: list[int] = field([1024, 1024, 512], "discriminator hidden layers")
+    log_std: float = field(-2.9, "fixed action log standard deviation")
+    # PPO
+    lr: float = field(2e-5, "Adam learning rate (all networks)")
+    gamma: float = field(0.99, "discount")
+    gae_lambda: float = field(0.95, "GAE lambda")
+    clip: float = field(0.2, "PPO ratio clip")
+    epochs: int = field(6, "PPO epochs per update")
+    minibatch: int = field(4096, "PPO minibatch size (transitions)")
+    critic_coef: float = field(5.0, "critic loss coefficient")
+    bound_coef: float = field(10.0, "bound loss coefficient (action means beyond +-1)")
+    value_clip: bool = field(True, "clip the value loss around the rollout's values")
+    max_grad_norm: float = field(1.0, "gradient norm clip (0: off)")
+    task_reward_weight: float = field(0.0, "weight of the env's own task reward (0: pure imitation)")
+    # discriminator
+    disc_loss: str = field("ternary", "'ternary' (paper eq. 1, mismatched-latent negatives) or 'binary' (published code)")
+    disc_coef: float = field(5.0, "discriminator loss coefficient")
+    disc_logit_reg: float = field(0.01, "L2 on the logit layer's weights")
+    disc_grad_penalty: float = field(5.0, "gradient penalty on demo windows")
+    disc_weight_decay: float = field(1e-4, "L2 on all discriminator weight matrices")
+    disc_reward_scale: float = field(2.0, "r = -log(max(1 - sigmoid(D), 1e-4)) * scale")
+    disc_minibatch: int = field(4096, "demo (and agent) samples per discriminator minibatch")
+    demo_buffer_size: int = field(50000, "demo buffer size (samples)")
+    replay_buffer_size: int = field(50000, "replay buffer of past policy windows (samples)")
+    replay_fraction: float = field(0.5, "share of agent negatives drawn from the replay buffer")
+    # encoder
+    enc_align_coef: float = field(0.1, "alignment loss coefficient")
+    enc_uniform_coef: float = field(0.05, "uniformity loss coefficient")
+    enc_align_max_dt: float = field(0.5, "alignment pairs: windows of a clip ending up to this many seconds apart")
+    # latents and exploration
+    latent_steps_min: int = field(10, "hold each latent at least this many control steps")
+    latent_steps_max: int = field(150, "... and fewer than this many")
+    explore_k: float = field(10.0, "env i stochastic with probability 1 - exp(k (i/(N-1) - 1)); 0: all stochastic")
+    # output
+    log_every: int = field(1, "write a metrics line every this many updates")
+    plot_every: int = field(10, "refresh the learning-curve PNG every this many updates")
+    checkpoint_every: int = field(50, "save a resumable checkpoint every this many updates")
+    snapshot_every: int = field(500, "keep a policy snapshot every this many updates (0: none)")
+    progress: bool = field(True, "show a progress bar")
+
+    def validate(self) -> None:
+        def need(ok: bool, msg: str) -> None:
+            if not ok:
+                raise AnyskillError(f"train-llc config: {msg}")
+
+        need(self.disc_loss in ("ternary", "binary"), f"disc_loss must be 'ternary' or 'binary', got {self.disc_loss!r}")
+        need(self.num_envs >= 1 and self.horizon >= 1, "num_envs and horizon must be at least 1")
+        need(self.max_updates >= 0, "max_updates must be >= 0")
+        need(self.minibatch >= 1 and self.disc_minibatch >= 2, "minibatch >= 1 and disc_minibatch >= 2")
+        need(1 <= self.latent_steps_min < self.latent_steps_max, "need 1 <= latent_steps_min < latent_steps_max")
+        need(0.0 <= self.replay_fraction <= 1.0, "replay_fraction must be in [0, 1]")
+        need(self.lr > 0 and self.epochs >= 1, "lr > 0 and epochs >= 1")
+        need(len(self.actor_hidden) > 0 and len(self.disc_hidden) > 0, "actor_hidden and disc_hidden need a layer")
+
+    def env_fields(self) -> dict[str, Any]:
+        """The env_ settings without their prefix (plus env_extra)."""
+        out = {f.name[4:]: getattr(self, f.name) for f in dataclasses.fields(self)
+               if f.name.startswith("env_") and f.name != "env_extra"}
+        out.update(self.env_extra)
+        return out

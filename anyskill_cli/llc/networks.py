@@ -1,0 +1,120 @@
+"""Networks of the low-level controller (DESIGN.md section 4). All ReLU MLPs.
+
+Shapes: B = batch, O = 223 observation, A = 125 motion ("AMP") frame, Z = 64 latent.
+    Encoder       (B, 60, A) normalised frames -> (B, Z) unit vectors
+    Actor         (B, O) normalised obs, (B, Z) -> (B, 28) action means (fixed log-std)
+    Critic        (B, O), (B, Z) -> (B,) normalised value
+    Discriminator (B, 10, A) normalised frames, (B, Z) -> (B,) logit
+
+Every network is rebuilt from a plain dict (`arch`), which checkpoints store as JSON.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import torch
+from torch import nn
+
+
+def mlp(in_dim: int, hidden: list[int], out_dim: int | None) -> nn.Sequential:
+    """Linear+ReLU layers of sizes `hidden`; a final linear to `out_dim` when given."""
+    layers: list[nn.Module] = []
+    d = in_dim
+    for h in hidden:
+        layers += [nn.Linear(d, h), nn.ReLU()]
+        d = h
+    if out_dim is not None:
+        layers.append(nn.Linear(d, out_dim))
+    return nn.Sequential(*layers)
+
+
+class Encoder(nn.Module):
+    """Motion encoder E: a 60-frame window (flattened) -> a latent on the unit sphere."""
+
+    def __init__(self, amp_dim: int, frames: int, hidden: list[int], latent_dim: int):
+        super().__init__()
+        self.arch = {"amp_dim": amp_dim, "frames": frames, "hidden": list(hidden), "latent_dim": latent_dim}
+        self.net = mlp(amp_dim * frames, hidden, latent_dim)
+
+    def forward(self, windows: torch.Tensor) -> torch.Tensor:
+        e = self.net(windows.flatten(1))
+        return nn.functional.normalize(e, dim=-1)
+
+
+class StyleBranch(nn.Module):
+    """z -> MLP -> tanh "style" vector (shared design of the actor and discriminator z-branches)."""
+
+    def __init__(self, latent_dim: int, hidden: list[int], style_dim: int):
+        super().__init__()
+        self.net = mlp(latent_dim, hidden, style_dim)
+
+    def forward(self, z: torch.Tensor) -> torch.Tensor:
+        return torch.tanh(self.net(z))
+
+
+class Actor(nn.Module):
+    """pi_L(a | s, z): Gaussian with state- and latent-dependent mean and a fixed log-std."""
+
+    def __init__(self, obs_dim: int, latent_dim: int, style_hidden: list[int], style_dim: int,
+                 hidden: list[int], num_actions: int, log_std: float):
+        super().__init__()
+        self.arch = {"obs_dim": obs_dim, "latent_dim": latent_dim, "style_hidden": list(style_hidden),
+                     "style_dim": style_dim, "hidden": list(hidden), "num_actions": num_actions, "log_std": log_std}
+        self.style = StyleBranch(latent_dim, style_hidden, style_dim)
+        self.net = mlp(obs_dim + style_dim, hidden, num_actions)
+        # A buffer, not a parameter: the exploration noise is fixed (no entropy bonus either).
+        self.register_buffer("log_std", torch.full((num_actions,), float(log_std)))
+        # Small initial means keep the first PD targets near the range centres.
+        nn.init.uniform_(self.net[-1].weight, -0.01, 0.01)
+        nn.init.zeros_(self.net[-1].bias)
+
+    def forward(self, obs: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        return self.net(torch.cat([obs, self.style(z)], dim=-1))
+
+    def log_prob(self, mean: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        """Diagonal Gaussian log-density summed over action dimensions: (B,)."""
+        std = self.log_std.exp()
+        return (-0.5 * ((actions - mean) / std) ** 2 - self.log_std - 0.5 * torch.log(torch.tensor(2 * torch.pi))).sum(-1)
+
+
+class Critic(nn.Module):
+    """V(s, z) in normalised value units."""
+
+    def __init__(self, obs_dim: int, latent_dim: int, hidden: list[int]):
+        super().__init__()
+        self.arch = {"obs_dim": obs_dim, "latent_dim": latent_dim, "hidden": list(hidden)}
+        self.net = mlp(obs_dim + latent_dim, hidden, 1)
+
+    def forward(self, obs: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        return self.net(torch.cat([obs, z], dim=-1)).squeeze(-1)
+
+
+class Discriminator(nn.Module):
+    """D(window | z): a z-branch like the actor's, concatenated with the 10-frame window."""
+
+    def __init__(self, amp_dim: int, frames: int, latent_dim: int, style_hidden: list[int], style_dim: int,
+                 hidden: list[int]):
+        super().__init__()
+        self.arch = {"amp_dim": amp_dim, "frames": frames, "latent_dim": latent_dim,
+                     "style_hidden": list(style_hidden), "style_dim": style_dim, "hidden": list(hidden)}
+        self.style = StyleBranch(latent_dim, style_hidden, style_dim)
+        self.trunk = mlp(amp_dim * frames + style_dim, hidden, None)
+        self.logit = nn.Linear(hidden[-1] if hidden else amp_dim * frames + style_dim, 1)
+        nn.init.zeros_(self.logit.bias)
+
+    def forward(self, windows: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        h = self.trunk(torch.cat([windows.flatten(1), self.style(z)], dim=-1))
+        return self.logit(h).squeeze(-1)
+
+    def weight_params(self) -> list[torch.Tensor]:
+        """Weight matrices (not biases) for the weight-decay term."""
+        return [m.weight for m in self.modules() if isinstance(m, nn.Linear)]
+
+
+def build(kind: str, arch: dict[str, Any]) -> nn.Module:
+    """Rebuild a network from its `arch` dict (as stored in a checkpoint's JSON)."""
+    classes = {"encoder": Encoder, "actor": Actor, "critic": Critic, "discriminator": Discriminator}
+    if kind not in classes:
+        raise ValueError(f"unknown network kind {kind!r}")
+    return classes[kind](**arch)

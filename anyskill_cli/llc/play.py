@@ -1,0 +1,187 @@
+"""The play-llc core: roll a trained low-level controller out under each clip's latent.
+
+For clip k: z_k = normalise(mean of E(every 2-s window of clip k)); `envs_per_clip` envs start
+from the standing pose and act deterministically with z_k held. Every `stride` steps, once an env
+has 60 frames of its own motion, its window is encoded and matched to the nearest demo window
+encoding (cosine); retrieval accuracy is the share whose nearest demo window belongs to clip k
+(chance: 1 / number of clips). One video per clip shows the first of its envs.
+Imports of torch and MuJoCo stay inside functions (the CLI imports this module for --help).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from anyskill_cli.config import field
+
+
+@dataclass
+class PlayLLCConfig:
+    run: str = field("", "train-llc run directory or checkpoint .pt")
+    motions: str = field("", "motion library directory (default: the one the run was trained on)")
+    out: str = field("", "output directory (default RUN_DIR/play)")
+    steps: int = field(300, "control steps per rollout (10 s at 30 Hz)")
+    envs_per_clip: int = field(4, "rollouts per clip for the retrieval evaluation")
+    stride: int = field(10, "encode the rollout's 60-frame window every this many steps")
+    video: bool = field(True, "write one mp4 per clip")
+    max_videos: int = field(16, "at most this many videos")
+    width: int = field(480, "video width (even)")
+    height: int = field(360, "video height (even)")
+    seed: int = field(0, "env seed")
+
+
+@dataclass
+class PlayLLCResult:
+    out: Path
+    info: dict[str, Any]
+    videos: list[Path]
+
+    def summary(self) -> str:
+        r = self.info["retrieval"]
+        lines = [f"play-llc: latent retrieval accuracy {r['accuracy']:.3f} (chance {r['chance']:.3f}) over "
+                 f"{r['windows']} rollout windows, {self.info['clips']} clips"]
+        for name, c in self.info["per_clip"].items():
+            lines.append(f"  {name[:40]:40s} acc {c['accuracy']:.2f}  cos own {c['cos_own']:.2f} / other {c['cos_other']:.2f}"
+                         f"  fell {c['falls']}/{self.info['envs_per_clip']}")
+        lines.append(f"  videos: {len(self.videos)} in {self.out}" if self.videos else "  videos: none")
+        lines.append(f"  report: {self.out / 'eval_info.json'}")
+        return "\n".join(lines)
+
+
+FALL_HEIGHT = 0.5  # pelvis below this (m): the rollout counts as fallen (once per env)
+
+
+def _safe(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", name)[:80]
+
+
+def clip_encodings(policy: Any, table: Any, stride: int) -> list[Any]:
+    """Encodings (M_k, Z) of every clip's 60-frame windows, ends `stride` frames apart."""
+    import torch
+
+    from anyskill_cli.envs.interface import ENC_FRAMES
+
+    out = []
+    for k in range(table.num_clips):
+        n = int(table.lengths[k])
+        ends = torch.arange(min(ENC_FRAMES - 1, n - 1), n, max(1, stride // 2))
+        w = table.windows(torch.full_like(ends, k), ends, ENC_FRAMES)
+        out.append(policy.encoder(policy.amp_norm(w)).detach())
+    return out
+
+
+def run(cfg: PlayLLCConfig) -> PlayLLCResult:
+    import numpy as np
+    import torch
+
+    from anyskill_cli.errors import AnyskillError
+    from anyskill_cli.llc.checkpoint import load_policy, resolve
+    from anyskill_cli.llc.config import TrainLLCConfig
+    from anyskill_cli.llc.trainer import build_demo_table, make_llc_env
+    from anyskill_cli.motion.library import MotionLibrary
+    from anyskill_cli.progress import Progress
+
+    if cfg.video:  # the GL backend must be chosen before MuJoCo is first imported
+        from anyskill_cli.render.gl import ensure_backend
+
+        ensure_backend()
+    ckpt = resolve(cfg.run)
+    policy = load_policy(ckpt)
+    saved = policy.meta["config"]
+    motions = cfg.motions or saved.get("motions", "")
+    if not motions:
+        raise AnyskillError("--motions DIR is required (the run does not name its motion library)")
+    lib = MotionLibrary.load(motions)
+    out = Path(cfg.out) if cfg.out else ckpt.parent.parent / "play"
+    out.mkdir(parents=True, exist_ok=True)
+    known = {f.name for f in dataclasses.fields(TrainLLCConfig)}
+    tcfg = TrainLLCConfig(**{k: v for k, v in saved.items() if k in known})
+    # Standing starts, no fall states, no resets inside the rollout (a fallen character keeps
+    # moving and keeps being encoded; falls are counted from the pelvis height instead).
+    extra = dict(tcfg.env_extra, termination_height=-1.0, head_termination_height=-1.0)
+    tcfg = dataclasses.replace(tcfg, seed=cfg.seed, env_init_ref_prob=0.0, env_init_fall_prob=0.0,
+                               env_episode_length=cfg.steps + 1, env_recovery_episode_prob=0.0, env_extra=extra)
+    k_clips, per = lib.num_clips, max(1, cfg.envs_per_clip)
+    env = make_llc_env(tcfg, lib, num_envs=k_clips * per)
+    table = build_demo_table(lib, float(env.control_dt))
+    enc = clip_encodings(policy, table, cfg.stride)
+    bank = torch.cat(enc)
+    bank_clip = torch.cat([torch.full((e.shape[0],), k) for k, e in enumerate(enc)])
+    z_clip = torch.nn.functional.normalize(torch.stack([e.mean(0) for e in enc]), dim=-1)
+    env_clip = torch.arange(k_clips).repeat_interleave(per)
+    z = z_clip[env_clip]
+
+    want_video = cfg.video and hasattr(getattr(env, "backend", None), "qpos_qvel")
+    qpos_log: list[np.ndarray] = []
+    hits = torch.zeros(k_clips)
+    counts = torch.zeros(k_clips)
+    cos_own = torch.zeros(k_clips)
+    cos_other = torch.zeros(k_clips)
+    falls = np.zeros(k_clips, dtype=int)
+    since_reset = np.zeros(k_clips * per, dtype=int)
+    fallen = np.zeros(k_clips * per, dtype=bool)
+    obs = env.reset()
+    try:
+        with Progress(cfg.steps, "play-llc", "steps") as bar:
+            for t in range(cfg.steps):
+                act = policy.act(obs["obs"], z)
+                obs, _, done, info = env.step(act)
+                since_reset += 1
+                if want_video:
+                    qpos_log.append(env.backend.qpos_qvel()[0][::per].copy())
+                down = (np.asarray(obs["obs"])[:, 0] < FALL_HEIGHT) & ~fallen
+                fallen |= down
+                np.add.at(falls, env_clip.numpy()[down], 1)
+                since_reset[np.asarray(done, bool)] = 0
+                ready = np.flatnonzero(since_reset >= 60)
+                if (t + 1) % cfg.stride == 0 and len(ready):
+                    e = policy.encode(obs["amp_hist60"][ready])
+                    sim = e @ bank.T
+                    pred = bank_clip[sim.argmax(1)]
+                    own = env_clip[ready]
+                    hits.index_add_(0, own, (pred == own).float())
+                    counts.index_add_(0, own, torch.ones(len(ready)))
+                    own_mask = bank_clip[None, :] == own[:, None]
+                    cos_own.index_add_(0, own, (sim * own_mask).sum(1) / own_mask.sum(1).clamp(min=1))
+                    cos_other.index_add_(0, own, (sim * ~own_mask).sum(1) / (~own_mask).sum(1).clamp(min=1))
+                bar.update(1)
+    finally:
+        env.close()
+
+    videos: list[Path] = []
+    if want_video and qpos_log:
+        from anyskill_cli.render.playback import HumanoidRenderer
+        from anyskill_cli.render.video import VideoWriter
+
+        frames = np.stack(qpos_log)  # (T, K, 35)
+        renderer = HumanoidRenderer(cfg.width, cfg.height)
+        try:
+            for k in range(min(k_clips, cfg.max_videos)):
+                path = out / f"{k:02d}_{_safe(lib.names[k])}.mp4"
+                renderer._look = None
+                with VideoWriter(path, fps=1.0 / float(env.control_dt)) as video:
+                    for q in frames[:, k]:
+                        video.write(renderer.render_qpos(q))
+                videos.append(path)
+        finally:
+            renderer.close()
+
+    c = counts.clamp(min=1)
+    per_clip = {lib.names[k]: {"accuracy": float(hits[k] / c[k]), "windows": int(counts[k]),
+                               "cos_own": float(cos_own[k] / c[k]), "cos_other": float(cos_other[k] / c[k]),
+                               "falls": int(falls[k])} for k in range(k_clips)}
+    total = float(counts.sum())
+    info = {
+        "checkpoint": str(ckpt), "motions": str(motions), "clips": k_clips, "steps": cfg.steps,
+        "envs_per_clip": per, "counters": policy.meta.get("counters", {}),
+        "retrieval": {"accuracy": float(hits.sum()) / total if total else float("nan"), "chance": 1.0 / k_clips,
+                      "windows": int(total)},
+        "per_clip": per_clip, "videos": [str(v) for v in videos], "config": dataclasses.asdict(cfg),
+    }
+    (out / "eval_info.json").write_text(json.dumps(info, indent=2))
+    return PlayLLCResult(out, info, videos)

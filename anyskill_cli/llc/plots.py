@@ -1,0 +1,123 @@
+"""Learning-curve PNGs from a metrics JSONL (matplotlib when importable, else drawn with cv2)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+PANELS = (
+    "reward/disc", "episode/length", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent",
+    "disc/acc_mismatch", "loss/disc", "loss/critic", "loss/actor", "loss/enc_alignment",
+    "loss/enc_uniformity", "time/steps_per_s",
+)
+
+
+def read_metrics(path: str | Path) -> list[dict]:
+    p = Path(path)
+    if not p.is_file():
+        return []
+    rows = []
+    for line in p.read_text().splitlines():
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError:  # a line being written while we read
+            continue
+    return rows
+
+
+def series(rows: list[dict], key: str) -> tuple[np.ndarray, np.ndarray]:
+    xs, ys = [], []
+    for r in rows:
+        v = r.get(key)
+        if isinstance(v, (int, float)) and math.isfinite(v):
+            xs.append(r.get("update", len(xs)))
+            ys.append(v)
+    return np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+
+
+def smooth(y: np.ndarray, frac: float = 0.05) -> np.ndarray:
+    k = max(1, int(len(y) * frac))
+    if k == 1:
+        return y
+    c = np.cumsum(np.concatenate([[0.0], y]))
+    out = np.empty_like(y)
+    for i in range(len(y)):
+        lo = max(0, i - k + 1)
+        out[i] = (c[i + 1] - c[lo]) / (i + 1 - lo)
+    return out
+
+
+def plot_learning_curves(metrics_path: str | Path, out_path: str | Path, keys: tuple[str, ...] = PANELS) -> Path:
+    """Draw one panel per key (raw in light grey, smoothed in blue); returns the PNG path."""
+    rows = read_metrics(metrics_path)
+    out = Path(out_path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        _plot_cv2(rows, out, keys)
+        return out
+    cols = 4
+    nrows = math.ceil(len(keys) / cols)
+    fig, axes = plt.subplots(nrows, cols, figsize=(4 * cols, 2.8 * nrows), squeeze=False)
+    for ax, key in zip(axes.flat, keys):
+        x, y = series(rows, key)
+        if len(y):
+            ax.plot(x, y, color="0.8", lw=0.8)
+            ax.plot(x, smooth(y), color="tab:blue", lw=1.5)
+        ax.set_title(key, fontsize=9)
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(keys):]:
+        ax.axis("off")
+    fig.tight_layout()
+    tmp = out.with_name(out.stem + ".tmp.png")
+    fig.savefig(tmp, dpi=80)
+    plt.close(fig)
+    tmp.replace(out)
+    return out
+
+
+def _fmt(v: float) -> str:
+    return f"{v:.3g}"
+
+
+def _plot_cv2(rows: list[dict], out: Path, keys: tuple[str, ...]) -> None:
+    import cv2
+
+    cols, pw, ph = 4, 320, 200
+    nrows = math.ceil(len(keys) / cols)
+    img = np.full((ph * nrows, pw * cols, 3), 255, np.uint8)
+    font = cv2.FONT_HERSHEY_SIMPLEX
+    for i, key in enumerate(keys):
+        ox, oy = (i % cols) * pw, (i // cols) * ph
+        left, right, top, bottom = ox + 48, ox + pw - 10, oy + 24, oy + ph - 24
+        cv2.putText(img, key, (ox + 8, oy + 16), font, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+        cv2.rectangle(img, (left, top), (right, bottom), (180, 180, 180), 1)
+        x, y = series(rows, key)
+        if len(y) == 0:
+            continue
+        y_lo, y_hi = float(y.min()), float(y.max())
+        if y_hi - y_lo < 1e-12:
+            y_lo, y_hi = y_lo - 0.5, y_hi + 0.5
+        x_lo, x_hi = float(x.min()), float(max(x.max(), x.min() + 1))
+
+        def pts(yy: np.ndarray) -> np.ndarray:
+            px = left + (x - x_lo) / (x_hi - x_lo) * (right - left)
+            py = bottom - (yy - y_lo) / (y_hi - y_lo) * (bottom - top)
+            return np.stack([px, py], -1).round().astype(np.int32).reshape(-1, 1, 2)
+
+        cv2.polylines(img, [pts(y)], False, (200, 200, 200), 1, cv2.LINE_AA)
+        cv2.polylines(img, [pts(smooth(y))], False, (180, 90, 20), 2, cv2.LINE_AA)
+        for val, yy in ((y_hi, top + 8), (y_lo, bottom)):
+            cv2.putText(img, _fmt(val), (ox + 2, yy), font, 0.35, (60, 60, 60), 1, cv2.LINE_AA)
+        cv2.putText(img, f"{x_lo:.0f}", (left, bottom + 14), font, 0.35, (60, 60, 60), 1, cv2.LINE_AA)
+        cv2.putText(img, f"{x_hi:.0f} upd", (right - 60, bottom + 14), font, 0.35, (60, 60, 60), 1, cv2.LINE_AA)
+    tmp = out.with_name(out.stem + ".tmp.png")
+    cv2.imwrite(str(tmp), img)
+    tmp.replace(out)

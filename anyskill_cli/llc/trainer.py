@@ -1,0 +1,559 @@
+"""The train-llc learner: CALM-style adversarial latent imitation with PPO (DESIGN.md section 4).
+
+`Trainer(cfg, env, table)` holds the networks, optimiser, buffers and per-env latent state and
+runs `update()`: one rollout of `horizon` steps in `num_envs` envs, then `epochs` passes of
+minibatches, each minimising one combined loss
+    PPO actor + critic_coef * critic + bound_coef * bound            (encoder gets these gradients)
+  + disc_coef * discriminator + logit L2 + gradient penalty + weight decay
+  + enc_align_coef * alignment + enc_uniform_coef * uniformity.
+`run(cfg)` wires a Trainer to the motion library, the env and a run
+directory. The learner sees only the vectorised env interface (`anyskill_cli.envs.interface`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shlex
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections import defaultdict
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from anyskill_cli.envs.interface import DISC_FRAMES, ENC_FRAMES
+from anyskill_cli.errors import AnyskillError
+from anyskill_cli.llc import losses as L
+from anyskill_cli.llc.buffers import DemoBuffer, DemoTable, ReplayBuffer, Rollout
+from anyskill_cli.llc.config import TrainLLCConfig
+from anyskill_cli.llc.networks import Actor, Critic, Discriminator, Encoder
+from anyskill_cli.llc.normalizer import RunningNorm
+
+
+class Timer:
+    """Accumulates wall time per named section (for steps/s and time shares)."""
+
+    def __init__(self) -> None:
+        self.totals: dict[str, float] = defaultdict(float)
+
+    def section(self, name: str) -> "_Section":
+        return _Section(self, name)
+
+
+class _Section:
+    def __init__(self, timer: Timer, name: str):
+        self.timer, self.name = timer, name
+
+    def __enter__(self) -> None:
+        self.t0 = time.perf_counter()
+
+    def __exit__(self, *exc) -> None:
+        self.timer.totals[self.name] += time.perf_counter() - self.t0
+
+
+class Trainer:
+    def __init__(self, cfg: TrainLLCConfig, env: Any, table: DemoTable):
+        self.cfg = cfg
+        self.env = env
+        self.table = table
+        n, o, a, amp = env.num_envs, env.obs_dim, env.num_actions, env.amp_dim
+        self.dt = float(env.control_dt)
+        torch.manual_seed(cfg.seed)
+        self.gen = torch.Generator().manual_seed(cfg.seed)
+        z = cfg.latent_dim
+        self.encoder = Encoder(amp, ENC_FRAMES, cfg.enc_hidden, z)
+        self.actor = Actor(o, z, cfg.style_hidden, cfg.style_dim, cfg.actor_hidden, a, cfg.log_std)
+        self.critic = Critic(o, z, cfg.critic_hidden)
+        self.disc = Discriminator(amp, DISC_FRAMES, z, cfg.style_hidden, cfg.style_dim, cfg.disc_hidden)
+        self.obs_norm = RunningNorm(o)
+        self.amp_norm = RunningNorm(amp)
+        self.value_norm = RunningNorm((), clip=0.0)
+        params = [p for m in self.networks().values() for p in m.parameters()]
+        self.opt = torch.optim.Adam(params, lr=cfg.lr)
+        self.demo = DemoBuffer(table, cfg.demo_buffer_size, ENC_FRAMES, DISC_FRAMES)
+        self.demo.refresh(cfg.demo_buffer_size, self.gen)
+        self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp, z)
+        self.explore_p = L.exploration_probs(n, cfg.explore_k) if cfg.explore_k > 0 else torch.ones(n)
+        self.counters = {"update": 0, "steps": 0, "episodes": 0, "falls": 0, "seconds": 0.0}
+        # Per-env state carried across updates.
+        self.obs = env.reset()
+        self.z = torch.zeros(n, z)
+        self.src_clip = torch.zeros(n, dtype=torch.long)
+        self.src_end = torch.zeros(n, dtype=torch.long)
+        self.latent_left = torch.zeros(n, dtype=torch.long)  # 0: draw a new latent before the next step
+        self.ep_steps = torch.zeros(n, dtype=torch.long)
+        self.timer = Timer()
+
+    def networks(self) -> dict[str, torch.nn.Module]:
+        return {"encoder": self.encoder, "actor": self.actor, "critic": self.critic, "discriminator": self.disc}
+
+    def normalizers(self) -> dict[str, RunningNorm]:
+        return {"obs": self.obs_norm, "amp": self.amp_norm, "value": self.value_norm}
+
+    # ------------------------------------------------------------ latents
+
+    def encode_sources(self, clips: torch.Tensor, ends: torch.Tensor) -> torch.Tensor:
+        """Encode each distinct (clip, end) demo window once: (B,) ids -> (B, Z). Keeps the graph."""
+        key = clips * (int(self.table.lengths.max()) + 1) + ends
+        uniq, inverse = torch.unique(key, return_inverse=True)
+        first = torch.zeros(uniq.shape[0], dtype=torch.long).scatter_(0, inverse, torch.arange(key.shape[0]))
+        w = self.table.windows(clips[first], ends[first], ENC_FRAMES)
+        return self.encoder(self.amp_norm(w))[inverse]
+
+    @torch.no_grad()
+    def _resample_latents(self, mask: torch.Tensor) -> None:
+        ids = torch.nonzero(mask).squeeze(-1)
+        if ids.numel() == 0:
+            return
+        clips, ends = self.table.sample_latent_sources(ids.numel(), ENC_FRAMES, self.gen)
+        self.src_clip[ids], self.src_end[ids] = clips, ends
+        self.z[ids] = self.encode_sources(clips, ends)
+        self.latent_left[ids] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
+                                              (ids.numel(),), generator=self.gen)
+
+    # ------------------------------------------------------------ rollout
+
+    @torch.no_grad()
+    def rollout(self) -> tuple[Rollout, dict[str, float]]:
+        cfg, env = self.cfg, self.env
+        t_max, n = cfg.horizon, env.num_envs
+        ro = Rollout.empty(t_max, n, env.obs_dim, cfg.latent_dim, env.num_actions, DISC_FRAMES, env.amp_dim)
+        std = self.actor.log_std.exp()
+        lengths: list[int] = []
+        for t in range(t_max):
+            with self.timer.section("inference"):
+                self._resample_latents(self.latent_left <= 0)
+                obs = torch.from_numpy(np.asarray(self.obs["obs"], dtype=np.float32))
+                mean = self.actor(self.obs_norm(obs), self.z)
+                stoch = L.exploration_mask(self.explore_p, self.gen)
+                noise = torch.randn(mean.shape, generator=self.gen) * std
+                act = torch.where(stoch[:, None], mean + noise, mean)
+            with self.timer.section("simulation"):
+                nxt, reward, done, info = env.step(act.clamp(-1.0, 1.0).numpy())
+            done_t = torch.from_numpy(np.asarray(done, dtype=bool))
+            amp10 = np.asarray(nxt["amp_hist10"], dtype=np.float32).copy()
+            next_obs = np.asarray(nxt["obs"], dtype=np.float32).copy()
+            if done_t.any():
+                d = np.asarray(done, dtype=bool)
+                amp10[d] = info["final_obs"]["amp_hist10"][d]
+                next_obs[d] = info["final_obs"]["obs"][d]
+            ro.obs[t], ro.latents[t], ro.actions[t], ro.stochastic[t] = obs, self.z, act, stoch
+            ro.src_clip[t], ro.src_end[t] = self.src_clip, self.src_end
+            ro.amp10[t], ro.next_obs[t] = torch.from_numpy(amp10), torch.from_numpy(next_obs)
+            ro.task_reward[t] = torch.from_numpy(np.asarray(reward, dtype=np.float32))
+            ro.done[t] = done_t
+            ro.terminated[t] = torch.from_numpy(np.asarray(info["terminated"], dtype=bool)) & done_t
+            ro.timeout[t] = torch.from_numpy(np.asarray(info["timeout"], dtype=bool)) & done_t & ~ro.terminated[t]
+            self.ep_steps += 1
+            lengths += self.ep_steps[done_t].tolist()
+            self.ep_steps[done_t] = 0
+            self.latent_left -= 1
+            self.latent_left[done_t] = 0  # a new episode gets a new latent
+            self.obs = nxt
+        n_done = int(ro.done.sum())
+        n_fall = int(ro.terminated.sum())
+        self.counters["steps"] += t_max * n
+        self.counters["episodes"] += n_done
+        self.counters["falls"] += n_fall
+        stats = {
+            "episode/length": float(np.mean(lengths)) if lengths else float("nan"),
+            "episode/ended": float(n_done),
+            "episode/fall_rate": n_fall / n_done if n_done else float("nan"),
+            "episode/falls_per_1k_steps": 1000.0 * n_fall / (t_max * n),
+            "episode/running_length": float(self.ep_steps.float().mean()),
+            "reward/task": float(ro.task_reward.mean()),
+            "explore/stochastic_share": float(ro.stochastic.float().mean()),
+        }
+        return ro, stats
+
+    # ------------------------------------------------------------ update
+
+    def update(self) -> dict[str, float]:
+        """One rollout and one PPO/discriminator/encoder update; returns the metrics line."""
+        t0 = time.perf_counter()
+        sim0, inf0 = self.timer.totals["simulation"], self.timer.totals["inference"]
+        ro, metrics = self.rollout()
+        with self.timer.section("inference"):
+            batch = self._prepare(ro, metrics)
+        metrics.update(self._optimise(batch))
+        with self.timer.section("update/replay"):
+            self.replay.push(batch["amp10"], batch["z"])
+        self.counters["update"] += 1
+        dt = time.perf_counter() - t0
+        self.counters["seconds"] += dt
+        metrics["time/update_s"] = dt
+        metrics["time/steps_per_s"] = self.cfg.horizon * self.env.num_envs / dt
+        metrics["time/simulation_s"] = self.timer.totals["simulation"] - sim0
+        metrics["time/inference_s"] = self.timer.totals["inference"] - inf0
+        metrics["update"] = self.counters["update"]
+        metrics["steps"] = self.counters["steps"]
+        return metrics
+
+    @torch.no_grad()
+    def _prepare(self, ro: Rollout, metrics: dict[str, float]) -> dict[str, torch.Tensor]:
+        """Normaliser updates, fresh latents, rewards, values, GAE and old log-probs (flattened)."""
+        cfg = self.cfg
+        t_max, n = ro.done.shape
+        flat = lambda x: x.reshape(t_max * n, *x.shape[2:])  # noqa: E731
+        obs, next_obs, amp10 = flat(ro.obs), flat(ro.next_obs), flat(ro.amp10)
+        self.obs_norm.update(obs)
+        demo_frames = self.table.data[torch.randint(0, self.table.data.shape[0], (obs.shape[0],), generator=self.gen)]
+        self.amp_norm.update(torch.cat([amp10[:, -1], demo_frames]))
+        src_clip, src_end = flat(ro.src_clip), flat(ro.src_end)
+        z = self.encode_sources(src_clip, src_end)
+        metrics["encoder/latent_drift"] = float((z - flat(ro.latents)).norm(dim=-1).mean())
+        obs_n, next_n = self.obs_norm(obs), self.obs_norm(next_obs)
+        logits = self.disc(self.amp_norm(amp10), z)
+        r_disc = L.disc_reward(logits, cfg.disc_reward_scale)
+        rewards = r_disc + cfg.task_reward_weight * flat(ro.task_reward)
+        values = self.value_norm.denormalize(self.critic(obs_n, z))
+        next_values = self.value_norm.denormalize(self.critic(next_n, z))
+        shape = (t_max, n)
+        adv, returns = L.gae(rewards.view(shape), values.view(shape), next_values.view(shape),
+                             ro.terminated, ro.done, cfg.gamma, cfg.gae_lambda)
+        adv, returns = adv.reshape(-1), returns.reshape(-1)
+        self.value_norm.update(returns)
+        old_logp = self.actor.log_prob(self.actor(obs_n, z), flat(ro.actions))
+        metrics.update({
+            "reward/disc": float(r_disc.mean()),
+            "reward/total": float(rewards.mean()),
+            "disc/agent_prob": float(torch.sigmoid(logits).mean()),
+            "value/mean": float(values.mean()),
+            "value/return_mean": float(returns.mean()),
+            "value/advantage_std": float(adv.std()),
+        })
+        return {
+            "obs_n": obs_n, "actions": flat(ro.actions), "stochastic": flat(ro.stochastic),
+            "src_clip": src_clip, "src_end": src_end, "z": z, "amp10": amp10,
+            "old_logp": old_logp, "old_values": self.value_norm(values),
+            "targets": self.value_norm(returns), "adv": L.normalize_advantages(adv),
+        }
+
+    def _disc_terms(self, batch: dict[str, torch.Tensor], idx: torch.Tensor) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
+        cfg = self.cfg
+        nd = cfg.disc_minibatch
+        clips, end60, end10 = self.demo.sample(nd, self.gen)
+        w10 = self.amp_norm(self.table.windows(clips, end10, DISC_FRAMES)).requires_grad_(True)
+        z_demo = self.encoder(self.amp_norm(self.table.windows(clips, end60, ENC_FRAMES)))
+        pos = self.disc(w10, z_demo)
+        n_rep = int(round(nd * cfg.replay_fraction)) if self.replay.size > 0 else 0
+        pick = idx[torch.randint(0, idx.numel(), (nd - n_rep,), generator=self.gen)]
+        agent_w, agent_z = batch["amp10"][pick], batch["z"][pick]
+        if n_rep:
+            rw, rz = self.replay.sample(n_rep, self.gen)
+            agent_w, agent_z = torch.cat([agent_w, rw]), torch.cat([agent_z, rz])
+        agent = self.disc(self.amp_norm(agent_w), agent_z)
+        if cfg.disc_loss == "ternary":
+            perm = torch.randperm(nd, generator=self.gen)
+            other = clips[perm] != clips  # a latent from another clip: a mismatched pair
+            mis = self.disc(w10[other], z_demo[perm][other])
+            d = L.ternary_disc_loss(pos, agent, mis)
+        else:
+            mis = pos.new_zeros(0)
+            d = L.binary_disc_loss(pos, agent)
+        gp = L.gradient_penalty(pos, w10)
+        logit_l2 = L.l2_sum([self.disc.logit.weight])
+        wd = L.l2_sum(self.disc.weight_params())
+        # Encoder regularisers on the same demo windows: alignment with a window up to 0.5 s away.
+        shift = max(1, int(round(cfg.enc_align_max_dt / self.dt)))
+        end_b = self.table.shift_ends(clips, end60, shift, ENC_FRAMES, self.gen)
+        z_b = self.encoder(self.amp_norm(self.table.windows(clips, end_b, ENC_FRAMES)))
+        align = L.alignment_loss(z_demo, z_b)
+        unif = L.uniformity_loss(z_demo)
+        total = (cfg.disc_coef * d["loss"] + cfg.disc_logit_reg * logit_l2 + cfg.disc_grad_penalty * gp
+                 + cfg.disc_weight_decay * wd + cfg.enc_align_coef * align + cfg.enc_uniform_coef * unif)
+        with torch.no_grad():
+            terms = {
+                "loss/disc": d["loss"], "loss/disc_demo": d["pos"], "loss/disc_agent": d["agent"],
+                "loss/disc_mismatch": d.get("mismatch", torch.zeros(())),
+                "loss/grad_penalty": gp, "loss/logit_l2": logit_l2, "loss/weight_decay": wd,
+                "loss/enc_alignment": align, "loss/enc_uniformity": unif,
+                "disc/acc_demo": (pos > 0).float().mean(), "disc/acc_agent": (agent < 0).float().mean(),
+                "disc/acc_mismatch": (mis < 0).float().mean() if mis.numel() else torch.tensor(float("nan")),
+                "disc/demo_logit": pos.mean(), "disc/agent_logit": agent.mean(),
+            }
+        return total, terms
+
+    def _optimise(self, batch: dict[str, torch.Tensor]) -> dict[str, float]:
+        cfg = self.cfg
+        size = batch["obs_n"].shape[0]
+        mb = min(cfg.minibatch, size)
+        sums: dict[str, float] = defaultdict(float)
+        count = 0
+        params = [p for g in self.opt.param_groups for p in g["params"]]
+        for _ in range(cfg.epochs):
+            perm = torch.randperm(size, generator=self.gen)
+            for k in range(max(1, size // mb)):
+                idx = perm[k * mb:(k + 1) * mb]
+                with self.timer.section("update/ppo_forward"):
+                    z = self.encode_sources(batch["src_clip"][idx], batch["src_end"][idx])
+                    obs_n = batch["obs_n"][idx]
+                    mean = self.actor(obs_n, z)
+                    logp = self.actor.log_prob(mean, batch["actions"][idx])
+                    a_loss, clip_frac = L.ppo_actor_loss(logp, batch["old_logp"][idx], batch["adv"][idx],
+                                                         cfg.clip, batch["stochastic"][idx])
+                    v = self.critic(obs_n, z)
+                    c_loss = L.value_loss(v, batch["old_values"][idx], batch["targets"][idx],
+                                          cfg.clip if cfg.value_clip else None)
+                    b_loss = L.bound_loss(mean)
+                with self.timer.section("update/disc_encoder_forward"):
+                    d_total, terms = self._disc_terms(batch, idx)
+                loss = a_loss + cfg.critic_coef * c_loss + cfg.bound_coef * b_loss + d_total
+                with self.timer.section("update/backward_step"):
+                    self.opt.zero_grad(set_to_none=True)
+                    loss.backward()
+                    gnorm = torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm if cfg.max_grad_norm > 0 else math.inf)
+                    self.opt.step()
+                with torch.no_grad():
+                    kl = (batch["old_logp"][idx] - logp).mean()
+                for name, val in terms.items():
+                    sums[name] += float(val.detach())
+                for name, val in (("loss/actor", a_loss), ("loss/critic", c_loss), ("loss/bound", b_loss),
+                                  ("loss/total", loss), ("ppo/clip_fraction", clip_frac), ("ppo/approx_kl", kl),
+                                  ("ppo/grad_norm", gnorm)):
+                    sums[name] += float(val.detach())
+                count += 1
+        return {k: v / count for k, v in sums.items()}
+
+    # ------------------------------------------------------------ state
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything needed to continue bit for bit (tensors and plain types only)."""
+        from anyskill_cli.llc.checkpoint import to_saveable
+
+        state = {
+            "networks": {k: m.state_dict() for k, m in self.networks().items()},
+            "normalizers": {k: m.state_dict() for k, m in self.normalizers().items()},
+            "optimizer": self.opt.state_dict(),
+            "buffers": {"demo": self.demo.state_dict(), "replay": self.replay.state_dict()},
+            "rng": {"trainer": self.gen.get_state(), "torch": torch.get_rng_state()},
+            "counters": dict(self.counters),
+            "envs": {"obs": to_saveable(self.obs), "z": self.z, "src_clip": self.src_clip, "src_end": self.src_end,
+                     "latent_left": self.latent_left, "ep_steps": self.ep_steps},
+        }
+        get_state = getattr(self.env, "get_state", None)
+        if callable(get_state):
+            state["env_state"] = to_saveable(get_state())
+        return state
+
+    def load_state_dict(self, state: dict[str, Any]) -> bool:
+        """Restore a `state_dict`; returns False when the env state could not be restored (env reset)."""
+        from anyskill_cli.llc.checkpoint import to_numpy
+
+        for k, m in self.networks().items():
+            m.load_state_dict(state["networks"][k])
+        for k, m in self.normalizers().items():
+            m.load_state_dict(state["normalizers"][k])
+        self.opt.load_state_dict(state["optimizer"])
+        self.demo.load_state_dict(state["buffers"]["demo"])
+        self.replay.load_state_dict(state["buffers"]["replay"])
+        self.gen.set_state(state["rng"]["trainer"])
+        torch.set_rng_state(state["rng"]["torch"])
+        self.counters.update(state["counters"])
+        envs = state["envs"]
+        self.z, self.src_clip, self.src_end = envs["z"].clone(), envs["src_clip"].clone(), envs["src_end"].clone()
+        self.latent_left, self.ep_steps = envs["latent_left"].clone(), envs["ep_steps"].clone()
+        set_state = getattr(self.env, "set_state", None)
+        if "env_state" in state and callable(set_state):
+            set_state(to_numpy(state["env_state"]))
+            self.obs = to_numpy(envs["obs"])
+            return True
+        self.obs = self.env.reset()
+        self.latent_left.zero_()
+        self.ep_steps.zero_()
+        return False
+
+    def arch(self) -> dict[str, dict[str, Any]]:
+        return {k: m.arch for k, m in self.networks().items()}
+
+
+# ================================================================ the train-llc stage
+
+@dataclass
+class TrainLLCResult:
+    run_dir: Path
+    checkpoint: Path | None
+    metrics: Path
+    plot: Path
+    updates: int
+    steps: int
+    seconds: float
+    interrupted: bool
+    exact_resume: bool
+    last: dict[str, float]
+
+    def summary(self) -> str:
+        lines = [f"train-llc: {self.updates} updates, {self.steps} control steps in {self.seconds:.0f} s"
+                 + (" (interrupted; resume with --resume " + str(self.run_dir) + ")" if self.interrupted else "")]
+        keys = ("reward/disc", "episode/length", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent", "time/steps_per_s")
+        lines.append("  last update: " + ", ".join(f"{k}={self.last[k]:.3g}" for k in keys if k in self.last))
+        lines.append(f"  run directory: {self.run_dir}")
+        lines.append(f"  checkpoint:    {self.checkpoint}")
+        lines.append(f"  metrics:       {self.metrics}")
+        lines.append(f"  curves:        {self.plot}")
+        return "\n".join(lines)
+
+
+def code_version() -> str:
+    """`git describe` of the source tree when available, else the package version."""
+    from anyskill_cli import __version__
+
+    try:
+        res = subprocess.run(["git", "describe", "--always", "--dirty", "--tags"], cwd=Path(__file__).parent,
+                             capture_output=True, text=True, timeout=5)
+        if res.returncode == 0 and res.stdout.strip():
+            return f"{__version__}+git.{res.stdout.strip()}"
+    except (OSError, subprocess.TimeoutExpired):
+        pass
+    return __version__
+
+
+def build_demo_table(lib: Any, control_dt: float) -> DemoTable:
+    """Every clip's motion frames at the control rate, from the env's own frame function."""
+    from anyskill_cli.envs.observations import demo_windows
+
+    frames = []
+    for k in range(lib.num_clips):
+        times = np.arange(int(np.floor(lib.durations[k] / control_dt + 1e-6)) + 1) * control_dt
+        w = demo_windows(lib, np.full(len(times), k), times, 1, dt=control_dt)
+        frames.append(torch.from_numpy(np.ascontiguousarray(w[:, 0], dtype=np.float32)))
+    return DemoTable(frames, torch.as_tensor(lib.weights), list(lib.names))
+
+
+def make_llc_env(cfg: TrainLLCConfig, lib: Any, num_envs: int | None = None) -> Any:
+    """The env through the package factory; env_ settings go to EnvConfig fields of the same name."""
+    import dataclasses as dc
+
+    from anyskill_cli import envs
+
+    make_env = getattr(envs, "make_env", None)
+    env_config = getattr(envs, "EnvConfig", None)
+    if make_env is None or env_config is None:
+        raise AnyskillError("the simulation environment (anyskill_cli.envs.make_env) is not available in this install")
+    names = {f.name for f in dc.fields(env_config)}
+    wanted = dict(cfg.env_fields(), num_envs=num_envs or cfg.num_envs, seed=cfg.seed, backend=cfg.backend)
+    unknown = sorted(k for k in cfg.env_extra if k not in names)
+    if unknown:
+        raise AnyskillError(f"env_extra: unknown environment settings {unknown} (known: {', '.join(sorted(names))})")
+    return make_env(env_config(**{k: v for k, v in wanted.items() if k in names}), lib)
+
+
+def _write_run_files(run_dir: Path, cfg: TrainLLCConfig, argv: list[str] | None) -> None:
+    import dataclasses as dc
+
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "config.json").write_text(json.dumps(dc.asdict(cfg), indent=2))
+    with (run_dir / "command.txt").open("a") as f:
+        f.write(shlex.join(argv if argv is not None else sys.argv) + "\n")
+    info = {"code_version": code_version(), "seed": cfg.seed, "torch": torch.__version__,
+            "numpy": np.__version__, "python": sys.version.split()[0], "started": time.strftime("%Y-%m-%d %H:%M:%S")}
+    (run_dir / "version.json").write_text(json.dumps(info, indent=2))
+
+
+def save_checkpoint(trainer: Trainer, run_dir: Path, name: str = "latest", full: bool = True) -> Path:
+    import dataclasses as dc
+
+    from anyskill_cli.llc import checkpoint
+
+    if full:
+        tensors = trainer.state_dict()
+    else:
+        tensors = {"networks": {k: m.state_dict() for k, m in trainer.networks().items()},
+                   "normalizers": {k: m.state_dict() for k, m in trainer.normalizers().items()}}
+    meta = {"kind": "resumable" if full else "policy", "arch": trainer.arch(), "config": dc.asdict(trainer.cfg),
+            "counters": dict(trainer.counters), "code_version": code_version(),
+            "env": {"obs_dim": trainer.env.obs_dim, "amp_dim": trainer.env.amp_dim,
+                    "num_actions": trainer.env.num_actions, "control_dt": trainer.dt},
+            "clips": list(trainer.table.names)}
+    return checkpoint.save(run_dir / "checkpoints" / name, tensors, meta)
+
+
+def _jsonable(v: Any) -> Any:
+    return v if not isinstance(v, float) or math.isfinite(v) else None
+
+
+def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
+        argv: list[str] | None = None) -> TrainLLCResult:
+    """Train (or continue) a low-level controller; everything lands in the run directory.
+
+    `env` and `table` may be injected (tests); by default they come from `cfg.motions`.
+    """
+    from anyskill_cli.llc import checkpoint
+    from anyskill_cli.llc.plots import plot_learning_curves
+    from anyskill_cli.progress import Progress
+
+    if cfg.threads > 0:
+        torch.set_num_threads(cfg.threads)
+    torch.set_flush_denormal(True)  # denormal floats slow CPU matmuls by orders of magnitude
+    resume_state = None
+    if cfg.resume:
+        resume_state, _ = checkpoint.load(cfg.resume)
+    run_dir = Path(cfg.out) if cfg.out else (
+        checkpoint.resolve(cfg.resume).parent.parent if cfg.resume else Path("runs/train_llc") / time.strftime("%Y%m%d-%H%M%S"))
+    if env is None or table is None:
+        from anyskill_cli.motion.library import MotionLibrary
+
+        if not cfg.motions:
+            raise AnyskillError("--motions DIR is required (a motion library made by `anyskill retarget`)")
+        lib = MotionLibrary.load(cfg.motions)
+        env = env or make_llc_env(cfg, lib)
+        table = table or build_demo_table(lib, float(env.control_dt))
+    trainer = Trainer(cfg, env, table)
+    exact = True
+    if resume_state is not None:
+        exact = trainer.load_state_dict(resume_state)
+        if not exact:
+            print("train-llc: this env cannot save its state; resuming from freshly reset envs "
+                  "(not bit-for-bit)", file=sys.stderr)
+    _write_run_files(run_dir, cfg, argv)
+    metrics_path, plot_path = run_dir / "metrics.jsonl", run_dir / "learning_curves.png"
+
+    stop = {"requested": False}
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        def _on_sigint(signum, frame):  # first Ctrl-C: finish this update, save, exit
+            if stop["requested"]:
+                raise KeyboardInterrupt
+            stop["requested"] = True
+            print("\ntrain-llc: Ctrl-C - saving a checkpoint after this update (again to abort)", file=sys.stderr)
+        previous = signal.signal(signal.SIGINT, _on_sigint)
+
+    start_update = trainer.counters["update"]
+    steps_per_update = cfg.horizon * env.num_envs
+    last: dict[str, float] = {}
+    ckpt: Path | None = None
+    t0 = time.perf_counter()
+    try:
+        with Progress(max(cfg.max_updates - start_update, 0) * steps_per_update, "train-llc", "steps",
+                      enabled=None if cfg.progress else False) as bar:
+            while trainer.counters["update"] < cfg.max_updates and not stop["requested"]:
+                last = trainer.update()
+                u = trainer.counters["update"]
+                if u % cfg.log_every == 0 or u == cfg.max_updates:
+                    with metrics_path.open("a") as f:
+                        f.write(json.dumps({k: _jsonable(v) for k, v in last.items()}) + "\n")
+                if u % cfg.plot_every == 0 or u == cfg.max_updates:
+                    plot_learning_curves(metrics_path, plot_path)
+                if u % cfg.checkpoint_every == 0:
+                    ckpt = save_checkpoint(trainer, run_dir)
+                if cfg.snapshot_every and u % cfg.snapshot_every == 0:
+                    save_checkpoint(trainer, run_dir, f"policy_{u:06d}", full=False)
+                bar.update(steps_per_update, note=f"upd {u} r {last.get('reward/disc', 0):.2f} "
+                                                  f"len {last.get('episode/running_length', 0):.0f}")
+        ckpt = save_checkpoint(trainer, run_dir)
+        plot_learning_curves(metrics_path, plot_path)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
+        close = getattr(env, "close", None)
+        if callable(close):
+            close()
+    return TrainLLCResult(run_dir, ckpt, metrics_path, plot_path, trainer.counters["update"], trainer.counters["steps"],
+                          time.perf_counter() - t0, stop["requested"], exact, last)

@@ -1,0 +1,150 @@
+"""Checkpoints: save / load round trip, weights_only loading, and bit-for-bit resume.
+
+Uses a tiny deterministic stand-in env (numpy, with get_state / set_state) so the test runs in
+seconds; the real env is exercised by test_llc_cli.py.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from anyskill_cli.config import load_config
+from anyskill_cli.errors import AnyskillError
+from anyskill_cli.llc import checkpoint
+from anyskill_cli.llc.buffers import DemoTable
+from anyskill_cli.llc.config import TrainLLCConfig
+from anyskill_cli.llc.trainer import run
+
+class FakeEnv:
+    """A tiny deterministic stand-in for the vectorised env (interface.VecEnv) with get/set_state."""
+    num_actions, obs_dim, amp_dim, control_dt = 28, 223, 125, 1 / 30
+
+    def __init__(self, num_envs=4, episode_length=20, seed=0):
+        self.num_envs, self.episode_length = num_envs, episode_length
+        proj = np.random.default_rng(123)
+        self.p_obs = proj.normal(size=(8, 223)).astype(np.float32)
+        self.p_amp = proj.normal(size=(8, 125)).astype(np.float32)
+        self.rng = np.random.default_rng(seed)
+        self.x = np.zeros((num_envs, 8), np.float32)
+        self.t = np.zeros(num_envs, np.int64)
+        self.hist = np.zeros((num_envs, 60, 125), np.float32)
+
+    def _reset(self, ids):
+        self.x[ids] = self.rng.normal(size=(len(ids), 8)).astype(np.float32) * 0.1
+        self.t[ids] = 0
+        self.hist[ids] = (self.x[ids] @ self.p_amp)[:, None]
+
+    def reset(self):
+        self._reset(np.arange(self.num_envs))
+        return self.observe()
+
+    def reset_idx(self, ids):
+        self._reset(np.asarray(ids))
+
+    def observe(self):
+        return {"obs": self.x @ self.p_obs, "amp": self.hist[:, -1].copy(), "amp_hist10": self.hist[:, -10:].copy(),
+                "amp_hist60": self.hist.copy()}
+
+    def step(self, a):
+        self.x = (0.9 * self.x + 0.1 * a[:, :8] + 0.05 * self.rng.normal(size=self.x.shape)).astype(np.float32)
+        self.t += 1
+        self.hist = np.concatenate([self.hist[:, 1:], (self.x @ self.p_amp)[:, None]], 1)
+        final = self.observe()
+        term = np.abs(self.x[:, 0]) > 0.6
+        timeout = (self.t >= self.episode_length) & ~term
+        done = term | timeout
+        length = self.t.copy()
+        if done.any():
+            self._reset(np.flatnonzero(done))
+        return self.observe(), np.zeros(self.num_envs, np.float32), done, {
+            "terminated": term, "timeout": timeout, "final_obs": final, "episode_length": length}
+
+    def get_state(self):
+        return {"x": self.x.copy(), "t": self.t.copy(), "hist": self.hist.copy(),
+                "rng": __import__("json").dumps(self.rng.bit_generator.state)}
+
+    def set_state(self, s):
+        self.x, self.t, self.hist = s["x"].copy(), s["t"].copy(), s["hist"].copy()
+        self.rng.bit_generator.state = __import__("json").loads(s["rng"])
+
+    def close(self):
+        pass
+
+
+SMALL = dict(num_envs=4, horizon=12, enc_hidden=[24], style_hidden=[12], style_dim=6, actor_hidden=[24],
+             critic_hidden=[24], disc_hidden=[24], latent_dim=8, minibatch=16, disc_minibatch=12, epochs=2,
+             demo_buffer_size=128, replay_buffer_size=64, lr=1e-3, latent_steps_min=3, latent_steps_max=9,
+             checkpoint_every=2, plot_every=2, snapshot_every=0, progress=False, threads=1)
+
+
+def _table() -> DemoTable:
+    g = torch.Generator().manual_seed(5)
+    return DemoTable([torch.randn(90, 125, generator=g), torch.randn(40, 125, generator=g)],
+                     torch.tensor([1.0, 2.0]), ["a", "b"])
+
+
+def _train(out, max_updates, resume=""):
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, max_updates=max_updates, out=str(out), resume=resume))
+    return run(cfg, FakeEnv(4, episode_length=15), _table(), argv=["test"])
+
+
+def _flat(state: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in state.items():
+        if isinstance(v, dict):
+            out.update(_flat(v, f"{prefix}{k}/"))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
+def test_interrupted_and_resumed_run_matches_an_uninterrupted_one(tmp_path):
+    full = _train(tmp_path / "full", 4)
+    _train(tmp_path / "half", 2)
+    resumed = _train(tmp_path / "half", 4, resume=str(tmp_path / "half"))
+    assert resumed.exact_resume and resumed.updates == 4 and full.updates == 4
+    a, meta_a = checkpoint.load(tmp_path / "full")
+    b, meta_b = checkpoint.load(tmp_path / "half")
+    fa, fb = _flat(a["networks"]), _flat(b["networks"])
+    assert fa.keys() == fb.keys()
+    for k in fa:
+        assert torch.equal(fa[k], fb[k]), k
+    oa, ob = _flat(a["optimizer"]["state"]), _flat(b["optimizer"]["state"])
+    assert all(torch.equal(torch.as_tensor(oa[k]), torch.as_tensor(ob[k])) for k in oa)
+    assert a["counters"]["steps"] == b["counters"]["steps"] == 4 * 4 * 12
+    assert meta_a["counters"]["update"] == meta_b["counters"]["update"] == 4
+    # The resumed run's metrics continue its log: updates 1, 2, then 3, 4.
+    rows = [json.loads(x) for x in (tmp_path / "half" / "metrics.jsonl").read_text().splitlines()]
+    assert [r["update"] for r in rows] == [1, 2, 3, 4]
+    full_rows = [json.loads(x) for x in (tmp_path / "full" / "metrics.jsonl").read_text().splitlines()]
+    assert rows[-1]["reward/disc"] == full_rows[-1]["reward/disc"]
+
+
+def test_checkpoint_is_tensors_plus_json_and_rebuilds_a_policy(tmp_path):
+    _train(tmp_path / "run", 2)
+    pt = tmp_path / "run" / "checkpoints" / "latest.pt"
+    tensors = torch.load(pt, weights_only=True)  # no pickled code
+    assert tensors["schema"] == checkpoint.SCHEMA
+    meta = json.loads(pt.with_suffix(".json").read_text())
+    assert meta["arch"]["actor"]["hidden"] == [24] and meta["config"]["latent_dim"] == 8
+    for name in ("config.json", "command.txt", "version.json", "metrics.jsonl", "learning_curves.png"):
+        assert (tmp_path / "run" / name).is_file(), name
+    policy = checkpoint.load_policy(tmp_path / "run")
+    z = policy.encode(np.zeros((3, 60, 125), np.float32))
+    assert z.shape == (3, 8) and torch.allclose(z.norm(dim=-1), torch.ones(3), atol=1e-5)
+    a = policy.act(np.zeros((3, 223), np.float32), z)
+    assert a.shape == (3, 28) and np.isfinite(a).all()
+
+
+def test_bad_checkpoints_fail_with_a_clear_message(tmp_path):
+    with pytest.raises(AnyskillError, match="no checkpoint"):
+        checkpoint.resolve(tmp_path)
+    _train(tmp_path / "run", 1)
+    meta = tmp_path / "run" / "checkpoints" / "latest.json"
+    meta.write_text(json.dumps(dict(json.loads(meta.read_text()), schema="anyskill.llc_checkpoint/0")))
+    with pytest.raises(AnyskillError, match="schema"):
+        checkpoint.load_policy(tmp_path / "run")

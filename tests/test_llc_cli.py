@@ -1,0 +1,74 @@
+"""`anyskill train-llc` / `play-llc` end to end through the CLI on the tiny config and the real env."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from anyskill_cli.cli import main
+
+REPO = Path(__file__).resolve().parents[1]
+TINY = str(REPO / "pipelines" / "llc_tiny.toml")
+
+REQUIRED_METRICS = (
+    "loss/actor", "loss/critic", "loss/bound", "loss/disc", "loss/disc_demo", "loss/disc_agent",
+    "loss/disc_mismatch", "loss/grad_penalty", "loss/logit_l2", "loss/weight_decay", "loss/enc_alignment",
+    "loss/enc_uniformity", "reward/disc", "disc/acc_demo", "disc/acc_agent", "episode/length",
+    "episode/fall_rate", "time/steps_per_s", "time/simulation_s", "update", "steps",
+)
+
+
+def test_help_is_instant_and_lists_the_commands():
+    code = ("import sys; from anyskill_cli.cli import build_parser; p = build_parser(); "
+            "print('torch' in sys.modules, 'mujoco' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "False"]
+    helptext = subprocess.run([sys.executable, "-m", "anyskill_cli", "--help"], cwd=REPO, capture_output=True,
+                              text=True, check=True).stdout
+    assert "train-llc" in helptext and "play-llc" in helptext
+
+
+def test_bad_input_exits_2(tmp_path, capsys):
+    assert main(["train-llc", "--config", TINY, "--out", str(tmp_path / "r")]) == 2
+    assert "--motions" in capsys.readouterr().err
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "no_such_key=1"]) == 2
+    assert "unknown key" in capsys.readouterr().err
+    assert main(["play-llc", str(tmp_path)]) == 2
+
+
+def test_two_update_smoke_run_resume_and_play(small_library, tmp_path, capsys):
+    run_dir = tmp_path / "run"
+    rc = main(["train-llc", "--motions", str(small_library), "--config", TINY, "--out", str(run_dir),
+               "--set", "max_updates=2", "--set", "disc_loss=ternary"])
+    assert rc == 0
+    out = capsys.readouterr().out
+    assert "2 updates" in out and str(run_dir) in out
+    for name in ("config.json", "command.txt", "version.json", "metrics.jsonl", "learning_curves.png",
+                 "checkpoints/latest.pt", "checkpoints/latest.json"):
+        assert (run_dir / name).is_file(), name
+    cfg = json.loads((run_dir / "config.json").read_text())
+    assert cfg["max_updates"] == 2 and cfg["num_envs"] == 4
+    rows = [json.loads(x) for x in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    assert [r["update"] for r in rows] == [1, 2]
+    missing = [k for k in REQUIRED_METRICS if k not in rows[-1]]
+    assert not missing, missing
+    assert rows[-1]["steps"] == 2 * 4 * 8
+
+    # Continue the same run for one more update (the real env cannot save its state: not bit exact).
+    assert main(["train-llc", "--resume", str(run_dir), "--set", "max_updates=3", "--set", "disc_loss=binary"]) == 0
+    meta = json.loads((run_dir / "checkpoints" / "latest.json").read_text())
+    assert meta["counters"]["update"] == 3 and meta["config"]["disc_loss"] == "binary"
+    capsys.readouterr()
+
+    play = tmp_path / "play"
+    assert main(["play-llc", str(run_dir), "--motions", str(small_library), "--out", str(play), "--no-video",
+                 "--steps", "70", "--envs-per-clip", "1", "--stride", "10"]) == 0
+    info = json.loads((play / "eval_info.json").read_text())
+    assert info["clips"] == 3 and info["retrieval"]["chance"] == pytest.approx(1 / 3)
+    assert info["retrieval"]["windows"] == 2 * 3  # steps 60 and 70 of each env (60 frames of its own motion)
+    assert 0.0 <= info["retrieval"]["accuracy"] <= 1.0
+    assert "retrieval accuracy" in capsys.readouterr().out
