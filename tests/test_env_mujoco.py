@@ -48,6 +48,7 @@ def test_zero_torque_drop_terminates_within_1s():
     env = _env(2)
     env.model.actuator_gainprm[:, 0] = 0.0
     env.model.actuator_biasprm[:, 1:3] = 0.0
+    env.model.dof_damping[6:] = 0.0  # the PD damping is joint damping
     env.reset()
     ended = np.zeros(2, bool)
     for _ in range(30):
@@ -78,6 +79,7 @@ def test_recovery_window_delays_termination():
     env = _env(1, recovery_episode_prob=1.0, recovery_steps=20)
     env.model.actuator_gainprm[:, 0] = 0.0
     env.model.actuator_biasprm[:, 1:3] = 0.0
+    env.model.dof_damping[6:] = 0.0  # the PD damping is joint damping
     env.reset()
     first = None
     for k in range(60):

@@ -80,3 +80,22 @@ def test_action_mapping():
     assert np.isclose(offset[knee], np.deg2rad(80)) and np.isclose(scale[knee], 0.7 * np.deg2rad(160))
     shoulder = spec.DOF_NAMES.index("right_shoulder_x")
     assert np.isclose(scale[shoulder], np.pi)  # min(pi, 1.2 * 180 deg)
+
+
+def test_random_actions_never_make_the_physics_diverge():
+    """Regression: with the damping in the actuator (kv) and a force limit, 55 of 60 such rollouts
+    diverged under implicitfast; the PD damping is now joint damping."""
+    import mujoco
+
+    m = mujoco.MjModel.from_xml_path(str(mjcf.ASSET))
+    scale, offset = spec.action_scale_offset()
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        d = mujoco.MjData(m)
+        d.qpos[7:] = 0.5 * rng.uniform(spec.DOF_LOWER, spec.DOF_UPPER)
+        for _ in range(60):
+            d.ctrl[:] = offset + scale * rng.uniform(-1, 1, spec.NUM_DOFS)
+            for _ in range(4):
+                mujoco.mj_step(m, d)
+        assert d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number == 0
+        assert np.isfinite(d.qpos).all()

@@ -21,25 +21,25 @@
       <geom type="sphere" size="0.09" pos="0 0 0.07" name="pelvis_geom0" mass="6.80037" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.75 0.75 0.75 1"/>
       <geom type="sphere" size="0.07" pos="0 0 0.205" name="pelvis_geom1" mass="3.19963" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.75 0.75 0.75 1"/>
       <body name="torso" pos="0 0 0.2362">
-        <joint name="abdomen_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-1.0472 1.0472" stiffness="0" damping="0" armature="0.015"/>
-        <joint name="abdomen_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-1.0472 1.5708" stiffness="0" damping="0" armature="0.015"/>
-        <joint name="abdomen_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-0.872665 0.872665" stiffness="0" damping="0" armature="0.015"/>
+        <joint name="abdomen_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-1.0472 1.0472" stiffness="0" damping="100" armature="0.015"/>
+        <joint name="abdomen_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-1.0472 1.5708" stiffness="0" damping="100" armature="0.015"/>
+        <joint name="abdomen_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-0.872665 0.872665" stiffness="0" damping="100" armature="0.015"/>
         <geom type="sphere" size="0.11" pos="0 0 0.12" name="torso_geom0" mass="9.03858" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.75 0.75 0.75 1"/>
         <geom type="capsule" size="0.045" fromto="-0.006 -0.0458 0.2288 -0.0168 -0.1282 0.2376" name="torso_geom1" mass="1.48071" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.75 0.75 0.75 1"/>
         <geom type="capsule" size="0.045" fromto="-0.006 0.0458 0.2288 -0.0168 0.1282 0.2376" name="torso_geom2" mass="1.48071" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.75 0.75 0.75 1"/>
         <body name="head" pos="0 0 0.2239">
-          <joint name="neck_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-0.872665 0.872665" stiffness="0" damping="0" armature="0.015"/>
-          <joint name="neck_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-0.698132 1.0472" stiffness="0" damping="0" armature="0.015"/>
-          <joint name="neck_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-0.785398 0.785398" stiffness="0" damping="0" armature="0.015"/>
+          <joint name="neck_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-0.872665 0.872665" stiffness="0" damping="10" armature="0.015"/>
+          <joint name="neck_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-0.698132 1.0472" stiffness="0" damping="10" armature="0.015"/>
+          <joint name="neck_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-0.785398 0.785398" stiffness="0" damping="10" armature="0.015"/>
           <geom type="sphere" size="0.095" pos="0 0 0.175" name="head_geom" mass="3.9" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.85 0.55 0.35 1"/>
         </body>
         <body name="right_upper_arm" pos="-0.024 -0.1831 0.2435">
-          <joint name="right_shoulder_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-3.14159 0.785398" stiffness="0" damping="0" armature="0.015"/>
-          <joint name="right_shoulder_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-3.14159 1.0472" stiffness="0" damping="0" armature="0.015"/>
-          <joint name="right_shoulder_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-1.5708 1.5708" stiffness="0" damping="0" armature="0.015"/>
+          <joint name="right_shoulder_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-3.14159 0.785398" stiffness="0" damping="40" armature="0.015"/>
+          <joint name="right_shoulder_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-3.14159 1.0472" stiffness="0" damping="40" armature="0.015"/>
+          <joint name="right_shoulder_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-1.5708 1.5708" stiffness="0" damping="40" armature="0.015"/>
           <geom type="capsule" size="0.045" fromto="0 0 -0.05 0 0 -0.23" name="right_upper_arm_geom" mass="1.5" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.8 0.35 0.3 1"/>
           <body name="right_lower_arm" pos="0 0 -0.2748">
-            <joint name="right_elbow_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-2.79253 0" stiffness="0" damping="0" armature="0.015"/>
+            <joint name="right_elbow_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-2.79253 0" stiffness="0" damping="30" armature="0.015"/>
             <geom type="capsule" size="0.04" fromto="0 0 -0.0525 0 0 -0.1875" name="right_lower_arm_geom" mass="1" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.8 0.35 0.3 1"/>
             <body name="right_hand" pos="0 0 -0.2589">
               <geom type="sphere" size="0.04" pos="0 0 0" name="right_hand_geom" mass="0.5" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.85 0.55 0.35 1"/>
@@ -47,12 +47,12 @@
           </body>
         </body>
         <body name="left_upper_arm" pos="-0.024 0.1831 0.2435">
-          <joint name="left_shoulder_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-0.785398 3.14159" stiffness="0" damping="0" armature="0.015"/>
-          <joint name="left_shoulder_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-3.14159 1.0472" stiffness="0" damping="0" armature="0.015"/>
-          <joint name="left_shoulder_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-1.5708 1.5708" stiffness="0" damping="0" armature="0.015"/>
+          <joint name="left_shoulder_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-0.785398 3.14159" stiffness="0" damping="40" armature="0.015"/>
+          <joint name="left_shoulder_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-3.14159 1.0472" stiffness="0" damping="40" armature="0.015"/>
+          <joint name="left_shoulder_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-1.5708 1.5708" stiffness="0" damping="40" armature="0.015"/>
           <geom type="capsule" size="0.045" fromto="0 0 -0.05 0 0 -0.23" name="left_upper_arm_geom" mass="1.5" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
           <body name="left_lower_arm" pos="0 0 -0.2748">
-            <joint name="left_elbow_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-2.79253 0" stiffness="0" damping="0" armature="0.015"/>
+            <joint name="left_elbow_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-2.79253 0" stiffness="0" damping="30" armature="0.015"/>
             <geom type="capsule" size="0.04" fromto="0 0 -0.0525 0 0 -0.1875" name="left_lower_arm_geom" mass="1" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
             <body name="left_hand" pos="0 0 -0.2589">
               <geom type="sphere" size="0.04" pos="0 0 0" name="left_hand_geom" mass="0.5" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.85 0.55 0.35 1"/>
@@ -61,33 +61,33 @@
         </body>
       </body>
       <body name="right_thigh" pos="0 -0.0849 0">
-        <joint name="right_hip_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-1.0472 0.261799" stiffness="0" damping="0" armature="0.015"/>
-        <joint name="right_hip_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-2.44346 1.0472" stiffness="0" damping="0" armature="0.015"/>
-        <joint name="right_hip_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-1.0472 0.610865" stiffness="0" damping="0" armature="0.015"/>
+        <joint name="right_hip_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-1.0472 0.261799" stiffness="0" damping="50" armature="0.015"/>
+        <joint name="right_hip_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-2.44346 1.0472" stiffness="0" damping="50" armature="0.015"/>
+        <joint name="right_hip_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-1.0472 0.610865" stiffness="0" damping="50" armature="0.015"/>
         <geom type="capsule" size="0.055" fromto="0 0 -0.06 0 0 -0.36" name="right_thigh_geom" mass="4.5" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.8 0.35 0.3 1"/>
         <body name="right_shin" pos="0 0 -0.4215">
-          <joint name="right_knee_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="0 2.79253" stiffness="0" damping="0" armature="0.015"/>
+          <joint name="right_knee_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="0 2.79253" stiffness="0" damping="50" armature="0.015"/>
           <geom type="capsule" size="0.05" fromto="0 0 -0.045 0 0 -0.355" name="right_shin_geom" mass="3" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.8 0.35 0.3 1"/>
           <body name="right_foot" pos="0 0 -0.4099">
-            <joint name="right_ankle_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-0.523599 0.523599" stiffness="0" damping="0" armature="0.015"/>
-            <joint name="right_ankle_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-0.959931 0.959931" stiffness="0" damping="0" armature="0.015"/>
-            <joint name="right_ankle_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-0.698132 0.698132" stiffness="0" damping="0" armature="0.015"/>
+            <joint name="right_ankle_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-0.523599 0.523599" stiffness="0" damping="40" armature="0.015"/>
+            <joint name="right_ankle_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-0.959931 0.959931" stiffness="0" damping="40" armature="0.015"/>
+            <joint name="right_ankle_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-0.698132 0.698132" stiffness="0" damping="40" armature="0.015"/>
             <geom type="box" size="0.0885 0.045 0.0275" pos="0.045 0 -0.0225" name="right_foot_geom" mass="1" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.8 0.35 0.3 1"/>
           </body>
         </body>
       </body>
       <body name="left_thigh" pos="0 0.0849 0">
-        <joint name="left_hip_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-0.261799 1.0472" stiffness="0" damping="0" armature="0.015"/>
-        <joint name="left_hip_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-2.44346 1.0472" stiffness="0" damping="0" armature="0.015"/>
-        <joint name="left_hip_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-0.610865 1.0472" stiffness="0" damping="0" armature="0.015"/>
+        <joint name="left_hip_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-0.261799 1.0472" stiffness="0" damping="50" armature="0.015"/>
+        <joint name="left_hip_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-2.44346 1.0472" stiffness="0" damping="50" armature="0.015"/>
+        <joint name="left_hip_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-0.610865 1.0472" stiffness="0" damping="50" armature="0.015"/>
         <geom type="capsule" size="0.055" fromto="0 0 -0.06 0 0 -0.36" name="left_thigh_geom" mass="4.5" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
         <body name="left_shin" pos="0 0 -0.4215">
-          <joint name="left_knee_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="0 2.79253" stiffness="0" damping="0" armature="0.015"/>
+          <joint name="left_knee_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="0 2.79253" stiffness="0" damping="50" armature="0.015"/>
           <geom type="capsule" size="0.05" fromto="0 0 -0.045 0 0 -0.355" name="left_shin_geom" mass="3" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
           <body name="left_foot" pos="0 0 -0.4099">
-            <joint name="left_ankle_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-0.523599 0.523599" stiffness="0" damping="0" armature="0.015"/>
-            <joint name="left_ankle_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-0.959931 0.959931" stiffness="0" damping="0" armature="0.015"/>
-            <joint name="left_ankle_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-0.698132 0.698132" stiffness="0" damping="0" armature="0.015"/>
+            <joint name="left_ankle_x" type="hinge" axis="1 0 0" pos="0 0 0" limited="true" range="-0.523599 0.523599" stiffness="0" damping="40" armature="0.015"/>
+            <joint name="left_ankle_y" type="hinge" axis="0 1 0" pos="0 0 0" limited="true" range="-0.959931 0.959931" stiffness="0" damping="40" armature="0.015"/>
+            <joint name="left_ankle_z" type="hinge" axis="0 0 1" pos="0 0 0" limited="true" range="-0.698132 0.698132" stiffness="0" damping="40" armature="0.015"/>
             <geom type="box" size="0.0885 0.045 0.0275" pos="0.045 0 -0.0225" name="left_foot_geom" mass="1" condim="3" friction="1 0.005 0.0001" contype="1" conaffinity="1" rgba="0.3 0.5 0.8 1"/>
           </body>
         </body>
@@ -95,33 +95,33 @@
     </body>
   </worldbody>
   <actuator>
-    <position name="abdomen_x" joint="abdomen_x" kp="1000" kv="100" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
-    <position name="abdomen_y" joint="abdomen_y" kp="1000" kv="100" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
-    <position name="abdomen_z" joint="abdomen_z" kp="1000" kv="100" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
-    <position name="neck_x" joint="neck_x" kp="100" kv="10" ctrllimited="false" forcelimited="true" forcerange="-50 50"/>
-    <position name="neck_y" joint="neck_y" kp="100" kv="10" ctrllimited="false" forcelimited="true" forcerange="-50 50"/>
-    <position name="neck_z" joint="neck_z" kp="100" kv="10" ctrllimited="false" forcelimited="true" forcerange="-50 50"/>
-    <position name="right_shoulder_x" joint="right_shoulder_x" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
-    <position name="right_shoulder_y" joint="right_shoulder_y" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
-    <position name="right_shoulder_z" joint="right_shoulder_z" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
-    <position name="right_elbow_y" joint="right_elbow_y" kp="300" kv="30" ctrllimited="false" forcelimited="true" forcerange="-70 70"/>
-    <position name="left_shoulder_x" joint="left_shoulder_x" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_shoulder_y" joint="left_shoulder_y" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_shoulder_z" joint="left_shoulder_z" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
-    <position name="left_elbow_y" joint="left_elbow_y" kp="300" kv="30" ctrllimited="false" forcelimited="true" forcerange="-70 70"/>
-    <position name="right_hip_x" joint="right_hip_x" kp="500" kv="50" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
-    <position name="right_hip_y" joint="right_hip_y" kp="500" kv="50" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
-    <position name="right_hip_z" joint="right_hip_z" kp="500" kv="50" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
-    <position name="right_knee_y" joint="right_knee_y" kp="500" kv="50" ctrllimited="false" forcelimited="true" forcerange="-150 150"/>
-    <position name="right_ankle_x" joint="right_ankle_x" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
-    <position name="right_ankle_y" joint="right_ankle_y" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
-    <position name="right_ankle_z" joint="right_ankle_z" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
-    <position name="left_hip_x" joint="left_hip_x" kp="500" kv="50" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
-    <position name="left_hip_y" joint="left_hip_y" kp="500" kv="50" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
-    <position name="left_hip_z" joint="left_hip_z" kp="500" kv="50" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
-    <position name="left_knee_y" joint="left_knee_y" kp="500" kv="50" ctrllimited="false" forcelimited="true" forcerange="-150 150"/>
-    <position name="left_ankle_x" joint="left_ankle_x" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
-    <position name="left_ankle_y" joint="left_ankle_y" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
-    <position name="left_ankle_z" joint="left_ankle_z" kp="400" kv="40" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
+    <position name="abdomen_x" joint="abdomen_x" kp="1000" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
+    <position name="abdomen_y" joint="abdomen_y" kp="1000" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
+    <position name="abdomen_z" joint="abdomen_z" kp="1000" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
+    <position name="neck_x" joint="neck_x" kp="100" ctrllimited="false" forcelimited="true" forcerange="-50 50"/>
+    <position name="neck_y" joint="neck_y" kp="100" ctrllimited="false" forcelimited="true" forcerange="-50 50"/>
+    <position name="neck_z" joint="neck_z" kp="100" ctrllimited="false" forcelimited="true" forcerange="-50 50"/>
+    <position name="right_shoulder_x" joint="right_shoulder_x" kp="400" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_shoulder_y" joint="right_shoulder_y" kp="400" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_shoulder_z" joint="right_shoulder_z" kp="400" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
+    <position name="right_elbow_y" joint="right_elbow_y" kp="300" ctrllimited="false" forcelimited="true" forcerange="-70 70"/>
+    <position name="left_shoulder_x" joint="left_shoulder_x" kp="400" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_shoulder_y" joint="left_shoulder_y" kp="400" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_shoulder_z" joint="left_shoulder_z" kp="400" ctrllimited="false" forcelimited="true" forcerange="-100 100"/>
+    <position name="left_elbow_y" joint="left_elbow_y" kp="300" ctrllimited="false" forcelimited="true" forcerange="-70 70"/>
+    <position name="right_hip_x" joint="right_hip_x" kp="500" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
+    <position name="right_hip_y" joint="right_hip_y" kp="500" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
+    <position name="right_hip_z" joint="right_hip_z" kp="500" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
+    <position name="right_knee_y" joint="right_knee_y" kp="500" ctrllimited="false" forcelimited="true" forcerange="-150 150"/>
+    <position name="right_ankle_x" joint="right_ankle_x" kp="400" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
+    <position name="right_ankle_y" joint="right_ankle_y" kp="400" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
+    <position name="right_ankle_z" joint="right_ankle_z" kp="400" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
+    <position name="left_hip_x" joint="left_hip_x" kp="500" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
+    <position name="left_hip_y" joint="left_hip_y" kp="500" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
+    <position name="left_hip_z" joint="left_hip_z" kp="500" ctrllimited="false" forcelimited="true" forcerange="-200 200"/>
+    <position name="left_knee_y" joint="left_knee_y" kp="500" ctrllimited="false" forcelimited="true" forcerange="-150 150"/>
+    <position name="left_ankle_x" joint="left_ankle_x" kp="400" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
+    <position name="left_ankle_y" joint="left_ankle_y" kp="400" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
+    <position name="left_ankle_z" joint="left_ankle_z" kp="400" ctrllimited="false" forcelimited="true" forcerange="-90 90"/>
   </actuator>
 </mujoco>

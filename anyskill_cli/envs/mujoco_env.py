@@ -95,7 +95,7 @@ class MuJoCoBackend:
         self._xmat[i] = d.xmat[1:]
         self._cvel[i] = d.cvel[1:]
         self._com[i] = d.subtree_com[1]
-        self._tau[i] = d.actuator_force
+        self._tau[i] = d.actuator_force + d.qfrc_damper[6:]  # PD = kp actuator + kd joint damping
 
     def _map(self, fn, ids: np.ndarray | None = None) -> None:
         if ids is not None:
