@@ -179,3 +179,26 @@ def test_fall_states_are_collected_and_used():
     assert (env.backend.qpos[:, 2] < 0.6).all()
     assert np.isfinite(obs["obs"]).all()
     env.close()
+
+
+def test_saved_state_continues_bit_for_bit(small_library):
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(small_library)
+    env = make_env(EnvConfig(num_envs=3, seed=3, episode_length=20, init_fall_prob=0.0), lib)
+    env.reset()
+    rng = np.random.default_rng(0)
+    acts = rng.uniform(-0.3, 0.3, (40, 3, 28))
+    for a in acts[:7]:
+        env.step(a)
+    snap = env.get_state()
+    first = [env.step(a) for a in acts[7:]]
+    env.set_state(snap)
+    second = [env.step(a) for a in acts[7:]]
+    for (o1, _, d1, i1), (o2, _, d2, i2) in zip(first, second):
+        np.testing.assert_array_equal(o1["obs"], o2["obs"])
+        np.testing.assert_array_equal(o1["amp_hist60"], o2["amp_hist60"])
+        np.testing.assert_array_equal(d1, d2)
+        np.testing.assert_array_equal(i1["terminated"], i2["terminated"])
+    assert any(d.any() for _, _, d, _ in first)  # the window covers resets too
+    env.close()

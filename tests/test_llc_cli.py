@@ -58,7 +58,7 @@ def test_two_update_smoke_run_resume_and_play(small_library, tmp_path, capsys):
     assert not missing, missing
     assert rows[-1]["steps"] == 2 * 4 * 8
 
-    # Continue the same run for one more update (the real env cannot save its state: not bit exact).
+    # Continue the same run for one more update, with a changed setting.
     assert main(["train-llc", "--resume", str(run_dir), "--set", "max_updates=3", "--set", "disc_loss=binary"]) == 0
     meta = json.loads((run_dir / "checkpoints" / "latest.json").read_text())
     assert meta["counters"]["update"] == 3 and meta["config"]["disc_loss"] == "binary"
@@ -72,3 +72,37 @@ def test_two_update_smoke_run_resume_and_play(small_library, tmp_path, capsys):
     assert info["retrieval"]["windows"] == 2 * 3  # steps 60 and 70 of each env (60 frames of its own motion)
     assert 0.0 <= info["retrieval"]["accuracy"] <= 1.0
     assert "retrieval accuracy" in capsys.readouterr().out
+
+
+def test_resume_on_the_real_env_is_bit_for_bit(small_library, tmp_path, capsys):
+    """Two updates, stop, resume to four == four updates straight (env state is checkpointed)."""
+    import torch
+
+    straight, split = tmp_path / "straight", tmp_path / "split"
+    common = ["--motions", str(small_library), "--config", TINY]
+    assert main(["train-llc", *common, "--out", str(straight), "--set", "max_updates=4"]) == 0
+    assert main(["train-llc", *common, "--out", str(split), "--set", "max_updates=2"]) == 0
+    assert main(["train-llc", "--resume", str(split), "--set", "max_updates=4"]) == 0
+    assert "not bit-for-bit" not in capsys.readouterr().err
+    a = torch.load(straight / "checkpoints" / "latest.pt", weights_only=True)
+    b = torch.load(split / "checkpoints" / "latest.pt", weights_only=True)
+    rows_a = [json.loads(x) for x in (straight / "metrics.jsonl").read_text().splitlines()]
+    rows_b = [json.loads(x) for x in (split / "metrics.jsonl").read_text().splitlines()]
+    assert rows_a[-1]["reward/disc"] == rows_b[-1]["reward/disc"]
+
+    def leaves(x, prefix=""):
+        if isinstance(x, dict):
+            for k, v in x.items():
+                yield from leaves(v, f"{prefix}.{k}")
+        elif isinstance(x, (list, tuple)):
+            for k, v in enumerate(x):
+                yield from leaves(v, f"{prefix}[{k}]")
+        else:
+            yield prefix, x
+
+    la, lb = dict(leaves(a)), dict(leaves(b))
+    assert la.keys() == lb.keys()
+    tensors = [k for k, v in la.items() if isinstance(v, torch.Tensor)]
+    assert any(k.startswith(".networks") for k in tensors) and any(k.startswith(".env_state") for k in tensors)
+    for k in tensors:
+        assert torch.equal(la[k], lb[k]), k

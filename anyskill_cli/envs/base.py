@@ -204,6 +204,37 @@ class HumanoidVecEnv:
         self._needs_reset = True
         return self.fall_states
 
+    # --- checkpointing ---------------------------------------------------------------------------
+    def get_state(self) -> dict[str, Any]:
+        """A snapshot from which `set_state` continues bit for bit (physics, counters, histories, RNG)."""
+        get = getattr(self.backend, "get_state", None)
+        if get is None:
+            raise NotImplementedError(f"the {type(self.backend).__name__} backend cannot save its state")
+        import json
+
+        state = {
+            "backend": get(),
+            "progress": self.progress.copy(), "recovery": self.recovery.copy(), "had_recovery": self._had_recovery.copy(),
+            "obs": self._obs.copy(), "amp": self._amp.copy(), "hist": self._hist.copy(),
+            "rng": json.dumps(self.rng.bit_generator.state), "needs_reset": np.array(self._needs_reset),
+        }
+        if self.fall_states is not None:
+            state["fall_qpos"], state["fall_qvel"] = self.fall_states[0].copy(), self.fall_states[1].copy()
+        return state
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        import json
+
+        self.backend.restore_state(state["backend"])
+        self.progress[:] = state["progress"]
+        self.recovery[:] = state["recovery"]
+        self._had_recovery[:] = state["had_recovery"]
+        self._obs, self._amp, self._hist = (np.array(state[k], dtype=np.float32) for k in ("obs", "amp", "hist"))
+        self.rng.bit_generator.state = json.loads(state["rng"])
+        self._needs_reset = bool(state["needs_reset"])
+        if "fall_qpos" in state:
+            self.fall_states = (np.array(state["fall_qpos"]), np.array(state["fall_qvel"]))
+
     # --- helpers for tests and tools -------------------------------------------------------------
     @property
     def body_states(self) -> O.BodyState:

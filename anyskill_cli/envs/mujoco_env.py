@@ -1,7 +1,8 @@
 """MuJoCo backend: N MjData over one MjModel, stepped by a thread pool (MuJoCo releases the GIL).
 
 Physics: anyskill_cli/assets/humanoid.xml at 120 Hz, `implicitfast`, PD inside the engine
-(position actuators, kp and kv from spec, force-limited to the torque limits). A control step sets
+(position actuators with kp and joint damping kd from spec, the actuators force-limited to the torque
+limits; see humanoid/mjcf.py for why kd is joint damping). A control step sets
 ctrl once and runs `substeps` physics steps.
 
 Why a thread pool and not `mujoco.rollout`: both reach about 1.7x with 2 threads on this model
@@ -131,6 +132,25 @@ class MuJoCoBackend:
             mj.mj_step1(self.model, d)
             self.unstable[i] = False
             self._read(i, d)
+
+    def get_state(self) -> dict[str, np.ndarray]:
+        """Everything the next step depends on (MuJoCo's integration state incl. warm start)."""
+        mj = self._mj
+        what = mj.mjtState.mjSTATE_INTEGRATION
+        size = mj.mj_stateSize(self.model, what)
+        out = np.zeros((self.num_envs, size))
+        for i, d in enumerate(self.datas):
+            mj.mj_getState(self.model, d, out[i], what)
+        return {"physics": out, "unstable": self.unstable.copy()}
+
+    def restore_state(self, state: dict[str, np.ndarray]) -> None:
+        mj = self._mj
+        what = mj.mjtState.mjSTATE_INTEGRATION
+        for i, d in enumerate(self.datas):
+            mj.mj_setState(self.model, d, np.asarray(state["physics"][i], dtype=np.float64), what)
+            mj.mj_step1(self.model, d)  # derived quantities of the restored state, as after a step
+            self._read(i, d)
+        self.unstable[:] = state["unstable"]
 
     def qpos_qvel(self) -> tuple[np.ndarray, np.ndarray]:
         return self.qpos.copy(), self.qvel.copy()
