@@ -119,7 +119,15 @@ def test_engine_kinematics_match_numpy_forward_kinematics():
     env.close()
 
 
-def test_reset_from_every_clip_is_valid(lib):
+@pytest.fixture(scope="module", params=["small", "all_shared_mocap"])
+def any_lib(request, lib):
+    if request.param == "small":
+        return lib
+    return MotionLibrary.load(request.getfixturevalue("full_library").out)
+
+
+def test_reset_from_every_clip_is_valid(any_lib):
+    lib = any_lib
     n = lib.num_clips * 3
     env = _env(n, lib)
     ids = np.repeat(np.arange(lib.num_clips), 3)
