@@ -16,7 +16,7 @@ import time
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--envs", default="16,64,256", help="comma-separated numbers of envs")
-    p.add_argument("--steps", type=int, default=30, help="timed control steps per measurement")
+    p.add_argument("--steps", type=int, default=150, help="timed control steps per measurement")
     p.add_argument("--pybullet-envs", type=int, default=4, help="envs for the PyBullet measurement (0 = skip)")
     p.add_argument("--motions", default="", help="motion library for reference-state resets (default: standing resets only)")
 
