@@ -81,18 +81,26 @@ def parse_set(items: list[str] | None) -> dict[str, str]:
     return out
 
 
+def read_toml(path: str | Path, flag: str) -> dict[str, Any]:
+    """Parse a user TOML file given with `flag`; a missing or malformed file is a one-line error."""
+    from anyskill_cli.errors import InputFileError
+
+    p = Path(path)
+    if not p.is_file():
+        raise AnyskillError(f"{flag} {p}: file not found")
+    try:
+        return tomllib.loads(p.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise InputFileError(p, f"not valid TOML ({exc})") from None
+
+
 def load_config(cls: type[T], path: str | Path | None = None, overrides: dict[str, Any] | None = None) -> T:
     """Build a `cls` from its defaults, an optional TOML file, then overrides; unknown keys are errors."""
     types = _field_types(cls)
     values: dict[str, Any] = {}
     if path is not None:
         p = Path(path)
-        if not p.is_file():
-            raise AnyskillError(f"--config {p}: file not found; pass a TOML file such as pipelines/llc_cpu.toml")
-        try:
-            data = tomllib.loads(p.read_text())
-        except tomllib.TOMLDecodeError as exc:
-            raise AnyskillError(f"{p}: not valid TOML ({exc})") from None
+        data = read_toml(p, "--config")
         for key, value in _flatten(data).items():
             if key not in types:
                 raise AnyskillError(f"{p}: unknown key '{key}' (known: {', '.join(sorted(types))})")

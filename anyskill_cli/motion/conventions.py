@@ -88,13 +88,10 @@ def detect(names: list[str], end_sites: dict[int, object], path: str, joint_map:
 
 
 def read_joint_map(path: str | Path) -> dict:
+    from anyskill_cli.config import read_toml
+
     p = Path(path)
-    if not p.is_file():
-        raise AnyskillError(f"--joint-map {p}: file not found")
-    try:
-        data = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise InputFileError(p, f"not valid TOML ({exc})") from None
+    data = read_toml(p, "--joint-map")
     table = data.get("joint_map", data)
     unknown = set(table) - set(REQUIRED_ROLES) - set(OPTIONAL_ROLES)
     if unknown:

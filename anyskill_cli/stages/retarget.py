@@ -14,7 +14,6 @@ import hashlib
 import json
 import os
 import tempfile
-import tomllib
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -22,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from anyskill_cli import __version__
-from anyskill_cli.config import field
+from anyskill_cli.config import field, read_toml
 from anyskill_cli.errors import AnyskillError, InputFileError
 from anyskill_cli.progress import Progress
 
@@ -176,13 +175,7 @@ def _overrides(path: str | None) -> dict[str, dict]:
     if path is None:
         return {}
     p = Path(path)
-    if not p.is_file():
-        raise AnyskillError(f"--categories {p}: file not found")
-    try:
-        data = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise InputFileError(p, f"not valid TOML ({exc})") from None
-    table = data.get("clips", {})
+    table = read_toml(p, "--categories").get("clips", {})
     from anyskill_cli.motion.categories import PRIMARY, SECONDARY
 
     for name, o in table.items():
