@@ -234,27 +234,4 @@ def qpos_qvel_from_state(state) -> tuple[np.ndarray, np.ndarray]:
     return qpos, qvel
 
 
-def lowest_points(body_pos: np.ndarray, body_rot: np.ndarray) -> np.ndarray:
-    """Height (n, 15) of the lowest point of each body's collision geometry (inf without geoms)."""
-    z = body_pos[:, _PT_BODY, 2] + np.einsum("npj,pj->np", body_rot[:, _PT_BODY, 2, :], _PT_LOCAL) - _PT_RADIUS
-    low = np.full(body_pos.shape[:2], np.inf)
-    for b in _PT_BODIES:
-        low[:, b] = z[:, _PT_SLICES[b]].min(axis=1)
-    return low
-
-
-def _points_table():
-    bodies, local, radius = [], [], []
-    for body, pts, r in kinematics.GEOM_POINTS:
-        for p in pts:
-            bodies.append(body)
-            local.append(p)
-            radius.append(r)
-    order = np.argsort(bodies, kind="stable")
-    b = np.array(bodies)[order]
-    slices = {int(k): slice(int(np.searchsorted(b, k)), int(np.searchsorted(b, k, side="right"))) for k in np.unique(b)}
-    return b, np.array(local, dtype=np.float64)[order], np.array(radius)[order], slices
-
-
-_PT_BODY, _PT_LOCAL, _PT_RADIUS, _PT_SLICES = _points_table()
-_PT_BODIES = tuple(_PT_SLICES)
+lowest_points = kinematics.lowest_points  # (n, 15) heights of each body's lowest geometry point

@@ -58,13 +58,33 @@ def _geom_points() -> list[tuple[int, np.ndarray, float]]:
 GEOM_POINTS = _geom_points()
 
 
+def _points_table() -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[int, slice]]:
+    """GEOM_POINTS flattened and grouped by body, so lowest_points is a few array operations."""
+    bodies, local, radius = [], [], []
+    for body, pts, r in GEOM_POINTS:
+        for p in pts:
+            bodies.append(body)
+            local.append(p)
+            radius.append(r)
+    order = np.argsort(bodies, kind="stable")
+    b = np.array(bodies)[order]
+    slices = {int(k): slice(int(np.searchsorted(b, k)), int(np.searchsorted(b, k, side="right"))) for k in np.unique(b)}
+    return b, np.array(local, dtype=np.float64)[order], np.array(radius)[order], slices
+
+
+_PT_BODY, _PT_LOCAL, _PT_RADIUS, _PT_SLICES = _points_table()
+
+
 def lowest_points(body_pos: np.ndarray, body_rot: np.ndarray) -> np.ndarray:
     """Height of the lowest point of each body's geometry (..., 15) (inf for bodies without geoms)."""
-    low = np.full(body_pos.shape[:-1], np.inf)
-    for body, pts, radius in GEOM_POINTS:
-        world_z = body_pos[..., body, None, 2] + np.einsum("...j,kj->...k", body_rot[..., body, 2, :], pts)
-        low[..., body] = np.minimum(low[..., body], world_z.min(-1) - radius)
-    return low
+    lead = body_pos.shape[:-2]
+    pos = body_pos.reshape(-1, spec.NUM_BODIES, 3)
+    rot = body_rot.reshape(-1, spec.NUM_BODIES, 3, 3)
+    z = pos[:, _PT_BODY, 2] + np.einsum("npj,pj->np", rot[:, _PT_BODY, 2, :], _PT_LOCAL) - _PT_RADIUS
+    low = np.full(pos.shape[:2], np.inf)
+    for b, sl in _PT_SLICES.items():
+        low[:, b] = z[:, sl].min(axis=1)
+    return low.reshape(lead + (spec.NUM_BODIES,))
 
 
 def foot_corners(body_pos: np.ndarray, body_rot: np.ndarray, foot: int) -> np.ndarray:
