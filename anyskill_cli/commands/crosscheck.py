@@ -1,4 +1,5 @@
-"""`anyskill crosscheck --motions DIR --out OUT`: the same motions in MuJoCo and PyBullet, and their divergence."""
+"""`anyskill crosscheck --motions DIR | --checkpoint RUN --out OUT`: the same motions in MuJoCo and PyBullet,
+tracked by PD or run by a trained low-level controller, and how far the engines diverge."""
 
 from __future__ import annotations
 
@@ -8,15 +9,20 @@ import argparse
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(
         "crosscheck",
-        help="track a motion library by PD in MuJoCo and PyBullet; report falls, errors and divergence",
+        help="run a motion library (PD tracking, or a policy with --checkpoint) in MuJoCo and PyBullet; "
+        "report falls, errors and divergence",
         description="Start every clip (or the first --clips) from its first reference frame, track it by PD in each "
-        "engine and write OUT/crosscheck.json plus one PNG per clip.",
+        "engine (or, with --checkpoint, act with a trained low-level controller under the clip's latent) and write "
+        "OUT/crosscheck.json plus one PNG per clip.",
     )
-    p.add_argument("--motions", help="motion library directory (made by `anyskill retarget`)")
+    p.add_argument("--motions", help="motion library directory (made by `anyskill retarget`); "
+                   "with --checkpoint, default: the library the run was trained on")
     p.add_argument("--out", help="output directory (default: crosscheck)")
     p.add_argument("--clips", type=int, help="number of clips to check (default: all)")
     p.add_argument("--seconds", type=float, help="seconds of each clip to track (default 4)")
-    p.add_argument("--checkpoint", help="a low-level controller checkpoint (not supported yet)")
+    p.add_argument("--checkpoint", metavar="RUN_DIR_OR_PT",
+                   help="a train-llc run directory or checkpoint .pt: run that policy deterministically under each "
+                   "clip's latent (as play-llc does) instead of PD tracking")
     p.add_argument("--config", help="TOML file with crosscheck settings")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a setting, e.g. --set pb_substeps=4")
     p.set_defaults(func=main)
@@ -32,7 +38,8 @@ def main(args: argparse.Namespace) -> int:
     cfg = load_config(CrosscheckConfig, args.config, overrides)
     report = run(cfg)
     engines = list(cfg.backends)
-    print(f"cross-checked {len(report['clips'])} clips in {', '.join(engines)} -> {cfg.out}/crosscheck.json")
+    what = f"policy {report['checkpoint']['path']}" if report["mode"] == "policy" else "PD tracking"
+    print(f"cross-checked {len(report['clips'])} clips ({what}) in {', '.join(engines)} -> {cfg.out}/crosscheck.json")
     for c in report["clips"]:
         cells = "  ".join(
             f"{b}: fall {e['fall_time_s'] if e['fall_time_s'] is not None else '-'} s, err {e['body_pos_error_m']['mean'] * 100:.1f} cm, "

@@ -1,24 +1,31 @@
-"""`anyskill crosscheck`: the same motions tracked in MuJoCo and PyBullet, and how far they diverge.
+"""`anyskill crosscheck`: the same motions run in MuJoCo and PyBullet, and how far they diverge.
 
-(a) Each clip of a motion library is started from its first reference state and tracked by PD alone
-    (the next reference frame's DoF positions as targets, through the action mapping of DESIGN.md
-    section 4). Per clip and engine: time until the humanoid falls (the env's termination rule) or
-    None, body-position error against the reference over time, root height, foot contact timing
-    against the reference's contact labels, and mean absolute torque; between engines: the body
-    position divergence. Output: OUT/crosscheck.json and OUT/<clip>.png.
-(b) `--checkpoint`: a low-level policy in both engines. Not supported yet (no LLC checkpoint format
-    exists); it fails with a clear message instead of pretending.
+Each clip (the first --clips of the library) starts from its first reference state in every engine
+and runs for --seconds (or to its end), with the actions coming from one of two sources:
+(a) PD tracking (mode "pd"): the next reference frame's DoF positions as targets, through the
+    action mapping of DESIGN.md section 4.
+(b) `--checkpoint` (mode "policy"): a trained low-level controller acting deterministically under
+    the clip's latent z_k (the normalised mean encoding of clip k's windows, as in play-llc), on
+    observations from the env's own function. The env settings are the run's (from its saved
+    TrainLLCConfig); the motions default to the library the run was trained on.
+Per clip and engine: time until the humanoid falls (the env's termination rule) or None,
+body-position error against the reference over time, root height, foot contact timing against the
+reference's contact labels, and mean absolute torque; between engines: the body position
+divergence. Output: OUT/crosscheck.json and OUT/<clip>.png.
 
-Solver settings chosen with it are documented in envs/mujoco_env.py and envs/pybullet_env.py.
+The engine settings (mj_*, pb_*) are the crosscheck's in both modes; solver settings chosen with it
+are documented in envs/mujoco_env.py and envs/pybullet_env.py.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import tempfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any, Callable
 
 import numpy as np
 
@@ -27,14 +34,18 @@ from anyskill_cli.errors import AnyskillError
 
 FOOT_CONTACT_HEIGHT = 0.02  # m: a foot whose lowest point is this close to the floor is in contact
 
+# An action source: (time of the next control step in s, body state now) -> (n, 28) actions in [-1, 1].
+ActionSource = Callable[[float, Any], np.ndarray]
+
 
 @dataclass
 class CrosscheckConfig:
-    motions: str = field("", "motion library directory (library.toml + clips/)")
+    motions: str = field("", "motion library directory (library.toml + clips/); with --checkpoint, default: the run's")
     out: str = field("crosscheck", "output directory for crosscheck.json and one PNG per clip")
     clips: int = field(0, "number of clips to check, in library order (0 = all)")
-    seconds: float = field(4.0, "seconds of each clip to track (clips shorter than this run to their end)")
-    checkpoint: str = field("", "a low-level controller checkpoint to run in both engines (not supported yet)")
+    seconds: float = field(4.0, "seconds of each clip to run (clips shorter than this run to their end)")
+    checkpoint: str = field("", "a train-llc run directory or checkpoint .pt: run that policy under each clip's latent "
+                                "instead of PD tracking")
     backends: list[str] = field(["mujoco", "pybullet"], "engines to compare")
     mj_solver: str = field("newton", "MuJoCo solver (see EnvConfig)")
     mj_iterations: int = field(10, "MuJoCo solver iterations")
@@ -47,18 +58,40 @@ class CrosscheckConfig:
         if self.seconds <= 0:
             raise AnyskillError("--seconds must be positive")
 
+    def engine_settings(self) -> dict[str, Any]:
+        return {"mj_solver": self.mj_solver, "mj_iterations": self.mj_iterations,
+                "pb_substeps": self.pb_substeps, "pb_solver_iterations": self.pb_solver_iterations}
 
-def _track(backend_name: str, cfg: CrosscheckConfig, lib, ids: np.ndarray, steps: int) -> dict[str, np.ndarray]:
-    """PD-track clips `ids` for `steps` control steps in one engine; time series (steps + 1, n, ...)."""
-    from anyskill_cli.envs import EnvConfig, make_env
+
+def pd_actions(lib, ids: np.ndarray) -> ActionSource:
+    """PD tracking: the reference DoF positions at the next control step, as actions."""
+    from anyskill_cli.humanoid import spec
+
+    scale, offset = spec.action_scale_offset()
+
+    def act(t_next: float, st) -> np.ndarray:
+        return (lib.state(ids, np.full(len(ids), t_next)).dof_pos - offset) / scale
+
+    return act
+
+
+def policy_actions(policy, z) -> ActionSource:
+    """A low-level controller's deterministic actions under latents z (n, Z), from the env's observations."""
+    from anyskill_cli.envs import observations as O
+
+    def act(t_next: float, st) -> np.ndarray:
+        return policy.act(O.frames_from_body_state(st)[0], z)
+
+    return act
+
+
+def _track(ecfg, lib, ids: np.ndarray, steps: int, act: ActionSource) -> dict[str, np.ndarray]:
+    """Run clips `ids` from their first reference state for `steps` control steps in the engine of
+    `ecfg`, actions from `act`; time series (steps + 1, n, ...)."""
+    from anyskill_cli.envs import make_env
     from anyskill_cli.envs import observations as O
     from anyskill_cli.envs.base import termination_heights
 
-    ecfg = EnvConfig(
-        backend=backend_name, num_envs=len(ids), num_threads=1, init_ref_prob=1.0, init_fall_prob=0.0,
-        mj_solver=cfg.mj_solver, mj_iterations=cfg.mj_iterations,
-        pb_substeps=cfg.pb_substeps, pb_solver_iterations=cfg.pb_solver_iterations,
-    )
     env = make_env(ecfg, lib)
     try:
         backend = env.backend
@@ -68,7 +101,7 @@ def _track(backend_name: str, cfg: CrosscheckConfig, lib, ids: np.ndarray, steps
         heights = termination_heights(ecfg)
         pos, foot, fell, tau = [], [], [], []
 
-        def record(torque: np.ndarray) -> None:
+        def record(torque: np.ndarray):
             st = backend.body_state()
             low = O.lowest_points(st.body_pos, st.body_rot)
             pos.append(st.body_pos.copy())
@@ -76,13 +109,13 @@ def _track(backend_name: str, cfg: CrosscheckConfig, lib, ids: np.ndarray, steps
             touching = low < ecfg.contact_tolerance
             fell.append(np.any(touching & (st.body_pos[..., 2] < heights), axis=-1))
             tau.append(torque)
+            return st
 
-        record(np.zeros((len(ids), 28)))
+        st = record(np.zeros((len(ids), 28)))
         for k in range(steps):
-            target = lib.state(ids, np.full(len(ids), (k + 1) * dt)).dof_pos
-            a = np.clip((target - env.action_offset) / env.action_scale, -1.0, 1.0)
+            a = np.clip(np.asarray(act((k + 1) * dt, st), dtype=np.float64), -1.0, 1.0)
             backend.step(env.action_offset + env.action_scale * a, ecfg.substeps)
-            record(np.abs(backend.torques()))
+            st = record(np.abs(backend.torques()))
         return {"body_pos": np.array(pos), "foot_contact": np.array(foot), "fallen": np.array(fell), "abs_torque": np.array(tau)}
     finally:
         env.close()
@@ -99,27 +132,101 @@ def _first_true(x: np.ndarray, dt: float, skip: int = 2) -> float | None:
     return None if len(hits) == 0 else round(float((hits[0] + skip) * dt), 4)
 
 
-def run(cfg: CrosscheckConfig) -> dict:
-    """Track the clips in every engine; write OUT/crosscheck.json and OUT/<clip>.png; return the report."""
-    cfg.validate()
-    if cfg.checkpoint:
-        # TODO(llc): load the LLC checkpoint (networks + config JSON), drive both engines with its
-        # actions under a fixed latent per clip, and report the same figures as for PD tracking.
-        raise AnyskillError(
-            f"--checkpoint {cfg.checkpoint}: policy cross-checks are not supported yet (no low-level controller "
-            "checkpoint format exists); run without --checkpoint to cross-check PD tracking of a motion library"
-        )
-    from anyskill_cli.envs.plots import plot_clip
+@dataclass
+class _Setup:
+    """What a run needs besides the config: library, env settings, the action source and labels."""
+
+    lib: Any
+    motions: str
+    env: Any  # EnvConfig (backend filled in per engine)
+    act: ActionSource
+    mode: str
+    checkpoint: dict[str, Any] | None
+    title: str
+
+
+def _clip_ids(lib, clips: int) -> np.ndarray:
+    return np.arange(lib.num_clips if clips <= 0 else min(clips, lib.num_clips))
+
+
+def _pd_setup(cfg: CrosscheckConfig) -> tuple[_Setup, np.ndarray]:
+    from anyskill_cli.envs import EnvConfig
     from anyskill_cli.motion.library import MotionLibrary
 
     lib = MotionLibrary.load(cfg.motions)
-    n = lib.num_clips if cfg.clips <= 0 else min(cfg.clips, lib.num_clips)
-    ids = np.arange(n)
-    from anyskill_cli.envs import EnvConfig
+    ids = _clip_ids(lib, cfg.clips)
+    env = EnvConfig(num_envs=len(ids), num_threads=1, init_ref_prob=1.0, init_fall_prob=0.0, **cfg.engine_settings())
+    return _Setup(lib, cfg.motions, env, pd_actions(lib, ids), "pd", None, "PD tracking"), ids
 
-    dt = EnvConfig().control_dt
-    steps = int(round(min(cfg.seconds, float(lib.durations[:n].max())) / dt))
-    series = {b: _track(b, cfg, lib, ids, steps) for b in cfg.backends}
+
+def load_checkpoint_policy(path: str):
+    """(policy, .pt path) for --checkpoint, checked against the env's observation and action sizes."""
+    from anyskill_cli.envs.interface import AMP_DIM, ENC_FRAMES, NUM_ACTIONS, OBS_DIM
+    from anyskill_cli.llc.checkpoint import load_policy, resolve
+
+    try:
+        ckpt = resolve(path)
+    except AnyskillError as exc:
+        raise AnyskillError(f"--checkpoint: {exc}") from None
+    # Sizes are checked from the description before any weights are loaded into networks.
+    desc = ckpt.with_suffix(".json")
+    arch = json.loads(desc.read_text()).get("arch", {}) if desc.is_file() else {}
+    if arch:
+        actor, enc = arch.get("actor", {}), arch.get("encoder", {})
+        got = (actor.get("obs_dim"), actor.get("num_actions"), enc.get("amp_dim"), enc.get("frames"))
+        want = (OBS_DIM, NUM_ACTIONS, AMP_DIM, ENC_FRAMES)
+        if got != want:
+            raise AnyskillError(
+                f"--checkpoint {ckpt}: its policy takes {got[0]}-d observations, gives {got[1]} actions and encodes "
+                f"{got[3]} x {got[2]} windows, but the env has {want[0]}, {want[1]} and {want[3]} x {want[2]}; "
+                "pass a checkpoint trained by this version of `anyskill train-llc`"
+            )
+    try:
+        policy = load_policy(ckpt)
+    except AnyskillError as exc:
+        raise AnyskillError(f"--checkpoint: {exc}") from None
+    return policy, ckpt
+
+
+def _policy_setup(cfg: CrosscheckConfig) -> tuple[_Setup, np.ndarray]:
+    from anyskill_cli.envs import EnvConfig
+    from anyskill_cli.llc.config import TrainLLCConfig
+    from anyskill_cli.llc.play import PlayLLCConfig, clip_encodings, clip_latents
+    from anyskill_cli.llc.trainer import build_demo_table
+    from anyskill_cli.motion.library import MotionLibrary
+
+    policy, ckpt = load_checkpoint_policy(cfg.checkpoint)
+    saved = policy.meta["config"]
+    motions = cfg.motions or saved.get("motions", "")
+    if not motions:
+        raise AnyskillError(f"--motions DIR is required: the run of {ckpt} does not name its motion library")
+    lib = MotionLibrary.load(motions)
+    ids = _clip_ids(lib, cfg.clips)
+    known = {f.name for f in dataclasses.fields(TrainLLCConfig)}
+    tcfg = TrainLLCConfig(**{k: v for k, v in saved.items() if k in known})
+    # The run's env (as make_llc_env builds it), every env starting from its clip's first frame.
+    env_fields = {f.name for f in dataclasses.fields(EnvConfig)}
+    wanted = dict(tcfg.env_fields(), seed=tcfg.seed, num_envs=len(ids), num_threads=1, init_ref_prob=1.0,
+                  init_fall_prob=0.0, **cfg.engine_settings())
+    env = EnvConfig(**{k: v for k, v in wanted.items() if k in env_fields})
+    table = build_demo_table(lib, env.control_dt)
+    z = clip_latents(clip_encodings(policy, table, PlayLLCConfig().stride))[ids]
+    update = policy.meta.get("counters", {}).get("update")
+    info = {"path": str(ckpt), "update": update}
+    title = f"policy {ckpt.parent.parent.name}/{ckpt.name}" + (f" (update {update})" if update is not None else "")
+    return _Setup(lib, motions, env, policy_actions(policy, z), "policy", info, title), ids
+
+
+def run(cfg: CrosscheckConfig) -> dict:
+    """Run the clips in every engine; write OUT/crosscheck.json and OUT/<clip>.png; return the report."""
+    cfg.validate()
+    from anyskill_cli.envs.plots import plot_clip
+
+    setup, ids = (_policy_setup if cfg.checkpoint else _pd_setup)(cfg)
+    lib, n = setup.lib, len(ids)
+    dt = setup.env.control_dt
+    steps = int(round(min(cfg.seconds, float(lib.durations[ids].max())) / dt))
+    series = {b: _track(dataclasses.replace(setup.env, backend=b), lib, ids, steps, setup.act) for b in cfg.backends}
     times = np.arange(steps + 1) * dt
     ref = lib.state(np.repeat(ids, steps + 1), np.tile(times, n))
     ref_pos = ref.body_pos.reshape(n, steps + 1, -1, 3).transpose(1, 0, 2, 3)
@@ -154,10 +261,13 @@ def run(cfg: CrosscheckConfig) -> dict:
             }
         entry["series"] = {"t": [round(float(t), 4) for t in times[valid]], **{f"{b}_error": [round(float(v), 4) for v in cv["error"]] for b, cv in curves.items()}}
         png = out / f"{lib.names[c]}.png"
-        plot_clip(png, lib.names[c], times[valid], curves, ref_pos[valid, c, 0, 2], ref_contact[valid, c])
+        plot_clip(png, f"{lib.names[c]}  -  {setup.title}", times[valid], curves, ref_pos[valid, c, 0, 2], ref_contact[valid, c])
         entry["plot"] = str(png)
         clips.append(entry)
-    report = {"schema": "anyskill.crosscheck/1", "config": asdict(cfg), "control_dt": dt, "clips": clips, "summary": _summary(clips, list(series))}
+    env = {k: v for k, v in asdict(setup.env).items() if k not in ("backend", "num_envs", "seed")}
+    report = {"schema": "anyskill.crosscheck/1", "mode": setup.mode, "checkpoint": setup.checkpoint,
+              "motions": str(setup.motions), "config": asdict(cfg), "env": env, "control_dt": dt, "clips": clips,
+              "summary": _summary(clips, list(series))}
     _write_json(out / "crosscheck.json", report)
     return report
 

@@ -75,6 +75,13 @@ def clip_encodings(policy: Any, table: Any, stride: int) -> list[Any]:
     return out
 
 
+def clip_latents(encodings: list[Any]) -> Any:
+    """(K, Z) per-clip latents: z_k = normalise(mean of clip k's window encodings (M_k, Z))."""
+    import torch
+
+    return torch.nn.functional.normalize(torch.stack([e.mean(0) for e in encodings]), dim=-1)
+
+
 def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     import numpy as np
     import torch
@@ -112,7 +119,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     enc = clip_encodings(policy, table, cfg.stride)
     bank = torch.cat(enc)
     bank_clip = torch.cat([torch.full((e.shape[0],), k) for k, e in enumerate(enc)])
-    z_clip = torch.nn.functional.normalize(torch.stack([e.mean(0) for e in enc]), dim=-1)
+    z_clip = clip_latents(enc)
     env_clip = torch.arange(k_clips).repeat_interleave(per)
     z = z_clip[env_clip]
 
