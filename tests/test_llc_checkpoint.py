@@ -148,3 +148,6 @@ def test_bad_checkpoints_fail_with_a_clear_message(tmp_path):
     meta.write_text(json.dumps(dict(json.loads(meta.read_text()), schema="anyskill.llc_checkpoint/0")))
     with pytest.raises(AnyskillError, match="schema"):
         checkpoint.load_policy(tmp_path / "run")
+    meta.write_text('{"schema": "anyskill.llc_chec')  # a truncated description
+    with pytest.raises(AnyskillError, match="not valid JSON"):
+        checkpoint.load_policy(tmp_path / "run")

@@ -85,9 +85,14 @@ def load(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
     meta_path = p.with_suffix(".json")
     if not meta_path.is_file():
         raise AnyskillError(f"{p}: its description {meta_path.name} is missing; checkpoints come in .pt + .json pairs")
-    meta = json.loads(meta_path.read_text())
-    if meta.get("schema") != SCHEMA:
-        raise AnyskillError(f"{meta_path}: checkpoint schema {meta.get('schema')!r} is not {SCHEMA!r}; "
+    try:
+        meta = json.loads(meta_path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise AnyskillError(f"{meta_path}: not valid JSON ({exc}); the checkpoint description is damaged, "
+                            "use another checkpoint of the run") from None
+    schema = meta.get("schema") if isinstance(meta, dict) else None
+    if schema != SCHEMA:
+        raise AnyskillError(f"{meta_path}: checkpoint schema {schema!r} is not {SCHEMA!r}; "
                             "retrain with this version of `anyskill train-llc`")
     try:
         tensors = torch.load(p, map_location="cpu", weights_only=True)
