@@ -106,3 +106,33 @@ def test_resume_on_the_real_env_is_bit_for_bit(small_library, tmp_path, capsys):
     assert any(k.startswith(".networks") for k in tensors) and any(k.startswith(".env_state") for k in tensors)
     for k in tensors:
         assert torch.equal(la[k], lb[k]), k
+
+
+def test_max_minutes_stops_cleanly_and_motion_mean_starts_from_the_mean_pose(small_library, tmp_path, capsys):
+    import numpy as np
+
+    from anyskill_cli.humanoid import spec
+    from anyskill_cli.llc.checkpoint import load_policy
+    from anyskill_cli.motion.library import MotionLibrary
+
+    run_dir = tmp_path / "run"
+    rc = main(["train-llc", "--motions", str(small_library), "--config", TINY, "--out", str(run_dir),
+               "--set", "max_updates=50", "--set", "max_minutes=1e-6", "--set", "actor_init=motion_mean"])
+    assert rc == 0  # a time budget is not an error
+    out = capsys.readouterr().out
+    assert "max_minutes reached" in out and "--resume" in out
+    meta = json.loads((run_dir / "checkpoints" / "latest.json").read_text())
+    assert meta["counters"]["update"] == 1  # the first update always runs, then the budget stops it
+
+    # The initial action bias holds the clip-weighted mean DoF positions of the library as PD targets.
+    lib = MotionLibrary.load(small_library)
+    pose = sum(w * lib.state(np.full(64, k), np.linspace(0, lib.durations[k], 64)).dof_pos.mean(0)
+               for k, w in enumerate(lib.weights)) / lib.weights.sum()
+    scale, offset = spec.action_scale_offset()
+    bias = load_policy(run_dir).actor.net[-1].bias.detach().numpy()
+    inside = np.abs((pose - offset) / scale) < 1.0
+    assert inside.sum() >= 20
+    np.testing.assert_allclose((offset + scale * bias)[inside], pose[inside], atol=0.1)  # one update moves it a little
+    assert main(["train-llc", "--motions", str(small_library), "--config", TINY, "--out", str(tmp_path / "bad"),
+                 "--set", "actor_init=mean"]) == 2
+    assert "actor_init" in capsys.readouterr().err

@@ -23,6 +23,7 @@ class TrainLLCConfig:
     resume: str = field("", "run directory or checkpoint to continue from, bit for bit")
     seed: int = field(0, "random seed (networks, actions, latents, buffers, environment)")
     max_updates: int = field(14500, "number of PPO updates to run (the published run is about 14,500)")
+    max_minutes: float = field(0.0, "stop (with a checkpoint, resumable) after this many minutes of this session; 0: no limit")
     threads: int = field(0, "torch CPU threads (0: leave torch's default)")
     backend: str = field("mujoco", "simulation backend passed to make_env")
     # environment (handed to EnvConfig without the env_ prefix, when it has that field)
@@ -44,6 +45,8 @@ class TrainLLCConfig:
     critic_hidden: list[int] = field([1024, 1024, 512], "critic hidden layers")
     disc_hidden: list[int] = field([1024, 1024, 512], "discriminator hidden layers")
     log_std: float = field(-2.9, "fixed action log standard deviation")
+    actor_init: str = field("zero", "initial action means: 'zero' (range centres, as published) or 'motion_mean' "
+                                    "(the PD targets of the library's mean pose)")
     # PPO
     lr: float = field(2e-5, "Adam learning rate (all networks)")
     gamma: float = field(0.99, "discount")
@@ -87,9 +90,11 @@ class TrainLLCConfig:
             if not ok:
                 raise AnyskillError(f"train-llc config: {msg}")
 
+        need(self.actor_init in ("zero", "motion_mean"), f"actor_init must be 'zero' or 'motion_mean', got {self.actor_init!r}")
         need(self.disc_loss in ("ternary", "binary"), f"disc_loss must be 'ternary' or 'binary', got {self.disc_loss!r}")
         need(self.num_envs >= 1 and self.horizon >= 1, "num_envs and horizon must be at least 1")
         need(self.max_updates >= 0, "max_updates must be >= 0")
+        need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")
         need(self.minibatch >= 1 and self.disc_minibatch >= 2, "minibatch >= 1 and disc_minibatch >= 2")
         need(1 <= self.latent_steps_min < self.latent_steps_max, "need 1 <= latent_steps_min < latent_steps_max")
         need(0.0 <= self.replay_fraction <= 1.0, "replay_fraction must be in [0, 1]")

@@ -80,6 +80,9 @@ class Trainer:
         self.demo = DemoBuffer(table, cfg.demo_buffer_size, ENC_FRAMES, DISC_FRAMES)
         self.demo.refresh(cfg.demo_buffer_size, self.gen)
         self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp, z)
+        if cfg.actor_init == "motion_mean":
+            with torch.no_grad():
+                self.actor.net[-1].bias.copy_(torch.as_tensor(mean_pose_action(env), dtype=torch.float32))
         self.explore_p = L.exploration_probs(n, cfg.explore_k) if cfg.explore_k > 0 else torch.ones(n)
         self.counters = {"update": 0, "steps": 0, "episodes": 0, "falls": 0, "seconds": 0.0}
         # Per-env state carried across updates.
@@ -388,10 +391,12 @@ class TrainLLCResult:
     interrupted: bool
     exact_resume: bool
     last: dict[str, float]
+    time_limited: bool = False  # stopped by max_minutes (resumable, not an error)
 
     def summary(self) -> str:
         lines = [f"train-llc: {self.updates} updates, {self.steps} control steps in {self.seconds:.0f} s"
-                 + (" (interrupted; resume with --resume " + str(self.run_dir) + ")" if self.interrupted else "")]
+                 + (" (interrupted; resume with --resume " + str(self.run_dir) + ")" if self.interrupted else "")
+                 + (" (max_minutes reached; continue with --resume " + str(self.run_dir) + ")" if self.time_limited else "")]
         keys = ("reward/disc", "episode/length", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent", "time/steps_per_s")
         lines.append("  last update: " + ", ".join(f"{k}={self.last[k]:.3g}" for k in keys if k in self.last))
         lines.append(f"  run directory: {self.run_dir}")
@@ -413,6 +418,26 @@ def code_version() -> str:
     except (OSError, subprocess.TimeoutExpired):
         pass
     return __version__
+
+
+def mean_pose_action(env: Any) -> np.ndarray:
+    """The action (28,) whose PD targets are the motion library's mean DoF positions (clip-weighted).
+
+    Used as the actor's initial output bias (`actor_init = "motion_mean"`): the first policy then
+    holds the library's average pose instead of the range centres (knees half bent).
+    """
+    from anyskill_cli.humanoid import spec
+
+    lib = getattr(env, "motion_lib", None)
+    if lib is None:
+        raise AnyskillError("actor_init = 'motion_mean' needs an environment with a motion library")
+    scale, offset = spec.action_scale_offset()
+    pose = np.zeros(spec.NUM_DOFS)
+    for k in range(lib.num_clips):
+        times = np.linspace(0.0, float(lib.durations[k]), 64)
+        pose += lib.weights[k] * lib.state(np.full(len(times), k), times).dof_pos.mean(axis=0)
+    pose /= float(np.sum(lib.weights))
+    return np.clip((pose - offset) / scale, -1.0, 1.0)
 
 
 def build_demo_table(lib: Any, control_dt: float) -> DemoTable:
@@ -530,10 +555,14 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
     last: dict[str, float] = {}
     ckpt: Path | None = None
     t0 = time.perf_counter()
+    timed_out = False
     try:
         with Progress(max(cfg.max_updates - start_update, 0) * steps_per_update, "train-llc", "steps",
                       enabled=None if cfg.progress else False) as bar:
             while trainer.counters["update"] < cfg.max_updates and not stop["requested"]:
+                if cfg.max_minutes and time.perf_counter() - t0 >= 60.0 * cfg.max_minutes:
+                    timed_out = True
+                    break
                 last = trainer.update()
                 u = trainer.counters["update"]
                 if u % cfg.log_every == 0 or u == cfg.max_updates:
@@ -556,4 +585,4 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
         if callable(close):
             close()
     return TrainLLCResult(run_dir, ckpt, metrics_path, plot_path, trainer.counters["update"], trainer.counters["steps"],
-                          time.perf_counter() - t0, stop["requested"], exact, last)
+                          time.perf_counter() - t0, stop["requested"], exact, last, timed_out)
