@@ -89,3 +89,20 @@ def test_bundled_clips_are_reproducible(tmp_path):
     subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, env=env)
     for f in BUNDLED.glob("*.bvh"):
         assert (tmp_path / f.name).read_text() == f.read_text(), f"{f.name} differs: run python motions/generate_default.py"
+
+
+def test_render_sheet_shows_each_clip_as_a_row(tmp_path, bundled_library):
+    """`motions render --sheet`: six frames in one row; the frames differ (the clip moves)."""
+    import cv2
+
+    out = tmp_path / "wave.png"
+    res = anyskill("motions", "render", str(bundled_library / "clips" / "wave.npz"), "--out", str(tmp_path / "w.mp4"),
+                   "--width", "160", "--height", "120", "--sheet", str(out))
+    if res.returncode != 0 and "OpenGL" in res.stderr:
+        pytest.skip("no offscreen OpenGL on this machine")
+    assert res.returncode == 0, res.stderr
+    img = cv2.imread(str(out))
+    assert img.shape == (240, 6 * 240, 3)
+    tiles = [img[40:, k * 240:(k + 1) * 240].astype(float) for k in range(6)]
+    assert max(abs(t - tiles[0]).mean() for t in tiles[1:]) > 0.2  # a still pose gives 0 (times are cropped off)
+    assert not list(tmp_path.glob("*.tmp.png"))

@@ -40,6 +40,7 @@ class PlayLLCResult:
     out: Path
     info: dict[str, Any]
     videos: list[Path]
+    sheet: Path | None = None
 
     def summary(self) -> str:
         r = self.info["retrieval"]
@@ -49,6 +50,8 @@ class PlayLLCResult:
             lines.append(f"  {name[:40]:40s} acc {c['accuracy']:.2f}  cos own {c['cos_own']:.2f} / other {c['cos_other']:.2f}"
                          f"  fell {c['falls']}/{self.info['envs_per_clip']}")
         lines.append(f"  videos: {len(self.videos)} in {self.out}" if self.videos else "  videos: none")
+        if self.sheet:
+            lines.append(f"  sheet:  {self.sheet} (reference and policy frames per clip)")
         lines.append(f"  report: {self.out / 'eval_info.json'}")
         return "\n".join(lines)
 
@@ -80,6 +83,22 @@ def clip_latents(encodings: list[Any]) -> Any:
     import torch
 
     return torch.nn.functional.normalize(torch.stack([e.mean(0) for e in encodings]), dim=-1)
+
+
+def _write_sheet(lib: Any, rollouts: Any, dt: float, path: Path, clips: int) -> Path:
+    """Contact sheet: per clip, a row of the reference motion and a row of the policy under its latent."""
+    import numpy as np
+
+    from anyskill_cli.envs.observations import qpos_qvel_from_state
+    from anyskill_cli.render.playback import render_sheet
+
+    rows, labels = [], []
+    for k in range(clips):
+        times = np.arange(0.0, float(lib.durations[k]) + 1e-9, dt)
+        rows.append(qpos_qvel_from_state(lib.state(np.full(len(times), k), times))[0])
+        rows.append(rollouts[:, k])
+        labels += [f"reference {lib.names[k]}", f"policy z({lib.names[k]})"]
+    return render_sheet(rows, 1.0 / dt, path, frames=8, size=200, labels=labels)
 
 
 def run(cfg: PlayLLCConfig) -> PlayLLCResult:
@@ -161,6 +180,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
         env.close()
 
     videos: list[Path] = []
+    sheet: Path | None = None
     if want_video and qpos_log:
         from anyskill_cli.render.playback import HumanoidRenderer
         from anyskill_cli.render.video import VideoWriter
@@ -177,6 +197,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
                 videos.append(path)
         finally:
             renderer.close()
+        sheet = _write_sheet(lib, frames, float(env.control_dt), out / "sheet.png", min(k_clips, cfg.max_videos))
 
     c = counts.clamp(min=1)
     per_clip = {lib.names[k]: {"accuracy": float(hits[k] / c[k]), "windows": int(counts[k]),
@@ -188,7 +209,8 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
         "envs_per_clip": per, "counters": policy.meta.get("counters", {}),
         "retrieval": {"accuracy": float(hits.sum()) / total if total else float("nan"), "chance": 1.0 / k_clips,
                       "windows": int(total)},
-        "per_clip": per_clip, "videos": [str(v) for v in videos], "config": dataclasses.asdict(cfg),
+        "per_clip": per_clip, "videos": [str(v) for v in videos],
+        "sheet": str(sheet) if sheet else None, "config": dataclasses.asdict(cfg),
     }
     (out / "eval_info.json").write_text(json.dumps(info, indent=2))
-    return PlayLLCResult(out, info, videos)
+    return PlayLLCResult(out, info, videos, sheet)

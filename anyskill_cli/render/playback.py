@@ -62,21 +62,34 @@ def render_clip(clip, out: str | Path, width: int = 640, height: int = 480) -> P
 
 def render_strip(clip, out: str | Path, frames: int = 6, size: int = 240) -> Path:
     """A PNG contact sheet: `frames` evenly spaced frames of the clip side by side."""
+    return render_sheet([clip_qpos(clip)], clip.fps, out, frames, size)
+
+
+def render_sheet(rows: list[np.ndarray], fps: float, out: str | Path, frames: int = 6, size: int = 240,
+                 labels: list[str] | None = None) -> Path:
+    """A PNG contact sheet: for each qpos sequence (T, 35) in `rows`, `frames` evenly spaced frames
+    side by side (times shown on each tile, an optional label on the first); rows stacked."""
     import cv2
 
     r = HumanoidRenderer(size, size, distance=3.0)
+    lines = []
     try:
-        qpos = clip_qpos(clip)
-        idx = np.linspace(0, len(qpos) - 1, frames).round().astype(int)
-        tiles = []
-        for i in idx:
-            r._look = None
-            img = r.render_qpos(qpos[i]).copy()
-            cv2.putText(img, f"{i / clip.fps:.1f}s", (6, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (20, 20, 20), 1)
-            tiles.append(img)
+        for k, qpos in enumerate(rows):
+            idx = np.linspace(0, len(qpos) - 1, frames).round().astype(int)
+            tiles = []
+            for j, i in enumerate(idx):
+                r._look = None
+                img = r.render_qpos(qpos[i]).copy()
+                cv2.putText(img, f"{i / fps:.1f}s", (6, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (20, 20, 20), 1)
+                if labels and j == 0:
+                    cv2.putText(img, labels[k][:28], (6, size - 10), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (20, 20, 20), 1)
+                tiles.append(img)
+            lines.append(np.concatenate(tiles, axis=1))
     finally:
         r.close()
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    cv2.imwrite(str(out), cv2.cvtColor(np.concatenate(tiles, axis=1), cv2.COLOR_RGB2BGR))
+    tmp = out.with_name(out.stem + ".tmp" + out.suffix)
+    cv2.imwrite(str(tmp), cv2.cvtColor(np.concatenate(lines, axis=0), cv2.COLOR_RGB2BGR))
+    tmp.replace(out)
     return out
