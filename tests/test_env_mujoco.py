@@ -210,3 +210,35 @@ def test_saved_state_continues_bit_for_bit(small_library):
         np.testing.assert_array_equal(i1["terminated"], i2["terminated"])
     assert any(d.any() for _, _, d, _ in first)  # the window covers resets too
     env.close()
+
+
+def test_step_frames_and_histories_match_a_naive_recomputation(lib):
+    # step computes the frames of the stepped and the restarted characters in one batch and builds
+    # new history arrays each step; compare with frames computed afresh and a naively shifted history.
+    env = _env(5, lib, init_ref_prob=0.4, init_fall_prob=0.2, num_fall_states=4, fall_drop_steps=20, episode_length=15,
+               recovery_episode_prob=0.5, recovery_steps=5, random_heading=True, seed=7)
+    obs = env.reset()
+    hist = obs["amp_hist60"].copy()
+    rng = np.random.default_rng(0)
+    held, dones = [], 0
+    for t in range(150):
+        obs, _, done, info = env.step(rng.uniform(-1, 1, (5, 28)))
+        fin = info["final_obs"]
+        hist = np.concatenate([hist[:, 1:], fin["amp"][:, None]], axis=1)  # before the auto-reset
+        np.testing.assert_array_equal(fin["amp_hist60"], hist)
+        np.testing.assert_array_equal(fin["amp_hist10"], hist[:, -10:])
+        fresh_obs, fresh_amp = O.frames_from_body_state(env.backend.body_state())  # after it
+        np.testing.assert_array_equal(obs["obs"], fresh_obs)
+        np.testing.assert_array_equal(obs["amp"], fresh_amp)
+        np.testing.assert_array_equal(obs["amp_hist60"][~done], hist[~done])
+        np.testing.assert_array_equal(fin["obs"][~done], obs["obs"][~done])
+        np.testing.assert_array_equal(obs["amp_hist10"], obs["amp_hist60"][:, -10:])
+        hist = obs["amp_hist60"].copy()
+        dones += int(done.sum())
+        if t % 10 == 0:
+            held.append((obs, {k: v.copy() for k, v in obs.items()}))
+    assert dones > 20
+    for handed_out, copy in held:  # arrays handed out earlier are never modified
+        for key in copy:
+            np.testing.assert_array_equal(handed_out[key], copy[key])
+    env.close()

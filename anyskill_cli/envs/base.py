@@ -6,6 +6,13 @@ Termination (DESIGN.md section 4): a non-foot body whose geometry touches the fl
 within `contact_tolerance`) while its origin is below `termination_height` (`head_termination_height`
 for the head), after `termination_grace_steps` control steps. It is computed from the kinematic
 state, so both engines (and reference motions) are judged by the same rule.
+
+A step: the backend steps, terminations and timeouts are judged on the new body states, done envs
+are placed at new initial states, and then the frames of the N stepped characters (which become
+info["final_obs"]) and of the k restarted ones are computed in one batched call. Observation arrays
+are new each step and never modified once handed out. The histories are shifted into new arrays:
+the dict needs an ordered (N, 60, 125) array each step, one full copy from any layout, so a ring
+buffer would only swap that copy for a gather.
 """
 
 from __future__ import annotations
@@ -28,7 +35,9 @@ class Backend(Protocol):
 
     def step(self, targets: np.ndarray, substeps: int) -> None: ...
 
-    def body_state(self, ids: np.ndarray | None = None) -> O.BodyState: ...
+    def body_state(self, ids: np.ndarray | None = None) -> O.BodyState:
+        """States of all envs or of `ids` in new arrays, which later steps and resets leave alone."""
+        ...
 
     def torques(self) -> np.ndarray: ...
 
@@ -47,6 +56,11 @@ def fallen(st: O.BodyState, heights: np.ndarray, tolerance: float) -> np.ndarray
     """(n,) bool: some non-foot body touches the floor below its termination height."""
     touching = O.lowest_points(st.body_pos, st.body_rot) < tolerance
     return np.any(touching & (st.body_pos[..., 2] < heights), axis=-1)
+
+
+def _concat_states(a: O.BodyState, b: O.BodyState) -> O.BodyState:
+    """The states of a's characters followed by b's."""
+    return O.BodyState(*(np.concatenate([x, y]) for x, y in zip(vars(a).values(), vars(b).values())))
 
 
 class HumanoidVecEnv:
@@ -77,7 +91,7 @@ class HumanoidVecEnv:
         self._obs = np.zeros((n, OBS_DIM), np.float32)
         self._amp = np.zeros((n, AMP_DIM), np.float32)
         self._hist = np.zeros((n, ENC_FRAMES, AMP_DIM), np.float32)
-        self._state: O.BodyState | None = None
+        self._view = self._frames_view()
         self._needs_reset = True
 
     # --- interface -------------------------------------------------------------------------------
@@ -91,12 +105,9 @@ class HumanoidVecEnv:
         return self.observe()
 
     def observe(self) -> dict[str, np.ndarray]:
-        return {
-            "obs": self._obs,
-            "amp": self._amp,
-            "amp_hist10": np.ascontiguousarray(self._hist[:, -DISC_FRAMES:]),
-            "amp_hist60": self._hist,
-        }
+        # The arrays are shared by every dict handed out for the same state and never modified:
+        # each step and reset makes new ones.
+        return dict(self._view)
 
     def step(self, actions: np.ndarray) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, dict[str, Any]]:
         if self._needs_reset:
@@ -104,11 +115,6 @@ class HumanoidVecEnv:
         a = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
         self.backend.step(self.action_offset + self.action_scale * a, self.cfg.substeps)
         st = self.backend.body_state()
-        self._state = st
-        obs, amp = O.frames_from_body_state(st)
-        # New arrays every step: observations handed out earlier are never modified.
-        self._obs, self._amp = obs, amp
-        self._hist = np.concatenate([self._hist[:, 1:], amp[:, None]], axis=1)
         self.progress += 1
 
         fell = fallen(st, self._heights, self.cfg.contact_tolerance) & (self.progress > self.cfg.termination_grace_steps)
@@ -130,19 +136,40 @@ class HumanoidVecEnv:
         info: dict[str, Any] = {
             "terminated": terminated,
             "timeout": timeout,
-            "final_obs": self.observe(),
             "episode_length": self.progress.copy(),
             "recovering": self.recovery > 0,
         }
+        # Envs that are done start their next episode now, and the frames of the N stepped
+        # characters and of the k restarted ones come from one batched call: at these sizes a
+        # call's cost hardly depends on how many characters it covers.
         ids = np.flatnonzero(done)
-        if len(ids):
-            self.reset_idx(ids)
+        n, k = self.num_envs, len(ids)
+        starts = self._start_episodes(ids) if k else None
+        if k:
+            st = _concat_states(st, self.backend.body_state(ids))
+        obs, amp = O.frames_from_body_state(st)
+        self._obs, self._amp = obs[:n], amp[:n]
+        self._hist = np.concatenate([self._hist[:, 1:], amp[:n, None]], axis=1)
+        self._view = self._frames_view()
+        info["final_obs"] = self.observe()
+        if k:
+            self._write_starts(ids, obs[n:], amp[n:], starts)
         return self.observe(), np.zeros(self.num_envs, np.float32), done, info
 
     def reset_idx(self, ids: np.ndarray) -> None:
         ids = np.asarray(ids, dtype=np.int64)
         if len(ids) == 0:
             return
+        starts = self._start_episodes(ids)
+        obs, amp = O.frames_from_body_state(self.backend.body_state(ids))
+        self._write_starts(ids, obs, amp, starts)
+
+    def _start_episodes(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """Place characters `ids` (k,) at new initial states and reset their counters.
+
+        Returns is_ref (k,) and, when some start from a reference motion, their histories
+        (k, 60, 125) taken from the clip (valid where is_ref).
+        """
         k = len(ids)
         p_ref = self.cfg.init_ref_prob if self.motion_lib is not None else 0.0
         p_fall = self.cfg.init_fall_prob if self.fall_states is not None else 0.0
@@ -164,20 +191,36 @@ class HumanoidVecEnv:
             yaw = self.rng.uniform(-np.pi, np.pi, len(f)) if self.cfg.random_heading else np.zeros(len(f))
             qpos[f], qvel[f] = resets.rotate_about_z(qp, qv, yaw)
         self.backend.set_state(ids, qpos, qvel)
-        st = self.backend.body_state(ids)
-        obs, amp = O.frames_from_body_state(st)
+        self.progress[ids] = 0
+        self.recovery[ids] = np.where(is_fall, self.cfg.recovery_steps, 0)
+        self._had_recovery[ids] = is_fall
+        self._needs_reset = False
+        return is_ref, hist
+
+    def _write_starts(self, ids: np.ndarray, obs: np.ndarray, amp: np.ndarray, starts: tuple) -> None:
+        """Put the first frames (k, ...) of restarted envs `ids` into new observation arrays.
+
+        A standing or fall start repeats its first motion frame through the history; a reference
+        start keeps the clip's frames from `_start_episodes`.
+        """
+        is_ref, hist = starts
         if hist is None:
-            hist = np.empty((k, ENC_FRAMES, AMP_DIM), np.float32)
+            hist = np.empty((len(ids), ENC_FRAMES, AMP_DIM), np.float32)
         static = ~is_ref
         hist[static] = amp[static, None]
         self._obs = self._obs.copy()
         self._amp = self._amp.copy()
         self._hist = self._hist.copy()
         self._obs[ids], self._amp[ids], self._hist[ids] = obs, amp, hist
-        self.progress[ids] = 0
-        self.recovery[ids] = np.where(is_fall, self.cfg.recovery_steps, 0)
-        self._had_recovery[ids] = is_fall
-        self._needs_reset = False
+        self._view = self._frames_view()
+
+    def _frames_view(self) -> dict[str, np.ndarray]:
+        return {
+            "obs": self._obs,
+            "amp": self._amp,
+            "amp_hist10": np.ascontiguousarray(self._hist[:, -DISC_FRAMES:]),
+            "amp_hist60": self._hist,
+        }
 
     def close(self) -> None:
         self.backend.close()
@@ -230,6 +273,7 @@ class HumanoidVecEnv:
         self.recovery[:] = state["recovery"]
         self._had_recovery[:] = state["had_recovery"]
         self._obs, self._amp, self._hist = (np.array(state[k], dtype=np.float32) for k in ("obs", "amp", "hist"))
+        self._view = self._frames_view()
         self.rng.bit_generator.state = json.loads(state["rng"])
         self._needs_reset = bool(state["needs_reset"])
         if "fall_qpos" in state:
@@ -249,4 +293,5 @@ class HumanoidVecEnv:
         self._obs, self._amp, self._hist = self._obs.copy(), self._amp.copy(), self._hist.copy()
         self._obs[ids], self._amp[ids] = obs, amp
         self._hist[ids] = np.concatenate([self._hist[ids, 1:], amp[:, None]], axis=1)
+        self._view = self._frames_view()
         self._needs_reset = False

@@ -12,6 +12,10 @@ kinematics MuJoCo already computed can be read back. Each physics step is split 
 mj_step2 (actuation, constraints, integration) followed by mj_step1 (kinematics, collision and
 velocities of the new state): the same work as mj_step, but afterwards xpos, xmat and cvel describe
 the current state, so observations need no numpy forward kinematics and no extra mj_forward.
+What a thread does per env besides physics holds the GIL, so it is kept to a few copies: ctrl in,
+the divergence warning and six arrays (qpos, qvel, xpos, xmat, cvel, subtree_com) out, through
+numpy views of each MjData made once (the bindings build a new view on every attribute access,
+which costs more than the copy). Torques are read from the MjData only when asked.
 
 Solver settings (chosen with `anyskill crosscheck` on the retargeted walk / wave / bow clips and
 `anyskill bench sim`): Newton, 10 iterations, 10 line-search iterations, the file's defaults.
@@ -71,7 +75,8 @@ class MuJoCoBackend:
         self.model = load_model(cfg)
         self.datas = [mujoco.MjData(self.model) for _ in range(n)]
         self.num_threads = default_threads(n, cfg.num_threads)
-        self._chunks = [c for c in np.array_split(np.arange(n), self.num_threads) if len(c)]
+        bounds = np.linspace(0, n, self.num_threads + 1).round().astype(int)
+        self._chunks = [(int(lo), int(hi)) for lo, hi in zip(bounds[:-1], bounds[1:]) if hi > lo]
         self._pool = ThreadPoolExecutor(self.num_threads) if self.num_threads > 1 else None
         nb = spec.NUM_BODIES
         self.qpos = np.zeros((n, O.NQ))
@@ -80,44 +85,47 @@ class MuJoCoBackend:
         self._xmat = np.zeros((n, nb, 9))
         self._cvel = np.zeros((n, nb, 6))
         self._com = np.zeros((n, 3))
-        self._tau = np.zeros((n, spec.NUM_DOFS))
         # MuJoCo resets a diverging MjData to the model's default state and counts a warning;
         # such envs are flagged so the env terminates them instead of trusting the teleport.
         self.unstable = np.zeros(n, dtype=bool)
         self._badqacc = int(mujoco.mjtWarning.mjWARN_BADQACC)
+        # Views into each MjData and into row i of the (N, ...) arrays, made once: building a view
+        # through the bindings costs more than the copy, and these copies run under the GIL.
+        self._ctrl = [d.ctrl for d in self.datas]
+        self._warnings = [d.warning.number for d in self.datas]
+        self._copies = [
+            tuple(zip((self.qpos[i], self.qvel[i], self._xpos[i], self._xmat[i], self._cvel[i], self._com[i]),
+                      (d.qpos, d.qvel, d.xpos[1:], d.xmat[1:], d.cvel[1:], d.subtree_com[1])))
+            for i, d in enumerate(self.datas)
+        ]
         for i, d in enumerate(self.datas):
             mujoco.mj_step1(self.model, d)
-            self._read(i, d)
+            self._read(i)
 
-    def _read(self, i: int, d) -> None:
-        self.qpos[i] = d.qpos
-        self.qvel[i] = d.qvel
-        self._xpos[i] = d.xpos[1:]
-        self._xmat[i] = d.xmat[1:]
-        self._cvel[i] = d.cvel[1:]
-        self._com[i] = d.subtree_com[1]
-        self._tau[i] = d.actuator_force + d.qfrc_damper[6:]  # PD = kp actuator + kd joint damping
+    def _read(self, i: int) -> None:
+        for dst, src in self._copies[i]:
+            dst[...] = src
 
-    def _map(self, fn, ids: np.ndarray | None = None) -> None:
-        if ids is not None:
-            fn(ids)
-        elif self._pool is None:
-            fn(np.arange(self.num_envs))
-        else:  # the calling thread takes the first chunk instead of idling
-            futures = [self._pool.submit(fn, c) for c in self._chunks[1:]]
-            fn(self._chunks[0])
-            for f in futures:
-                f.result()
+    def _map(self, fn) -> None:
+        """fn(lo, hi) over the env ranges of the threads; the calling thread takes the first range."""
+        if self._pool is None:
+            fn(0, self.num_envs)
+            return
+        futures = [self._pool.submit(fn, lo, hi) for lo, hi in self._chunks[1:]]
+        fn(*self._chunks[0])
+        for f in futures:
+            f.result()
 
     def step(self, targets: np.ndarray, substeps: int) -> None:
         mj = self._mj
         m, datas, step1, step2, bad = self.model, self.datas, mj.mj_step1, mj.mj_step2, self._badqacc
+        ctrl, warnings, unstable, read = self._ctrl, self._warnings, self.unstable, self._read
         middle = substeps - 1
 
-        def work(chunk: np.ndarray) -> None:
-            for i in chunk:
+        def work(lo: int, hi: int) -> None:
+            for i in range(lo, hi):
                 d = datas[i]
-                d.ctrl[:] = targets[i]
+                ctrl[i][...] = targets[i]
                 # (step2 step1) x substeps, regrouped as step2, mj_step x (substeps - 1), step1:
                 # the same sequence of stages, but the middle ones run as mj_step, which scales
                 # better across threads (measured 2.0x vs 1.55x on 2 cores).
@@ -125,8 +133,8 @@ class MuJoCoBackend:
                 if middle > 0:
                     mj.mj_step(m, d, middle)
                 step1(m, d)
-                self.unstable[i] = d.warning[bad].number > 0
-                self._read(i, d)
+                unstable[i] = warnings[i][bad] > 0
+                read(i)
 
         self._map(work)
 
@@ -143,7 +151,7 @@ class MuJoCoBackend:
                 d.qvel[:] = qvel[k]
                 mj.mj_step1(self.model, d)
                 self.unstable[i] = False
-                self._read(i, d)
+                self._read(i)
 
         if self._pool is None or len(ids) < 8:
             work(np.arange(len(ids)))
@@ -169,28 +177,38 @@ class MuJoCoBackend:
         for i, d in enumerate(self.datas):
             mj.mj_setState(self.model, d, np.asarray(state["physics"][i], dtype=np.float64), what)
             mj.mj_step1(self.model, d)  # derived quantities of the restored state, as after a step
-            self._read(i, d)
+            self._read(i)
         self.unstable[:] = state["unstable"]
 
     def qpos_qvel(self) -> tuple[np.ndarray, np.ndarray]:
         return self.qpos.copy(), self.qvel.copy()
 
     def torques(self) -> np.ndarray:
-        """Actuator torques (N, 28) of the last physics step."""
-        return self._tau.copy()
+        """Actuator torques (N, 28) of the last physics step (PD = kp actuator + kd joint damping).
+
+        Read from the MjData when asked: nothing changes them between steps, resets and restores.
+        """
+        return np.stack([d.actuator_force + d.qfrc_damper[6:] for d in self.datas])
 
     def body_state(self, ids: np.ndarray | None = None) -> O.BodyState:
+        """Body states of all envs or of `ids`, as new arrays (later steps do not change them)."""
         sel = slice(None) if ids is None else ids
-        pos = self._xpos[sel]
-        rot = self._xmat[sel].reshape(pos.shape[0], spec.NUM_BODIES, 3, 3)
+        pos = self._xpos[sel].copy()
+        rot = self._xmat[sel].reshape(pos.shape[0], spec.NUM_BODIES, 3, 3)  # a copy where ids select
+        if ids is None:
+            rot = rot.copy()
         cvel = self._cvel[sel]
-        ang = cvel[..., :3]
-        # cvel is the spatial velocity at the subtree centre of mass; move it to each body origin.
-        lin = cvel[..., 3:] + np.cross(ang, pos - self._com[sel][:, None])
+        ang = cvel[..., :3].copy()
+        # cvel is the spatial velocity at the subtree centre of mass; move it to each body origin:
+        # lin = v + ang x (pos - com), the cross product written out (np.cross costs 4x more here).
+        r = pos - self._com[sel][:, None]
+        lin = cvel[..., 3:].copy()
+        lin[..., 0] += ang[..., 1] * r[..., 2] - ang[..., 2] * r[..., 1]
+        lin[..., 1] += ang[..., 2] * r[..., 0] - ang[..., 0] * r[..., 2]
+        lin[..., 2] += ang[..., 0] * r[..., 1] - ang[..., 1] * r[..., 0]
         rp = rot[:, _PARENTS_OF_JOINTS]
         joint_rot = np.swapaxes(rp, -1, -2) @ rot[:, O.JOINT_BODY_IDS]
-        qpos, qvel = self.qpos[sel], self.qvel[sel]
-        return O.BodyState(pos, rot, lin, ang.copy(), joint_rot, qpos[:, 7:].copy(), qvel[:, 6:].copy())
+        return O.BodyState(pos, rot, lin, ang, joint_rot, self.qpos[sel, 7:].copy(), self.qvel[sel, 6:].copy())
 
     def close(self) -> None:
         if self._pool is not None:

@@ -50,7 +50,6 @@ def _levels() -> list[np.ndarray]:
 
 _LEVELS = _levels()
 _KEY = np.array(spec.KEY_BODY_IDS)
-_NON_ROOT = np.arange(1, spec.NUM_BODIES)
 
 
 @dataclass
@@ -135,21 +134,42 @@ def tan_norm_in_heading(c: np.ndarray, s: np.ndarray, rot: np.ndarray) -> np.nda
     return np.concatenate([to_heading(c, s, rot[..., :, 0]), to_heading(c, s, rot[..., :, 2])], axis=-1)
 
 
+def _heading_into(out: np.ndarray, c: np.ndarray, s: np.ndarray, v: np.ndarray) -> None:
+    """`to_heading` of v (n, k, 3) written into out (n, k, 3), e.g. a float32 view of a frame."""
+    c = c[:, None]
+    s = s[:, None]
+    out[..., 0] = c * v[..., 0] + s * v[..., 1]
+    out[..., 1] = -s * v[..., 0] + c * v[..., 1]
+    out[..., 2] = v[..., 2]
+
+
+def _tan_norm_vectors(out: np.ndarray, rot: np.ndarray) -> None:
+    """The two columns of rotations (n, k, 3, 3) that the tan-norm keeps, into out (n, 2k, 3)."""
+    pairs = out.reshape(out.shape[0], out.shape[1] // 2, 2, 3)
+    pairs[:, :, 0] = rot[..., :, 0]
+    pairs[:, :, 1] = rot[..., :, 2]
+
+
+_NB = spec.NUM_BODIES
+
+
 def policy_obs(body_pos: np.ndarray, body_rot: np.ndarray, body_lin_vel: np.ndarray, body_ang_vel: np.ndarray) -> np.ndarray:
-    """The 223-d policy / critic observation (n, 223) from world body states (n, 15, ...)."""
+    """The 223-d policy / critic observation (n, 223) from world body states (n, 15, ...).
+
+    Everything after the root height is 74 vectors in the heading frame, so they are gathered
+    into one (n, 74, 3) array and turned once, straight into the float32 output.
+    """
     n = body_pos.shape[0]
     c, s = heading_cos_sin(body_rot[:, 0])
-    rel = to_heading(c, s, body_pos[:, _NON_ROOT] - body_pos[:, :1])
-    return np.concatenate(
-        [
-            body_pos[:, 0, 2:3],
-            rel.reshape(n, -1),
-            tan_norm_in_heading(c, s, body_rot).reshape(n, -1),
-            to_heading(c, s, body_lin_vel).reshape(n, -1),
-            to_heading(c, s, body_ang_vel).reshape(n, -1),
-        ],
-        axis=-1,
-    ).astype(np.float32)
+    v = np.empty((n, 74, 3))
+    v[:, : _NB - 1] = body_pos[:, 1:] - body_pos[:, :1]
+    _tan_norm_vectors(v[:, _NB - 1 : 3 * _NB - 1], body_rot)
+    v[:, 3 * _NB - 1 : 4 * _NB - 1] = body_lin_vel
+    v[:, 4 * _NB - 1 :] = body_ang_vel
+    out = np.empty((n, OBS_DIM), np.float32)
+    out[:, 0] = body_pos[:, 0, 2]
+    _heading_into(out[:, 1:].reshape(n, 74, 3), c, s, v)
+    return out
 
 
 def joint_rotations(dof_pos: np.ndarray) -> np.ndarray:
@@ -168,18 +188,21 @@ def amp_frame(
     """
     n = root_pos.shape[0]
     c, s = heading_cos_sin(root_rot)
-    return np.concatenate(
-        [
-            root_pos[:, 2:3],
-            tan_norm_in_heading(c, s, root_rot),
-            to_heading(c, s, root_lin_vel),
-            to_heading(c, s, root_ang_vel),
-            np.concatenate([joint_rot[..., :, 0], joint_rot[..., :, 2]], axis=-1).reshape(n, -1),
-            dof_vel,
-            to_heading(c, s, key_pos - root_pos[:, None]).reshape(n, -1),
-        ],
-        axis=-1,
-    ).astype(np.float32)
+    out = np.empty((n, AMP_DIM), np.float32)
+    out[:, 0] = root_pos[:, 2]
+    # The heading-frame parts, as vectors: root tan-norm (2), velocities (2), hands and feet (4).
+    v = np.empty((n, 8, 3))
+    _tan_norm_vectors(v[:, :2], root_rot[:, None])
+    v[:, 2] = root_lin_vel
+    v[:, 3] = root_ang_vel
+    v[:, 4:] = key_pos - root_pos[:, None]
+    h = np.empty((n, 8, 3))
+    _heading_into(h, c, s, v)
+    out[:, 1:13] = h[:, :4].reshape(n, 12)
+    _tan_norm_vectors(out[:, 13:85].reshape(n, 24, 3), joint_rot)
+    out[:, 85:113] = dof_vel
+    out[:, 113:] = h[:, 4:].reshape(n, 12)
+    return out
 
 
 def frames_from_body_state(st: BodyState) -> tuple[np.ndarray, np.ndarray]:

@@ -214,8 +214,9 @@ class PyBulletBackend:
         return self._tau.copy()
 
     def body_state(self, ids: np.ndarray | None = None) -> O.BodyState:
-        sel = slice(None) if ids is None else ids
-        return O.body_state(self.qpos[sel], self.qvel[sel])
+        if ids is None:  # copies: the env keeps a state across the resets that follow a step
+            return O.body_state(self.qpos.copy(), self.qvel.copy())
+        return O.body_state(self.qpos[ids], self.qvel[ids])
 
     def close(self) -> None:
         for c in self.clients:

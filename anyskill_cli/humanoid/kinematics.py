@@ -73,6 +73,8 @@ def _points_table() -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[int, slice
 
 
 _PT_BODY, _PT_LOCAL, _PT_RADIUS, _PT_SLICES = _points_table()
+_PT_OWNERS = np.array(list(_PT_SLICES))
+_PT_STARTS = np.array([sl.start for sl in _PT_SLICES.values()])
 
 
 def lowest_points(body_pos: np.ndarray, body_rot: np.ndarray) -> np.ndarray:
@@ -82,8 +84,7 @@ def lowest_points(body_pos: np.ndarray, body_rot: np.ndarray) -> np.ndarray:
     rot = body_rot.reshape(-1, spec.NUM_BODIES, 3, 3)
     z = pos[:, _PT_BODY, 2] + np.einsum("npj,pj->np", rot[:, _PT_BODY, 2, :], _PT_LOCAL) - _PT_RADIUS
     low = np.full(pos.shape[:2], np.inf)
-    for b, sl in _PT_SLICES.items():
-        low[:, b] = z[:, sl].min(axis=1)
+    low[:, _PT_OWNERS] = np.minimum.reduceat(z, _PT_STARTS, axis=1)  # points are grouped by body
     return low.reshape(lead + (spec.NUM_BODIES,))
 
 
