@@ -189,10 +189,9 @@ def load_checkpoint_policy(path: str):
 
 
 def _policy_setup(cfg: CrosscheckConfig) -> tuple[_Setup, np.ndarray]:
-    from anyskill_cli.envs import EnvConfig
     from anyskill_cli.llc.config import TrainLLCConfig
     from anyskill_cli.llc.play import PlayLLCConfig, clip_encodings, clip_latents
-    from anyskill_cli.llc.trainer import build_demo_table
+    from anyskill_cli.llc.trainer import build_demo_table, llc_env_config
     from anyskill_cli.motion.library import MotionLibrary
 
     policy, ckpt = load_checkpoint_policy(cfg.checkpoint)
@@ -202,13 +201,9 @@ def _policy_setup(cfg: CrosscheckConfig) -> tuple[_Setup, np.ndarray]:
         raise AnyskillError(f"--motions DIR is required: the run of {ckpt} does not name its motion library")
     lib = MotionLibrary.load(motions)
     ids = _clip_ids(lib, cfg.clips)
-    known = {f.name for f in dataclasses.fields(TrainLLCConfig)}
-    tcfg = TrainLLCConfig(**{k: v for k, v in saved.items() if k in known})
-    # The run's env (as make_llc_env builds it), every env starting from its clip's first frame.
-    env_fields = {f.name for f in dataclasses.fields(EnvConfig)}
-    wanted = dict(tcfg.env_fields(), seed=tcfg.seed, num_envs=len(ids), num_threads=1, init_ref_prob=1.0,
-                  init_fall_prob=0.0, **cfg.engine_settings())
-    env = EnvConfig(**{k: v for k, v in wanted.items() if k in env_fields})
+    # The run's env, every env starting from its clip's first frame.
+    env = llc_env_config(TrainLLCConfig.from_saved(saved), len(ids), num_threads=1, init_ref_prob=1.0,
+                         init_fall_prob=0.0, **cfg.engine_settings())
     table = build_demo_table(lib, env.control_dt)
     z = clip_latents(clip_encodings(policy, table, PlayLLCConfig().stride))[ids]
     update = policy.meta.get("counters", {}).get("update")

@@ -101,6 +101,12 @@ class TrainLLCConfig:
         need(self.lr > 0 and self.epochs >= 1, "lr > 0 and epochs >= 1")
         need(len(self.actor_hidden) > 0 and len(self.disc_hidden) > 0, "actor_hidden and disc_hidden need a layer")
 
+    @classmethod
+    def from_saved(cls, saved: dict[str, Any]) -> "TrainLLCConfig":
+        """The config a run saved (config.json or a checkpoint's record); keys this version lacks are dropped."""
+        known = {f.name for f in dataclasses.fields(cls)}
+        return cls(**{k: v for k, v in saved.items() if k in known})
+
     def env_fields(self) -> dict[str, Any]:
         """The env_ settings without their prefix (plus env_extra)."""
         out = {f.name[4:]: getattr(self, f.name) for f in dataclasses.fields(self)

@@ -125,8 +125,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     lib = MotionLibrary.load(motions)
     out = Path(cfg.out) if cfg.out else ckpt.parent.parent / "play"
     out.mkdir(parents=True, exist_ok=True)
-    known = {f.name for f in dataclasses.fields(TrainLLCConfig)}
-    tcfg = TrainLLCConfig(**{k: v for k, v in saved.items() if k in known})
+    tcfg = TrainLLCConfig.from_saved(saved)
     # Standing starts, no fall states, no resets inside the rollout (a fallen character keeps
     # moving and keeps being encoded; falls are counted from the pelvis height instead).
     extra = dict(tcfg.env_extra, termination_height=-1.0, head_termination_height=-1.0)

@@ -452,22 +452,26 @@ def build_demo_table(lib: Any, control_dt: float) -> DemoTable:
     return DemoTable(frames, torch.as_tensor(lib.weights), list(lib.names))
 
 
-def make_llc_env(cfg: TrainLLCConfig, lib: Any, num_envs: int | None = None) -> Any:
-    """The env through the package factory; env_ settings go to EnvConfig fields of the same name."""
+def llc_env_config(cfg: TrainLLCConfig, num_envs: int | None = None, **overrides: Any) -> Any:
+    """The run's EnvConfig: env_ settings go to EnvConfig fields of the same name; `overrides` last."""
     import dataclasses as dc
 
-    from anyskill_cli import envs
+    from anyskill_cli.envs import EnvConfig
 
-    make_env = getattr(envs, "make_env", None)
-    env_config = getattr(envs, "EnvConfig", None)
-    if make_env is None or env_config is None:
-        raise AnyskillError("the simulation environment (anyskill_cli.envs.make_env) is not available in this install")
-    names = {f.name for f in dc.fields(env_config)}
-    wanted = dict(cfg.env_fields(), num_envs=num_envs or cfg.num_envs, seed=cfg.seed, backend=cfg.backend)
+    names = {f.name for f in dc.fields(EnvConfig)}
     unknown = sorted(k for k in cfg.env_extra if k not in names)
     if unknown:
         raise AnyskillError(f"env_extra: unknown environment settings {unknown} (known: {', '.join(sorted(names))})")
-    return make_env(env_config(**{k: v for k, v in wanted.items() if k in names}), lib)
+    wanted = dict(cfg.env_fields(), num_envs=num_envs or cfg.num_envs, seed=cfg.seed, backend=cfg.backend)
+    wanted.update(overrides)
+    return EnvConfig(**{k: v for k, v in wanted.items() if k in names})
+
+
+def make_llc_env(cfg: TrainLLCConfig, lib: Any, num_envs: int | None = None) -> Any:
+    """The run's environment through the package factory."""
+    from anyskill_cli.envs import make_env
+
+    return make_env(llc_env_config(cfg, num_envs), lib)
 
 
 def _write_run_files(run_dir: Path, cfg: TrainLLCConfig, argv: list[str] | None) -> None:
