@@ -15,6 +15,9 @@ from anyskill_cli.config import field
 from anyskill_cli.errors import AnyskillError
 
 
+ACTOR_INITS = ("zero", "standing", "motion_mean")
+
+
 @dataclass
 class TrainLLCConfig:
     # run
@@ -45,8 +48,8 @@ class TrainLLCConfig:
     critic_hidden: list[int] = field([1024, 1024, 512], "critic hidden layers")
     disc_hidden: list[int] = field([1024, 1024, 512], "discriminator hidden layers")
     log_std: float = field(-2.9, "fixed action log standard deviation")
-    actor_init: str = field("zero", "initial action means: 'zero' (range centres, as published) or 'motion_mean' "
-                                    "(the PD targets of the library's mean pose)")
+    actor_init: str = field("zero", "initial action means: 'zero' (range centres, as published), 'standing' (PD targets "
+                                    "of the rest pose, which stands on its own) or 'motion_mean' (the library's mean pose)")
     # PPO
     lr: float = field(2e-5, "Adam learning rate (all networks)")
     gamma: float = field(0.99, "discount")
@@ -90,7 +93,7 @@ class TrainLLCConfig:
             if not ok:
                 raise AnyskillError(f"train-llc config: {msg}")
 
-        need(self.actor_init in ("zero", "motion_mean"), f"actor_init must be 'zero' or 'motion_mean', got {self.actor_init!r}")
+        need(self.actor_init in ACTOR_INITS, f"actor_init must be one of {', '.join(ACTOR_INITS)}, got {self.actor_init!r}")
         need(self.disc_loss in ("ternary", "binary"), f"disc_loss must be 'ternary' or 'binary', got {self.disc_loss!r}")
         need(self.num_envs >= 1 and self.horizon >= 1, "num_envs and horizon must be at least 1")
         need(self.max_updates >= 0, "max_updates must be >= 0")
