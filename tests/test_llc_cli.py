@@ -17,7 +17,7 @@ TINY = str(REPO / "pipelines" / "llc_tiny.toml")
 REQUIRED_METRICS = (
     "loss/actor", "loss/critic", "loss/bound", "loss/disc", "loss/disc_demo", "loss/disc_agent",
     "loss/disc_mismatch", "loss/grad_penalty", "loss/logit_l2", "loss/weight_decay", "loss/enc_alignment",
-    "loss/enc_uniformity", "reward/disc", "disc/acc_demo", "disc/acc_agent", "episode/length",
+    "loss/enc_uniformity", "reward/disc", "disc/acc_demo", "disc/acc_agent", "episode/length", "episode/length_deterministic",
     "episode/fall_rate", "time/steps_per_s", "time/simulation_s", "update", "steps",
 )
 

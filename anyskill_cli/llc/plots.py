@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 PANELS = (
-    "reward/disc", "episode/length", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent",
+    "reward/disc", "episode/length", "episode/length_deterministic", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent",
     "disc/acc_mismatch", "loss/disc", "loss/critic", "loss/actor", "loss/enc_alignment",
     "loss/enc_uniformity", "time/steps_per_s",
 )

@@ -131,6 +131,8 @@ class Trainer:
         ro = Rollout.empty(t_max, n, env.obs_dim, cfg.latent_dim, env.num_actions, DISC_FRAMES, env.amp_dim)
         std = self.actor.log_std.exp()
         lengths: list[int] = []
+        det_lengths: list[int] = []  # episodes of the envs that act with the mean most of the time
+        mostly_det = self.explore_p < 0.5
         for t in range(t_max):
             with self.timer.section("inference"):
                 self._resample_latents(self.latent_left <= 0)
@@ -157,6 +159,7 @@ class Trainer:
             ro.timeout[t] = torch.from_numpy(np.asarray(info["timeout"], dtype=bool)) & done_t & ~ro.terminated[t]
             self.ep_steps += 1
             lengths += self.ep_steps[done_t].tolist()
+            det_lengths += self.ep_steps[done_t & mostly_det].tolist()
             self.ep_steps[done_t] = 0
             self.latent_left -= 1
             self.latent_left[done_t] = 0  # a new episode gets a new latent
@@ -168,6 +171,9 @@ class Trainer:
         self.counters["falls"] += n_fall
         stats = {
             "episode/length": float(np.mean(lengths)) if lengths else float("nan"),
+            # Deterministic actions are what play-llc and the high-level policy use; the noisy
+            # envs fall far sooner (holding the rest pose: never vs about 2 s with sigma 0.055).
+            "episode/length_deterministic": float(np.mean(det_lengths)) if det_lengths else float("nan"),
             "episode/ended": float(n_done),
             "episode/fall_rate": n_fall / n_done if n_done else float("nan"),
             "episode/falls_per_1k_steps": 1000.0 * n_fall / (t_max * n),
