@@ -242,3 +242,16 @@ def test_step_frames_and_histories_match_a_naive_recomputation(lib):
         for key in copy:
             np.testing.assert_array_equal(handed_out[key], copy[key])
     env.close()
+
+
+def test_bench_sim_runs_small_and_reports_alternating_repeats(capsys):
+    """`anyskill bench sim` at toy size: positive rates, one speed-up per repeat, the JSON line last."""
+    import json
+
+    from anyskill_cli.cli import main
+
+    assert main(["bench", "sim", "--envs", "4", "--steps", "3", "--repeats", "2", "--pybullet-envs", "0"]) == 0
+    figures = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    (row,) = figures["rows"]
+    assert row["envs"] == 4 and min(row["raw_physics"], row["env_1thread"], row["env_all_cores"]) > 0
+    assert len(row["cores_speedup_per_repeat"]) == 2

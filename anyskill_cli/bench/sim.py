@@ -1,8 +1,10 @@
 """`anyskill bench sim`: raw MuJoCo physics vs the full environment step, threads, PyBullet beside.
 
 For each N: the full env step (physics, PD, observations, histories, resets, terminations) with one
-thread and with every core, then raw physics on the same MjData (mj_step with the same substeps,
-single-threaded, nothing else), all in env steps per second. Actions are the standing pose's
+thread and with every core, and raw physics on copies of the same MjData (mj_step with the same
+substeps, single-threaded, nothing else), all in env steps per second. The three are measured in
+turn, `--repeats` times, and the medians reported, so a change in machine speed during the run
+affects all of them alike. Actions are the standing pose's
 targets plus noise (sigma 0.3), so characters stand, stumble, fall and get reset as in training.
 Targets: full step at N=64 >= 0.6x raw physics; both cores >= 1.6x one thread.
 """
@@ -16,7 +18,8 @@ import time
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--envs", default="16,64,256", help="comma-separated numbers of envs")
-    p.add_argument("--steps", type=int, default=150, help="timed control steps per measurement")
+    p.add_argument("--steps", type=int, default=100, help="timed control steps per measurement")
+    p.add_argument("--repeats", type=int, default=3, help="alternating repeats of each measurement (the median is reported)")
     p.add_argument("--pybullet-envs", type=int, default=4, help="envs for the PyBullet measurement (0 = skip)")
     p.add_argument("--motions", default="", help="motion library for reference-state resets (default: standing resets only)")
 
@@ -28,35 +31,51 @@ def _actions(env, rng, n):
     return np.clip(stand + 0.3 * rng.standard_normal((n, env.num_actions)), -1.0, 1.0)
 
 
-def _env_rate(cfg, lib, steps: int, warmup: int = 5) -> tuple[float, object]:
-    import numpy as np
+class _Timed:
+    """An env stepped by pre-drawn actions, timed in slices (so measurements can alternate)."""
 
-    from anyskill_cli.envs import make_env
+    def __init__(self, cfg, lib, warmup: int = 5):
+        import numpy as np
 
-    env = make_env(cfg, lib)
-    env.reset()
-    rng = np.random.default_rng(0)
-    acts = [_actions(env, rng, cfg.num_envs) for _ in range(warmup + steps)]
-    for a in acts[:warmup]:
-        env.step(a)
-    t0 = time.perf_counter()
-    for a in acts[warmup:]:
-        env.step(a)
-    return cfg.num_envs * steps / (time.perf_counter() - t0), env
+        from anyskill_cli.envs import make_env
 
+        self.env = make_env(cfg, lib)
+        self.env.reset()
+        self.rng = np.random.default_rng(0)
+        for _ in range(warmup):
+            self.env.step(_actions(self.env, self.rng, cfg.num_envs))
 
-def _raw_rate(env, steps: int, substeps: int) -> float:
-    import mujoco
+    def rate(self, steps: int) -> float:
+        """Env steps per second over the next `steps` control steps."""
+        n = self.env.num_envs
+        acts = [_actions(self.env, self.rng, n) for _ in range(steps)]
+        t0 = time.perf_counter()
+        for a in acts:
+            self.env.step(a)
+        return n * steps / (time.perf_counter() - t0)
 
-    m, datas = env.backend.model, env.backend.datas
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        for d in datas:
-            mujoco.mj_step(m, d, substeps)
-    return len(datas) * steps / (time.perf_counter() - t0)
+    def raw_rate(self, steps: int) -> float:
+        """mj_step alone (same substeps, one thread) on copies of the env's current MjData."""
+        import copy
+
+        import mujoco
+
+        m = self.env.backend.model
+        datas = [copy.copy(d) for d in self.env.backend.datas]
+        substeps = self.env.cfg.substeps
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            for d in datas:
+                mujoco.mj_step(m, d, substeps)
+        return len(datas) * steps / (time.perf_counter() - t0)
+
+    def close(self) -> None:
+        self.env.close()
 
 
 def run(args: argparse.Namespace) -> dict:
+    import numpy as np
+
     from anyskill_cli.envs import EnvConfig
 
     lib = None
@@ -68,20 +87,30 @@ def run(args: argparse.Namespace) -> dict:
     rows = []
     for n in [int(x) for x in args.envs.split(",") if x]:
         base = dict(num_envs=n, init_fall_prob=0.0)
-        one, env1 = _env_rate(EnvConfig(num_threads=1, **base), lib, args.steps)
-        env1.close()
-        many, env = _env_rate(EnvConfig(num_threads=cores, **base), lib, args.steps)
-        raw = _raw_rate(env, args.steps, env.cfg.substeps)
-        env.close()
-        rows.append({"envs": n, "raw_physics": round(raw, 1), "env_1thread": round(one, 1), "env_all_cores": round(many, 1),
-                     "env_vs_raw": round(many / raw, 3), "env_1thread_vs_raw": round(one / raw, 3), "cores_speedup": round(many / one, 3)})
+        one, many = _Timed(EnvConfig(num_threads=1, **base), lib), _Timed(EnvConfig(num_threads=cores, **base), lib)
+        rates: dict[str, list[float]] = {"one": [], "many": [], "raw": []}
+        try:  # alternate the three measurements so that drifts in machine speed hit all of them
+            for _ in range(max(1, args.repeats)):
+                rates["one"].append(one.rate(args.steps))
+                rates["many"].append(many.rate(args.steps))
+                rates["raw"].append(one.raw_rate(args.steps))
+        finally:
+            one.close()
+            many.close()
+        o, m, raw = (float(np.median(rates[k])) for k in ("one", "many", "raw"))
+        rows.append({"envs": n, "raw_physics": round(raw, 1), "env_1thread": round(o, 1), "env_all_cores": round(m, 1),
+                     "env_vs_raw": round(m / raw, 3), "env_1thread_vs_raw": round(o / raw, 3), "cores_speedup": round(m / o, 3),
+                     "cores_speedup_per_repeat": [round(b / a, 3) for a, b in zip(rates["one"], rates["many"])]})
     pyb = None
     if args.pybullet_envs > 0:
         nb = args.pybullet_envs
-        rate, env = _env_rate(EnvConfig(backend="pybullet", num_envs=nb, init_fall_prob=0.0), lib, max(5, args.steps // 3), warmup=2)
-        env.close()
-        mj, env = _env_rate(EnvConfig(num_envs=nb, num_threads=1, init_fall_prob=0.0), lib, args.steps)
-        env.close()
+        pb, mjt = (_Timed(EnvConfig(backend=b, num_envs=nb, num_threads=1, init_fall_prob=0.0), lib, warmup=2)
+                   for b in ("pybullet", "mujoco"))
+        try:
+            rate, mj = pb.rate(max(5, args.steps // 3)), mjt.rate(args.steps)
+        finally:
+            pb.close()
+            mjt.close()
         pyb = {"envs": nb, "pybullet_env": round(rate, 1), "mujoco_env_1thread": round(mj, 1), "mujoco_vs_pybullet": round(mj / rate, 2)}
     substeps = EnvConfig().substeps
     print(f"env steps per second ({substeps} physics steps each, {cores} cores); raw = mj_step alone, one thread")
