@@ -27,7 +27,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def _actions(env, rng, n):
     import numpy as np
 
-    stand = (0.0 - env.action_offset) / env.action_scale
+    from anyskill_cli.humanoid.spec import pose_action
+
+    stand = pose_action(np.zeros(env.num_actions))
     return np.clip(stand + 0.3 * rng.standard_normal((n, env.num_actions)), -1.0, 1.0)
 
 

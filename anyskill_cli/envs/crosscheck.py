@@ -65,12 +65,10 @@ class CrosscheckConfig:
 
 def pd_actions(lib, ids: np.ndarray) -> ActionSource:
     """PD tracking: the reference DoF positions at the next control step, as actions."""
-    from anyskill_cli.humanoid import spec
-
-    scale, offset = spec.action_scale_offset()
+    from anyskill_cli.humanoid.spec import pose_action
 
     def act(t_next: float, st) -> np.ndarray:
-        return (lib.state(ids, np.full(len(ids), t_next)).dof_pos - offset) / scale
+        return pose_action(lib.state(ids, np.full(len(ids), t_next)).dof_pos)
 
     return act
 

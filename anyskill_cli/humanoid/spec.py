@@ -140,3 +140,9 @@ def action_scale_offset() -> tuple[np.ndarray, np.ndarray]:
             offset[sl] = 0.5 * (DOF_UPPER[sl] + DOF_LOWER[sl])
             scale[sl] = 0.7 * (DOF_UPPER[sl] - DOF_LOWER[sl])
     return scale, offset
+
+
+def pose_action(dof_pos: np.ndarray) -> np.ndarray:
+    """The actions (..., 28) whose PD targets are the DoF positions `dof_pos` (clipped to [-1, 1])."""
+    scale, offset = action_scale_offset()
+    return np.clip((np.asarray(dof_pos, dtype=np.float64) - offset) / scale, -1.0, 1.0)

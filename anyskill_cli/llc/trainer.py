@@ -30,6 +30,7 @@ import torch
 
 from anyskill_cli.envs.interface import DISC_FRAMES, ENC_FRAMES
 from anyskill_cli.errors import AnyskillError
+from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import losses as L
 from anyskill_cli.llc.buffers import DemoBuffer, DemoTable, ReplayBuffer, Rollout
 from anyskill_cli.llc.config import TrainLLCConfig
@@ -81,7 +82,7 @@ class Trainer:
         self.demo.refresh(cfg.demo_buffer_size, self.gen)
         self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp, z)
         if cfg.actor_init != "zero":
-            a0 = pose_action(np.zeros(env.num_actions)) if cfg.actor_init == "standing" else mean_pose_action(env)
+            a0 = spec.pose_action(np.zeros(env.num_actions)) if cfg.actor_init == "standing" else mean_pose_action(env)
             with torch.no_grad():
                 self.actor.net[-1].bias.copy_(torch.as_tensor(a0, dtype=torch.float32))
         self.explore_p = L.exploration_probs(n, cfg.explore_k) if cfg.explore_k > 0 else torch.ones(n)
@@ -427,19 +428,11 @@ def code_version() -> str:
     return __version__
 
 
-def pose_action(dof_pos: np.ndarray) -> np.ndarray:
-    """The action (28,) whose PD targets are the DoF positions `dof_pos` (clipped to [-1, 1])."""
-    from anyskill_cli.humanoid import spec
-
-    scale, offset = spec.action_scale_offset()
-    return np.clip((np.asarray(dof_pos, dtype=np.float64) - offset) / scale, -1.0, 1.0)
-
-
 def mean_pose_action(env: Any) -> np.ndarray:
     """The action (28,) whose PD targets are the motion library's mean DoF positions (clip-weighted).
 
-    Initial actor bias choices (`actor_init`): the range centres ('zero', knees half bent) fall
-    at once; held from the standing start, the rest pose ('standing', every hinge 0) stays up for
+    Initial actor bias choices (`actor_init`): 'zero' targets the range centres (knees half
+    bent); held from the standing start, the rest pose ('standing', every hinge 0) stays up for
     10 s and more, while the library's mean pose ('motion_mean') and single clip frames fall in
     about 2 s (measured on three Bandai gesture clips).
     """
@@ -450,7 +443,7 @@ def mean_pose_action(env: Any) -> np.ndarray:
     for k in range(lib.num_clips):
         times = np.linspace(0.0, float(lib.durations[k]), 64)
         pose += lib.weights[k] * lib.state(np.full(len(times), k), times).dof_pos.mean(axis=0)
-    return pose_action(pose / float(np.sum(lib.weights)))
+    return spec.pose_action(pose / float(np.sum(lib.weights)))
 
 
 def build_demo_table(lib: Any, control_dt: float) -> DemoTable:
