@@ -151,3 +151,20 @@ def test_bad_checkpoints_fail_with_a_clear_message(tmp_path):
     meta.write_text('{"schema": "anyskill.llc_chec')  # a truncated description
     with pytest.raises(AnyskillError, match="not valid JSON"):
         checkpoint.load_policy(tmp_path / "run")
+
+
+def test_rollout_acts_with_the_current_encoders_latents(tmp_path):
+    """Latents held across updates are re-encoded, so the rollout's z is E(source) under the encoder
+    the update uses: what is left of the drift comes from the frame normaliser's update."""
+    from anyskill_cli.llc.trainer import Trainer
+
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, latent_steps_min=80, latent_steps_max=81))
+    trainer = Trainer(cfg, FakeEnv(4, episode_length=200), _table())
+    trainer.update()
+    with torch.no_grad():
+        first = trainer.encode_sources(trainer.src_clip, trainer.src_end)
+    drifts = [trainer.update()["encoder/latent_drift"] for _ in range(4)]
+    with torch.no_grad():
+        moved = float((trainer.encode_sources(trainer.src_clip, trainer.src_end) - first).norm(dim=-1).mean())
+    # The same sources' encodings moved over the held period, but the rollouts did not lag behind.
+    assert moved > 0.05 and max(drifts) < 0.25 * moved, (moved, drifts)

@@ -134,6 +134,13 @@ class Trainer:
         lengths: list[int] = []
         det_lengths: list[int] = []  # episodes of the envs that act with the mean most of the time
         mostly_det = self.explore_p < 0.5
+        with self.timer.section("inference"):
+            # A held latent is E(its source window) under the current encoder, not the encoder of the
+            # update that drew it (which has moved by about 0.2 since): the actions are sampled with
+            # the same z that the update's log-probabilities, values and rewards use.
+            held = torch.nonzero(self.latent_left > 0).squeeze(-1)
+            if held.numel():
+                self.z[held] = self.encode_sources(self.src_clip[held], self.src_end[held])
         for t in range(t_max):
             with self.timer.section("inference"):
                 self._resample_latents(self.latent_left <= 0)
