@@ -74,6 +74,26 @@ def test_two_update_smoke_run_resume_and_play(small_library, tmp_path, capsys):
     assert "retrieval accuracy" in capsys.readouterr().out
 
 
+def test_snapshots_are_judged_by_the_last_discriminator(small_library, tmp_path, capsys):
+    run_dir = tmp_path / "run"
+    assert main(["train-llc", "--motions", str(small_library), "--config", TINY, "--out", str(run_dir),
+                 "--set", "max_updates=2", "--set", "snapshot_every=1"]) == 0
+    snaps = sorted(p.name for p in (run_dir / "checkpoints").glob("policy_*.pt"))
+    assert snaps == ["policy_000000.pt", "policy_000001.pt", "policy_000002.pt"]  # 0: the untrained policy
+    capsys.readouterr()
+    out = tmp_path / "judge"
+    assert main(["play-llc", str(run_dir), "--snapshots", "--out", str(out), "--steps", "30",
+                 "--envs-per-clip", "2"]) == 0
+    rows = [json.loads(x) for x in (out / "judge.jsonl").read_text().splitlines()]
+    assert [r["update"] for r in rows] == [0, 1, 2]  # latest.pt has update 2 too: judged once
+    for r in rows:
+        assert r["judge/reward"] >= 0.0 and 0.0 <= r["judge/upright"] <= 1.0 and 0.0 <= r["judge/fell"] <= 1.0
+        assert len(r["per_clip"]) == 3
+    assert len({r["judge/reward"] for r in rows}) == 3  # different policies, different scores
+    assert (out / "judge.png").is_file()
+    assert "judged by the discriminator of update 2" in capsys.readouterr().out
+
+
 def test_resume_on_the_real_env_is_bit_for_bit(small_library, tmp_path, capsys):
     """Two updates, stop, resume to four == four updates straight (env state is checkpointed)."""
     import torch

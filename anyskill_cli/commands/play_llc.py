@@ -15,7 +15,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
         help="roll out a trained low-level controller under each clip's latent: videos + latent retrieval",
         description="For every clip k: z = E(window of clip k), roll the policy out with z held, write "
         "OUT/<clip>.mp4, encode the rollout's own 2-s windows and report how often the nearest demo "
-        "encoding belongs to clip k (retrieval accuracy; chance is 1/number of clips). OUT/eval_info.json.",
+        "encoding belongs to clip k (retrieval accuracy; chance is 1/number of clips). OUT/eval_info.json. "
+        "With --snapshots: roll out every policy snapshot the same way and score all of them with the run's last "
+        "discriminator, so the reward is judged by one fixed judge (OUT/judge.jsonl, OUT/judge.png).",
     )
     p.add_argument("run", metavar="RUN_DIR", help="train-llc run directory (or a checkpoint .pt)")
     add_dataclass_flags(p, PlayLLCConfig, skip=("run",))
@@ -25,11 +27,12 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     from anyskill_cli.config import flags_to_overrides, load_config
+    from anyskill_cli.llc.judge import judge_snapshots
     from anyskill_cli.llc.play import PlayLLCConfig, run
 
     overrides = flags_to_overrides(args, PlayLLCConfig)
     overrides["run"] = args.run
     cfg = load_config(PlayLLCConfig, None, overrides)
-    res = run(cfg)
+    res = judge_snapshots(cfg) if cfg.snapshots else run(cfg)
     print(res.summary())
     return 0

@@ -33,6 +33,8 @@ class PlayLLCConfig:
     width: int = field(480, "video width (even)")
     height: int = field(360, "video height (even)")
     seed: int = field(0, "env seed")
+    snapshots: bool = field(False, "instead: judge every policy snapshot of the run with its last discriminator "
+                                   "(OUT/judge.jsonl, OUT/judge.png; see llc/judge.py)")
 
 
 @dataclass
@@ -85,6 +87,53 @@ def clip_latents(encodings: list[Any]) -> Any:
     return torch.nn.functional.normalize(torch.stack([e.mean(0) for e in encodings]), dim=-1)
 
 
+class Retrieval:
+    """Latent retrieval: is a rollout window's encoding nearest (cosine) to a window of its own clip?
+
+    `encodings` are the clips' demo window encodings (`clip_encodings`); `add` takes rollout
+    encodings (B, Z) and the clip (B,) whose latent each rollout acted under.
+    """
+
+    def __init__(self, encodings: list[Any]):
+        import torch
+
+        self.encodings = encodings
+        k = len(encodings)
+        self.bank = torch.cat(encodings)
+        self.bank_clip = torch.cat([torch.full((e.shape[0],), i) for i, e in enumerate(encodings)])
+        self.hits, self.counts = torch.zeros(k), torch.zeros(k)
+        self.cos_own, self.cos_other = torch.zeros(k), torch.zeros(k)
+
+    def add(self, e: Any, own: Any) -> None:
+        sim = e @ self.bank.T
+        pred = self.bank_clip[sim.argmax(1)]
+        self.hits.index_add_(0, own, (pred == own).float())
+        self.counts.index_add_(0, own, sim.new_ones(len(own)))
+        mask = self.bank_clip[None, :] == own[:, None]
+        self.cos_own.index_add_(0, own, (sim * mask).sum(1) / mask.sum(1).clamp(min=1))
+        self.cos_other.index_add_(0, own, (sim * ~mask).sum(1) / (~mask).sum(1).clamp(min=1))
+
+    def overall(self) -> dict[str, float]:
+        total = float(self.counts.sum())
+        return {"accuracy": float(self.hits.sum()) / total if total else float("nan"),
+                "chance": 1.0 / len(self.encodings), "windows": int(total)}
+
+    def per_clip(self, names: list[str]) -> dict[str, dict[str, float]]:
+        c = self.counts.clamp(min=1)
+        return {name: {"accuracy": float(self.hits[k] / c[k]), "windows": int(self.counts[k]),
+                       "cos_own": float(self.cos_own[k] / c[k]), "cos_other": float(self.cos_other[k] / c[k])}
+                for k, name in enumerate(names)}
+
+
+def rollout(policy: Any, env: Any, z: Any, steps: int):
+    """Yield (t, observation dict) after each of `steps` deterministic steps from a fresh reset,
+    acting with latents z (N, Z) held (an env from `make_play_env` never resets inside)."""
+    obs = env.reset()
+    for t in range(steps):
+        obs, _, _, _ = env.step(policy.act(obs["obs"], z))
+        yield t, obs
+
+
 def _write_sheet(lib: Any, rollouts: Any, dt: float, path: Path, clips: int) -> Path:
     """Contact sheet: per clip, a row of the reference motion and a row of the policy under its latent."""
     import numpy as np
@@ -101,14 +150,28 @@ def _write_sheet(lib: Any, rollouts: Any, dt: float, path: Path, clips: int) -> 
     return render_sheet(rows, 1.0 / dt, path, frames=8, size=200, labels=labels)
 
 
+def make_play_env(saved: dict[str, Any], lib: Any, num_envs: int, steps: int, seed: int) -> Any:
+    """The run's env for evaluation rollouts: standing starts, no fall states, and no resets inside
+    a rollout (a fallen character keeps moving and keeps being encoded; callers count falls from
+    the pelvis height, `FALL_HEIGHT`)."""
+    from anyskill_cli.llc.config import TrainLLCConfig
+    from anyskill_cli.llc.trainer import make_llc_env
+
+    tcfg = TrainLLCConfig.from_saved(saved)
+    extra = dict(tcfg.env_extra, termination_height=-1.0, head_termination_height=-1.0)
+    tcfg = dataclasses.replace(tcfg, seed=seed, env_init_ref_prob=0.0, env_init_fall_prob=0.0,
+                               env_episode_length=steps + 1, env_recovery_episode_prob=0.0, env_extra=extra)
+    return make_llc_env(tcfg, lib, num_envs=num_envs)
+
+
 def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     import numpy as np
     import torch
 
+    from anyskill_cli.envs.interface import ENC_FRAMES
     from anyskill_cli.errors import AnyskillError
     from anyskill_cli.llc.checkpoint import load_policy, resolve
-    from anyskill_cli.llc.config import TrainLLCConfig
-    from anyskill_cli.llc.trainer import build_demo_table, make_llc_env
+    from anyskill_cli.llc.trainer import build_demo_table
     from anyskill_cli.motion.library import MotionLibrary
     from anyskill_cli.progress import Progress
 
@@ -125,55 +188,27 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     lib = MotionLibrary.load(motions)
     out = Path(cfg.out) if cfg.out else ckpt.parent.parent / "play"
     out.mkdir(parents=True, exist_ok=True)
-    tcfg = TrainLLCConfig.from_saved(saved)
-    # Standing starts, no fall states, no resets inside the rollout (a fallen character keeps
-    # moving and keeps being encoded; falls are counted from the pelvis height instead).
-    extra = dict(tcfg.env_extra, termination_height=-1.0, head_termination_height=-1.0)
-    tcfg = dataclasses.replace(tcfg, seed=cfg.seed, env_init_ref_prob=0.0, env_init_fall_prob=0.0,
-                               env_episode_length=cfg.steps + 1, env_recovery_episode_prob=0.0, env_extra=extra)
     k_clips, per = lib.num_clips, max(1, cfg.envs_per_clip)
-    env = make_llc_env(tcfg, lib, num_envs=k_clips * per)
+    env = make_play_env(saved, lib, k_clips * per, cfg.steps, cfg.seed)
     table = build_demo_table(lib, float(env.control_dt))
-    enc = clip_encodings(policy, table, cfg.stride)
-    bank = torch.cat(enc)
-    bank_clip = torch.cat([torch.full((e.shape[0],), k) for k, e in enumerate(enc)])
-    z_clip = clip_latents(enc)
+    retrieval = Retrieval(clip_encodings(policy, table, cfg.stride))
     env_clip = torch.arange(k_clips).repeat_interleave(per)
-    z = z_clip[env_clip]
+    z = clip_latents(retrieval.encodings)[env_clip]
 
     want_video = cfg.video and hasattr(getattr(env, "backend", None), "qpos_qvel")
     qpos_log: list[np.ndarray] = []
-    hits = torch.zeros(k_clips)
-    counts = torch.zeros(k_clips)
-    cos_own = torch.zeros(k_clips)
-    cos_other = torch.zeros(k_clips)
     falls = np.zeros(k_clips, dtype=int)
-    since_reset = np.zeros(k_clips * per, dtype=int)
     fallen = np.zeros(k_clips * per, dtype=bool)
-    obs = env.reset()
     try:
         with Progress(cfg.steps, "play-llc", "steps") as bar:
-            for t in range(cfg.steps):
-                act = policy.act(obs["obs"], z)
-                obs, _, done, info = env.step(act)
-                since_reset += 1
+            for t, obs in rollout(policy, env, z, cfg.steps):
                 if want_video:
                     qpos_log.append(env.backend.qpos_qvel()[0][::per].copy())
                 down = (np.asarray(obs["obs"])[:, 0] < FALL_HEIGHT) & ~fallen
                 fallen |= down
                 np.add.at(falls, env_clip.numpy()[down], 1)
-                since_reset[np.asarray(done, bool)] = 0
-                ready = np.flatnonzero(since_reset >= 60)
-                if (t + 1) % cfg.stride == 0 and len(ready):
-                    e = policy.encode(obs["amp_hist60"][ready])
-                    sim = e @ bank.T
-                    pred = bank_clip[sim.argmax(1)]
-                    own = env_clip[ready]
-                    hits.index_add_(0, own, (pred == own).float())
-                    counts.index_add_(0, own, torch.ones(len(ready)))
-                    own_mask = bank_clip[None, :] == own[:, None]
-                    cos_own.index_add_(0, own, (sim * own_mask).sum(1) / own_mask.sum(1).clamp(min=1))
-                    cos_other.index_add_(0, own, (sim * ~own_mask).sum(1) / (~own_mask).sum(1).clamp(min=1))
+                if (t + 1) % cfg.stride == 0 and t + 1 >= ENC_FRAMES:
+                    retrieval.add(policy.encode(obs["amp_hist60"]), env_clip)
                 bar.update(1)
     finally:
         env.close()
@@ -198,16 +233,13 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
             renderer.close()
         sheet = _write_sheet(lib, frames, float(env.control_dt), out / "sheet.png", min(k_clips, cfg.max_videos))
 
-    c = counts.clamp(min=1)
-    per_clip = {lib.names[k]: {"accuracy": float(hits[k] / c[k]), "windows": int(counts[k]),
-                               "cos_own": float(cos_own[k] / c[k]), "cos_other": float(cos_other[k] / c[k]),
-                               "falls": int(falls[k])} for k in range(k_clips)}
-    total = float(counts.sum())
+    per_clip = retrieval.per_clip(lib.names)
+    for k, name in enumerate(lib.names):
+        per_clip[name]["falls"] = int(falls[k])
     info = {
         "checkpoint": str(ckpt), "motions": str(motions), "clips": k_clips, "steps": cfg.steps,
         "envs_per_clip": per, "counters": policy.meta.get("counters", {}),
-        "retrieval": {"accuracy": float(hits.sum()) / total if total else float("nan"), "chance": 1.0 / k_clips,
-                      "windows": int(total)},
+        "retrieval": retrieval.overall(),
         "per_clip": per_clip, "videos": [str(v) for v in videos],
         "sheet": str(sheet) if sheet else None, "config": dataclasses.asdict(cfg),
     }

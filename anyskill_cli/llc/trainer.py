@@ -573,6 +573,8 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
     ckpt: Path | None = None
     t0 = time.perf_counter()
     timed_out = False
+    if start_update == 0 and cfg.snapshot_every:  # the untrained policy, for `play-llc --snapshots`
+        save_checkpoint(trainer, run_dir, "policy_000000", full=False)
     try:
         with Progress(max(cfg.max_updates - start_update, 0) * steps_per_update, "train-llc", "steps",
                       enabled=None if cfg.progress else False) as bar:

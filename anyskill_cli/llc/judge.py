@@ -1,0 +1,142 @@
+"""Judge a run's policy snapshots with one fixed discriminator (`anyskill play-llc RUN --snapshots`).
+
+The discriminator reward logged during training is scored by a discriminator that learns alongside
+the policy: as the policy improves, the discriminator sharpens, so the logged reward can stay
+flat while imitation gets better. Here every snapshot (checkpoints/policy_*.pt and the last
+checkpoint) is rolled out the same way, like play-llc: `envs_per_clip` envs per clip from the
+standing pose, deterministic actions, each clip's latent from the snapshot's own encoder, no resets.
+Every 10-frame window after the first 10 steps is scored by the same judge, the last checkpoint's
+discriminator with the last encoder's latent of that clip, through the training reward
+r = -log(1 - sigmoid(D)) * disc_reward_scale. Per snapshot: the judge's mean reward (overall and per
+clip), the share of env-steps with the pelvis above `FALL_HEIGHT`, the share of envs that fell,
+and the latent retrieval accuracy of play-llc (the snapshot's own encoder).
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+PANELS = ("judge/reward", "judge/upright", "judge/fell", "judge/retrieval")
+
+
+@dataclass
+class JudgeResult:
+    out: Path
+    rows: list[dict[str, Any]]
+    plot: Path
+
+    def summary(self) -> str:
+        lines = [f"play-llc --snapshots: {len(self.rows)} snapshots judged by the discriminator of update "
+                 f"{self.rows[-1]['update']}" if self.rows else "play-llc --snapshots: no snapshots"]
+        lines.append(f"  {'update':>7} {'steps':>10} {'reward':>8} {'upright':>8} {'fell':>6} {'retrieval':>9}")
+        for r in self.rows:
+            lines.append(f"  {r['update']:7d} {r['steps']:10d} {r['judge/reward']:8.3f} {r['judge/upright']:8.2f} "
+                         f"{r['judge/fell']:6.2f} {r['judge/retrieval']:9.2f}")
+        lines.append(f"  table: {self.out / 'judge.jsonl'}")
+        lines.append(f"  plot:  {self.plot}")
+        return "\n".join(lines)
+
+
+def snapshot_paths(latest: Path) -> list[Path]:
+    """The run's policy snapshots in update order, then `latest` unless a snapshot has its update."""
+    snaps = sorted(latest.parent.glob("policy_*.pt"), key=lambda p: int(re.sub(r"\D", "", p.stem) or 0))
+    updates = {int(re.sub(r"\D", "", p.stem) or 0) for p in snaps}
+    last = json.loads(latest.with_suffix(".json").read_text()).get("counters", {}).get("update")
+    return snaps + ([latest] if last not in updates else [])
+
+
+def judge_snapshots(cfg: Any) -> JudgeResult:
+    """`cfg` is a play.PlayLLCConfig (run, motions, out, steps, envs_per_clip, stride, seed)."""
+    import numpy as np
+    import torch
+
+    from anyskill_cli.envs.interface import DISC_FRAMES, ENC_FRAMES
+    from anyskill_cli.errors import AnyskillError
+    from anyskill_cli.llc import losses as L
+    from anyskill_cli.llc.checkpoint import load, load_policy, resolve
+    from anyskill_cli.llc.networks import build
+    from anyskill_cli.llc.normalizer import RunningNorm
+    from anyskill_cli.llc.play import FALL_HEIGHT, Retrieval, clip_encodings, clip_latents, make_play_env, rollout
+    from anyskill_cli.llc.plots import plot_learning_curves
+    from anyskill_cli.llc.trainer import build_demo_table
+    from anyskill_cli.motion.library import MotionLibrary
+    from anyskill_cli.progress import Progress
+
+    latest = resolve(cfg.run)
+    tensors, meta = load(latest)
+    if "discriminator" not in tensors["networks"]:
+        raise AnyskillError(f"{latest}: this checkpoint has no discriminator; pass the run directory, "
+                            "whose checkpoints/latest.pt has one")
+    saved = meta["config"]
+    motions = cfg.motions or saved.get("motions", "")
+    if not motions:
+        raise AnyskillError("--motions DIR is required (the run does not name its motion library)")
+    lib = MotionLibrary.load(motions)
+    out = Path(cfg.out) if cfg.out else latest.parent.parent / "play"
+    out.mkdir(parents=True, exist_ok=True)
+
+    disc = build("discriminator", meta["arch"]["discriminator"]).eval()
+    disc.load_state_dict(tensors["networks"]["discriminator"])
+    judge_norm = RunningNorm(meta["arch"]["encoder"]["amp_dim"]).eval()
+    judge_norm.load_state_dict(tensors["normalizers"]["amp"])
+    final = load_policy(latest)
+    scale = float(saved.get("disc_reward_scale", 2.0))
+
+    k_clips, per = lib.num_clips, max(1, cfg.envs_per_clip)
+    env_clip = torch.arange(k_clips).repeat_interleave(per)
+    paths = snapshot_paths(latest)
+    rows: list[dict[str, Any]] = []
+    table = None
+    with Progress(len(paths) * cfg.steps, "judge", "steps") as bar, torch.no_grad():
+        judge_z = None
+        for path in paths:
+            policy = load_policy(path)
+            env = make_play_env(saved, lib, k_clips * per, cfg.steps, cfg.seed)
+            if table is None:
+                table = build_demo_table(lib, float(env.control_dt))
+                judge_z = clip_latents(clip_encodings(final, table, cfg.stride))[env_clip]
+            retrieval = Retrieval(clip_encodings(policy, table, cfg.stride))
+            z = clip_latents(retrieval.encodings)[env_clip]
+            reward_sum, reward_n = torch.zeros(k_clips), torch.zeros(k_clips)
+            upright = np.zeros(k_clips)
+            fell = np.zeros(k_clips * per, dtype=bool)
+            try:
+                for t, obs in rollout(policy, env, z, cfg.steps):
+                    up = np.asarray(obs["obs"])[:, 0] >= FALL_HEIGHT
+                    fell |= ~up
+                    np.add.at(upright, env_clip.numpy(), up)
+                    if t + 1 >= DISC_FRAMES:
+                        w = torch.as_tensor(np.asarray(obs["amp_hist10"]), dtype=torch.float32)
+                        r = L.disc_reward(disc(judge_norm(w), judge_z), scale)
+                        reward_sum.index_add_(0, env_clip, r)
+                        reward_n.index_add_(0, env_clip, torch.ones_like(r))
+                    if (t + 1) % cfg.stride == 0 and t + 1 >= ENC_FRAMES:
+                        retrieval.add(policy.encode(obs["amp_hist60"]), env_clip)
+                    bar.update(1)
+            finally:
+                env.close()
+            counters = policy.meta.get("counters", {})
+            clip_reward = (reward_sum / reward_n.clamp(min=1)).tolist()
+            fell_clip = fell.reshape(k_clips, per).mean(1)
+            rows.append({
+                "update": int(counters.get("update", 0)), "steps": int(counters.get("steps", 0)),
+                "checkpoint": str(path),
+                "judge/reward": float(reward_sum.sum() / reward_n.sum().clamp(min=1)),
+                "judge/upright": float(upright.sum() / (k_clips * per * cfg.steps)),
+                "judge/fell": float(fell.mean()),
+                "judge/retrieval": retrieval.overall()["accuracy"],
+                "per_clip": {name: {"reward": clip_reward[k], "upright": float(upright[k] / (per * cfg.steps)),
+                                    "fell": float(fell_clip[k]),
+                                    "retrieval": retrieval.per_clip(lib.names)[name]["accuracy"]}
+                             for k, name in enumerate(lib.names)},
+            })
+    table_path = out / "judge.jsonl"
+    tmp = table_path.with_suffix(".tmp")
+    tmp.write_text("".join(json.dumps(r) + "\n" for r in rows))
+    tmp.replace(table_path)
+    plot = plot_learning_curves(table_path, out / "judge.png", PANELS)
+    return JudgeResult(out, rows, plot)
