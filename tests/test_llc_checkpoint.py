@@ -17,7 +17,7 @@ from anyskill_cli.errors import AnyskillError
 from anyskill_cli.llc import checkpoint
 from anyskill_cli.llc.buffers import DemoTable
 from anyskill_cli.llc.config import TrainLLCConfig
-from anyskill_cli.llc.trainer import run
+from anyskill_cli.stages.train_llc import run
 
 class FakeEnv:
     """A tiny deterministic stand-in for the vectorised env (interface.VecEnv) with get/set_state."""

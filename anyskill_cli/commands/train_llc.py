@@ -56,7 +56,7 @@ def build_config(args: argparse.Namespace):
 
 
 def main(args: argparse.Namespace) -> int:
-    from anyskill_cli.llc.trainer import run
+    from anyskill_cli.stages.train_llc import run
 
     cfg = build_config(args)
     res = run(cfg, argv=["anyskill"] + sys.argv[1:])

@@ -189,7 +189,7 @@ def load_checkpoint_policy(path: str):
 def _policy_setup(cfg: CrosscheckConfig) -> tuple[_Setup, np.ndarray]:
     from anyskill_cli.llc.config import TrainLLCConfig
     from anyskill_cli.llc.play import PlayLLCConfig, clip_encodings, clip_latents
-    from anyskill_cli.llc.trainer import build_demo_table, llc_env_config
+    from anyskill_cli.stages.train_llc import build_demo_table, llc_env_config
     from anyskill_cli.motion.library import MotionLibrary
 
     policy, ckpt = load_checkpoint_policy(cfg.checkpoint)

@@ -62,7 +62,7 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
     from anyskill_cli.llc.normalizer import RunningNorm
     from anyskill_cli.llc.play import FALL_HEIGHT, Retrieval, clip_encodings, clip_latents, make_play_env, rollout
     from anyskill_cli.llc.plots import plot_learning_curves
-    from anyskill_cli.llc.trainer import build_demo_table
+    from anyskill_cli.stages.train_llc import build_demo_table
     from anyskill_cli.motion.library import MotionLibrary
     from anyskill_cli.progress import Progress
 

@@ -155,7 +155,7 @@ def make_play_env(saved: dict[str, Any], lib: Any, num_envs: int, steps: int, se
     a rollout (a fallen character keeps moving and keeps being encoded; callers count falls from
     the pelvis height, `FALL_HEIGHT`)."""
     from anyskill_cli.llc.config import TrainLLCConfig
-    from anyskill_cli.llc.trainer import make_llc_env
+    from anyskill_cli.stages.train_llc import make_llc_env
 
     tcfg = TrainLLCConfig.from_saved(saved)
     extra = dict(tcfg.env_extra, termination_height=-1.0, head_termination_height=-1.0)
@@ -171,7 +171,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     from anyskill_cli.envs.interface import ENC_FRAMES
     from anyskill_cli.errors import AnyskillError
     from anyskill_cli.llc.checkpoint import load_policy, resolve
-    from anyskill_cli.llc.trainer import build_demo_table
+    from anyskill_cli.stages.train_llc import build_demo_table
     from anyskill_cli.motion.library import MotionLibrary
     from anyskill_cli.progress import Progress
 
