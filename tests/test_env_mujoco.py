@@ -225,7 +225,7 @@ def test_step_frames_and_histories_match_a_naive_recomputation(lib):
         obs, _, done, info = env.step(rng.uniform(-1, 1, (5, 28)))
         fin = info["final_obs"]
         hist = np.concatenate([hist[:, 1:], fin["amp"][:, None]], axis=1)  # before the auto-reset
-        np.testing.assert_array_equal(fin["amp_hist60"], hist)
+        assert set(fin) == {"obs", "amp", "amp_hist10"}
         np.testing.assert_array_equal(fin["amp_hist10"], hist[:, -10:])
         fresh_obs, fresh_amp = O.frames_from_body_state(env.backend.body_state())  # after it
         np.testing.assert_array_equal(obs["obs"], fresh_obs)
@@ -235,8 +235,9 @@ def test_step_frames_and_histories_match_a_naive_recomputation(lib):
         np.testing.assert_array_equal(obs["amp_hist10"], obs["amp_hist60"][:, -10:])
         hist = obs["amp_hist60"].copy()
         dones += int(done.sum())
-        if t % 10 == 0:
+        if t % 10 == 0 or done.any():
             held.append((obs, {k: v.copy() for k, v in obs.items()}))
+            held.append((fin, {k: v.copy() for k, v in fin.items()}))
     assert dones > 20
     for handed_out, copy in held:  # arrays handed out earlier are never modified
         for key in copy:

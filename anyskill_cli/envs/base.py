@@ -27,6 +27,8 @@ from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.interface import AMP_DIM, DISC_FRAMES, ENC_FRAMES, NUM_ACTIONS, OBS_DIM
 from anyskill_cli.humanoid import spec
 
+FINAL_OBS_KEYS = ("obs", "amp", "amp_hist10")  # info["final_obs"]: what learners bootstrap and score from
+
 
 class Backend(Protocol):
     num_envs: int
@@ -53,9 +55,17 @@ def termination_heights(cfg: EnvConfig) -> np.ndarray:
 
 
 def fallen(st: O.BodyState, heights: np.ndarray, tolerance: float) -> np.ndarray:
-    """(n,) bool: some non-foot body touches the floor below its termination height."""
-    touching = O.lowest_points(st.body_pos, st.body_rot) < tolerance
-    return np.any(touching & (st.body_pos[..., 2] < heights), axis=-1)
+    """(n,) bool: some non-foot body touches the floor below its termination height.
+
+    Geometry is only looked at for characters with a body below its height (few, most steps).
+    """
+    low = st.body_pos[..., 2] < heights
+    out = np.zeros(low.shape[0], dtype=bool)
+    cand = np.flatnonzero(low.any(axis=-1))
+    if len(cand):
+        touching = O.lowest_points(st.body_pos[cand], st.body_rot[cand]) < tolerance
+        out[cand] = np.any(touching & low[cand], axis=-1)
+    return out
 
 
 def _concat_states(a: O.BodyState, b: O.BodyState) -> O.BodyState:
@@ -151,9 +161,12 @@ class HumanoidVecEnv:
         self._obs, self._amp = obs[:n], amp[:n]
         self._hist = np.concatenate([self._hist[:, 1:], amp[:n, None]], axis=1)
         self._view = self._frames_view()
-        info["final_obs"] = self.observe()
+        # The 60-frame history is left out of final_obs, so restarts can be written into the new
+        # history array in place (nothing else has seen it yet), saving a full copy per reset step.
+        info["final_obs"] = {key: self._view[key] for key in FINAL_OBS_KEYS}
         if k:
-            self._write_starts(ids, obs[n:], amp[n:], starts)
+            info["final_obs"]["amp_hist10"] = self._view["amp_hist10"].copy()  # a view of what changes next
+            self._write_starts(ids, obs[n:], amp[n:], starts, hist_is_new=True)
         return self.observe(), np.zeros(self.num_envs, np.float32), done, info
 
     def reset_idx(self, ids: np.ndarray) -> None:
@@ -197,11 +210,13 @@ class HumanoidVecEnv:
         self._needs_reset = False
         return is_ref, hist
 
-    def _write_starts(self, ids: np.ndarray, obs: np.ndarray, amp: np.ndarray, starts: tuple) -> None:
+    def _write_starts(self, ids: np.ndarray, obs: np.ndarray, amp: np.ndarray, starts: tuple,
+                      hist_is_new: bool = False) -> None:
         """Put the first frames (k, ...) of restarted envs `ids` into new observation arrays.
 
         A standing or fall start repeats its first motion frame through the history; a reference
-        start keeps the clip's frames from `_start_episodes`.
+        start keeps the clip's frames from `_start_episodes`. `hist_is_new`: the history array
+        has not been handed out yet and is written in place.
         """
         is_ref, hist = starts
         if hist is None:
@@ -210,7 +225,8 @@ class HumanoidVecEnv:
         hist[static] = amp[static, None]
         self._obs = self._obs.copy()
         self._amp = self._amp.copy()
-        self._hist = self._hist.copy()
+        if not hist_is_new:
+            self._hist = self._hist.copy()
         self._obs[ids], self._amp[ids], self._hist[ids] = obs, amp, hist
         self._view = self._frames_view()
 
@@ -218,7 +234,7 @@ class HumanoidVecEnv:
         return {
             "obs": self._obs,
             "amp": self._amp,
-            "amp_hist10": np.ascontiguousarray(self._hist[:, -DISC_FRAMES:]),
+            "amp_hist10": self._hist[:, -DISC_FRAMES:],  # a view: the history is never modified once out
             "amp_hist60": self._hist,
         }
 

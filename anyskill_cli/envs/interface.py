@@ -9,7 +9,9 @@ Shapes use N = number of environments. Arrays are numpy float32 unless stated.
                 already reset and `obs` holds their first observation of the new episode
         info["terminated"]: (N,) bool  fell (no bootstrap)
         info["timeout"]:    (N,) bool  hit the episode length (bootstrap from info["final_obs"])
-        info["final_obs"]:  dict of (N, ...) observations before the auto-reset
+        info["final_obs"]:  "obs", "amp" and "amp_hist10" (N, ...) before the auto-reset (no
+                            60-frame history: nothing bootstraps from it, and leaving it out saves
+                            a full copy of it on each step with a reset)
         info["episode_length"]: (N,) int  steps taken in the episode that just ended (valid where done)
     env.reset_idx(ids)                      # reset a subset; returns nothing (obs via env.observe())
     env.observe() -> dict                   # current observation dict

@@ -28,6 +28,7 @@ mj_ls_iterations) applied to model.opt at load time.
 
 from __future__ import annotations
 
+import itertools
 import os
 from concurrent.futures import ThreadPoolExecutor
 
@@ -122,8 +123,14 @@ class MuJoCoBackend:
         ctrl, warnings, unstable, read = self._ctrl, self._warnings, self.unstable, self._read
         middle = substeps - 1
 
+        # Threads take envs one at a time from a shared counter (next() on it is atomic under the
+        # GIL) rather than fixed halves: a character lying on the floor has many contacts and
+        # costs several times a standing one, and with fixed halves one thread would wait.
+        order = itertools.count()
+        n = self.num_envs
+
         def work(lo: int, hi: int) -> None:
-            for i in range(lo, hi):
+            while (i := next(order)) < n:
                 d = datas[i]
                 ctrl[i][...] = targets[i]
                 # (step2 step1) x substeps, regrouped as step2, mj_step x (substeps - 1), step1:
