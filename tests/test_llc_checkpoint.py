@@ -168,3 +168,17 @@ def test_rollout_acts_with_the_current_encoders_latents(tmp_path):
         moved = float((trainer.encode_sources(trainer.src_clip, trainer.src_end) - first).norm(dim=-1).mean())
     # The same sources' encodings moved over the held period, but the rollouts did not lag behind.
     assert moved > 0.05 and max(drifts) < 0.25 * moved, (moved, drifts)
+
+
+def test_adaptive_policy_lr_moves_only_the_actor_and_encoder_group():
+    from anyskill_cli.llc.trainer import Trainer
+
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, actor_desired_kl=1e-6))  # every step is "too big"
+    trainer = Trainer(cfg, FakeEnv(4), _table())
+    row = trainer.update()
+    actor, rest = trainer.opt.param_groups
+    policy = [*trainer.actor.parameters(), *trainer.encoder.parameters()]
+    assert {id(p) for p in actor["params"]} == {id(p) for p in policy}
+    steps = cfg.epochs * (cfg.num_envs * cfg.horizon // cfg.minibatch) - 1  # not after the first minibatch
+    assert actor["lr"] == pytest.approx(max(cfg.lr / 1.5 ** steps, 1e-6)) and rest["lr"] == cfg.lr
+    assert row["ppo/actor_lr"] == actor["lr"] and row["ppo/kl"] > 0

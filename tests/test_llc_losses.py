@@ -144,3 +144,15 @@ def test_exploration_probabilities_and_mask():
 def test_normalize_advantages():
     a = L.normalize_advantages(torch.tensor([1.0, 2.0, 3.0, 4.0]))
     assert a.mean().abs().item() < 1e-6 and a.std().item() == pytest.approx(1.0, rel=1e-5)
+
+
+def test_adaptive_lr_and_fixed_std_gaussian_kl():
+    assert L.adaptive_lr(1e-4, 0.05, 0.01, 1e-6, 1e-3) == pytest.approx(1e-4 / 1.5)  # too big a step
+    assert L.adaptive_lr(1e-4, 0.001, 0.01, 1e-6, 1e-3) == pytest.approx(1.5e-4)  # too small
+    assert L.adaptive_lr(1e-4, 0.01, 0.01, 1e-6, 1e-3) == 1e-4  # in band
+    assert L.adaptive_lr(1e-6, 1.0, 0.01, 1e-6, 1e-3) == 1e-6 and L.adaptive_lr(1e-3, 0.0, 0.01, 1e-6, 1e-3) == 1e-3
+    old = torch.zeros(2, 3)
+    new = torch.tensor([[0.1, 0.0, 0.0], [0.0, 0.2, 0.0]])
+    std = torch.full((3,), 0.1)
+    # KL of N(0, s) to N(d, s) per dim is d^2 / (2 s^2): rows 0.5 and 2.0, mean 1.25.
+    assert float(L.gaussian_kl_fixed_std(old, new, std)) == pytest.approx(1.25)

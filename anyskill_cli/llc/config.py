@@ -61,6 +61,10 @@ class TrainLLCConfig:
     bound_coef: float = field(10.0, "bound loss coefficient (action means beyond +-1)")
     value_clip: bool = field(True, "clip the value loss around the rollout's values")
     max_grad_norm: float = field(1.0, "gradient norm clip (0: off)")
+    actor_desired_kl: float = field(0.0, "adaptive policy learning rate (0: fixed): after each minibatch, divide the "
+                                         "lr of actor and encoder by 1.5 when the KL from the rollout's action distribution "
+                                         "is above 2x this, multiply it by 1.5 below half of it; critic and discriminator keep `lr`")
+    actor_lr_bounds: list[float] = field([1e-6, 1e-3], "limits of the adaptive policy learning rate")
     task_reward_weight: float = field(0.0, "weight of the env's own task reward (0: pure imitation)")
     # discriminator
     disc_loss: str = field("ternary", "'ternary' (paper eq. 1, mismatched-latent negatives) or 'binary' (published code)")
@@ -102,6 +106,9 @@ class TrainLLCConfig:
         need(1 <= self.latent_steps_min < self.latent_steps_max, "need 1 <= latent_steps_min < latent_steps_max")
         need(0.0 <= self.replay_fraction <= 1.0, "replay_fraction must be in [0, 1]")
         need(self.lr > 0 and self.epochs >= 1, "lr > 0 and epochs >= 1")
+        need(self.actor_desired_kl >= 0, "actor_desired_kl must be >= 0 (0: fixed learning rate)")
+        need(len(self.actor_lr_bounds) == 2 and 0 < self.actor_lr_bounds[0] <= self.actor_lr_bounds[1],
+             "actor_lr_bounds must be [low, high] with 0 < low <= high")
         need(len(self.actor_hidden) > 0 and len(self.disc_hidden) > 0, "actor_hidden and disc_hidden need a layer")
 
     @classmethod

@@ -159,3 +159,17 @@ def exploration_probs(num_envs: int, k: float = 10.0) -> torch.Tensor:
 def exploration_mask(probs: torch.Tensor, generator: torch.Generator | None = None) -> torch.Tensor:
     """One Bernoulli draw per env: True = sample an action, False = act with the mean. (N,) bool."""
     return torch.rand(probs.shape, generator=generator) < probs
+
+
+def adaptive_lr(lr: float, kl: float, desired: float, low: float, high: float) -> float:
+    """KL-adaptive learning rate (as in rsl_rl): / 1.5 above 2x `desired`, x 1.5 below half, within [low, high]."""
+    if kl > 2.0 * desired:
+        return max(low, lr / 1.5)
+    if 0.0 <= kl < 0.5 * desired:
+        return min(high, lr * 1.5)
+    return lr
+
+
+def gaussian_kl_fixed_std(mean_old: torch.Tensor, mean_new: torch.Tensor, std: torch.Tensor) -> torch.Tensor:
+    """Mean KL(old || new) of diagonal Gaussians sharing a fixed std: sum of (dmu / std)^2 / 2. (B, A) -> ()."""
+    return (((mean_new - mean_old) / std) ** 2).sum(-1).mean() * 0.5

@@ -68,8 +68,16 @@ class Trainer:
         self.obs_norm = RunningNorm(o)
         self.amp_norm = RunningNorm(amp)
         self.value_norm = RunningNorm((), clip=0.0)
-        params = [p for m in self.networks().values() for p in m.parameters()]
-        self.opt = torch.optim.Adam(params, lr=cfg.lr)
+        if cfg.actor_desired_kl > 0:
+            # Group 0, whose lr adapts: everything the actions depend on, the actor and the encoder
+            # (z = E(window) is the actor's input; with the encoder at a fixed lr, its steps alone
+            # move the actions by a KL of about 0.01 per update).
+            policy = [*self.actor.parameters(), *self.encoder.parameters()]
+            rest = [p for m in (self.critic, self.disc) for p in m.parameters()]
+            self.opt = torch.optim.Adam([{"params": policy}, {"params": rest}], lr=cfg.lr)
+        else:
+            params = [p for m in self.networks().values() for p in m.parameters()]
+            self.opt = torch.optim.Adam(params, lr=cfg.lr)
         self.demo = DemoBuffer(table, cfg.demo_buffer_size, ENC_FRAMES, DISC_FRAMES)
         self.demo.refresh(cfg.demo_buffer_size, self.gen)
         self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp, z)
@@ -230,7 +238,8 @@ class Trainer:
                              ro.terminated, ro.done, cfg.gamma, cfg.gae_lambda)
         adv, returns = adv.reshape(-1), returns.reshape(-1)
         self.value_norm.update(returns)
-        old_logp = self.actor.log_prob(self.actor(obs_n, z), flat(ro.actions))
+        old_mean = self.actor(obs_n, z)
+        old_logp = self.actor.log_prob(old_mean, flat(ro.actions))
         metrics.update({
             "reward/disc": float(r_disc.mean()),
             "reward/total": float(rewards.mean()),
@@ -242,7 +251,7 @@ class Trainer:
         return {
             "obs_n": obs_n, "actions": flat(ro.actions), "stochastic": flat(ro.stochastic),
             "src_clip": src_clip, "src_end": src_end, "z": z, "amp10": amp10,
-            "old_logp": old_logp, "old_values": self.value_norm(values),
+            "old_logp": old_logp, "old_mean": old_mean, "old_values": self.value_norm(values),
             "targets": self.value_norm(returns), "adv": L.normalize_advantages(adv),
         }
 
@@ -323,14 +332,20 @@ class Trainer:
                     self.opt.step()
                 with torch.no_grad():
                     kl = (batch["old_logp"][idx] - logp).mean()
+                    gkl = L.gaussian_kl_fixed_std(batch["old_mean"][idx], mean, self.actor.log_std.exp())
+                if cfg.actor_desired_kl > 0 and count > 0:  # the first minibatch sees the rollout's own policy
+                    group = self.opt.param_groups[0]
+                    group["lr"] = L.adaptive_lr(group["lr"], float(gkl), cfg.actor_desired_kl, *cfg.actor_lr_bounds)
                 for name, val in terms.items():
                     sums[name] += float(val.detach())
                 for name, val in (("loss/actor", a_loss), ("loss/critic", c_loss), ("loss/bound", b_loss),
                                   ("loss/total", loss), ("ppo/clip_fraction", clip_frac), ("ppo/approx_kl", kl),
-                                  ("ppo/grad_norm", gnorm)):
+                                  ("ppo/grad_norm", gnorm), ("ppo/kl", gkl)):
                     sums[name] += float(val.detach())
                 count += 1
-        return {k: v / count for k, v in sums.items()}
+        out = {k: v / count for k, v in sums.items()}
+        out["ppo/actor_lr"] = float(self.opt.param_groups[0]["lr"])
+        return out
 
     # ------------------------------------------------------------ state
 
