@@ -60,10 +60,10 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
     from anyskill_cli.llc.checkpoint import load, load_policy, resolve
     from anyskill_cli.llc.networks import build
     from anyskill_cli.llc.normalizer import RunningNorm
-    from anyskill_cli.llc.play import FALL_HEIGHT, Retrieval, clip_encodings, clip_latents, make_play_env, rollout
+    from anyskill_cli.llc.play import (FALL_HEIGHT, Retrieval, clip_encodings, clip_latents, library_and_out,
+                                       make_play_env, rollout)
     from anyskill_cli.llc.plots import plot_learning_curves
     from anyskill_cli.stages.train_llc import build_demo_table
-    from anyskill_cli.motion.library import MotionLibrary
     from anyskill_cli.progress import Progress
 
     latest = resolve(cfg.run)
@@ -72,12 +72,7 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
         raise AnyskillError(f"{latest}: this checkpoint has no discriminator; pass the run directory, "
                             "whose checkpoints/latest.pt has one")
     saved = meta["config"]
-    motions = cfg.motions or saved.get("motions", "")
-    if not motions:
-        raise AnyskillError("--motions DIR is required (the run does not name its motion library)")
-    lib = MotionLibrary.load(motions)
-    out = Path(cfg.out) if cfg.out else latest.parent.parent / "play"
-    out.mkdir(parents=True, exist_ok=True)
+    _, lib, out = library_and_out(cfg, saved, latest)
 
     disc = build("discriminator", meta["arch"]["discriminator"]).eval()
     disc.load_state_dict(tensors["networks"]["discriminator"])

@@ -164,15 +164,27 @@ def make_play_env(saved: dict[str, Any], lib: Any, num_envs: int, steps: int, se
     return make_llc_env(tcfg, lib, num_envs=num_envs)
 
 
+def library_and_out(cfg: PlayLLCConfig, saved: dict[str, Any], ckpt: Path) -> tuple[str, Any, Path]:
+    """The motion library (--motions, else the run's own) and the output folder (made; default RUN/play)."""
+    from anyskill_cli.errors import AnyskillError
+    from anyskill_cli.motion.library import MotionLibrary
+
+    motions = cfg.motions or saved.get("motions", "")
+    if not motions:
+        raise AnyskillError("--motions DIR is required (the run does not name its motion library)")
+    out = Path(cfg.out) if cfg.out else ckpt.parent.parent / "play"
+    lib = MotionLibrary.load(motions)
+    out.mkdir(parents=True, exist_ok=True)
+    return motions, lib, out
+
+
 def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     import numpy as np
     import torch
 
     from anyskill_cli.envs.interface import ENC_FRAMES
-    from anyskill_cli.errors import AnyskillError
     from anyskill_cli.llc.checkpoint import load_policy, resolve
     from anyskill_cli.stages.train_llc import build_demo_table
-    from anyskill_cli.motion.library import MotionLibrary
     from anyskill_cli.progress import Progress
 
     if cfg.video:  # the GL backend must be chosen before MuJoCo is first imported
@@ -182,12 +194,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     ckpt = resolve(cfg.run)
     policy = load_policy(ckpt)
     saved = policy.meta["config"]
-    motions = cfg.motions or saved.get("motions", "")
-    if not motions:
-        raise AnyskillError("--motions DIR is required (the run does not name its motion library)")
-    lib = MotionLibrary.load(motions)
-    out = Path(cfg.out) if cfg.out else ckpt.parent.parent / "play"
-    out.mkdir(parents=True, exist_ok=True)
+    motions, lib, out = library_and_out(cfg, saved, ckpt)
     k_clips, per = lib.num_clips, max(1, cfg.envs_per_clip)
     env = make_play_env(saved, lib, k_clips * per, cfg.steps, cfg.seed)
     table = build_demo_table(lib, float(env.control_dt))
