@@ -11,7 +11,7 @@ import numpy as np
 PANELS = (
     "reward/disc", "episode/length", "episode/length_deterministic", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent",
     "disc/acc_mismatch", "loss/disc", "loss/critic", "loss/actor", "loss/enc_alignment",
-    "loss/enc_uniformity", "time/steps_per_s",
+    "loss/enc_uniformity", "ppo/clip_fraction", "ppo/actor_lr", "time/steps_per_s",
 )
 
 
