@@ -129,7 +129,7 @@ class MuJoCoBackend:
         order = itertools.count()
         n = self.num_envs
 
-        def work(lo: int, hi: int) -> None:
+        def work(*_chunk: int) -> None:  # every thread runs this; the counter hands out the envs
             while (i := next(order)) < n:
                 d = datas[i]
                 ctrl[i][...] = targets[i]
