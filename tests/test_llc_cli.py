@@ -91,7 +91,7 @@ def test_snapshots_are_judged_by_the_last_discriminator(small_library, tmp_path,
         assert len(r["per_clip"]) == 3
     assert len({r["judge/reward"] for r in rows}) == 3  # different policies, different scores
     assert (out / "judge.png").is_file()
-    assert "judged by the discriminator of update 2" in capsys.readouterr().out
+    assert "judged by the discriminator of update 2 (latest.pt)" in capsys.readouterr().out
 
 
 def test_resume_on_the_real_env_is_bit_for_bit(small_library, tmp_path, capsys):

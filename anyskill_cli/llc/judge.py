@@ -1,5 +1,6 @@
 """Judge a run's policy snapshots with one fixed discriminator (`anyskill play-llc RUN --snapshots`).
 
+The judge is the discriminator of the checkpoint given (a run directory: its last checkpoint).
 The discriminator reward logged during training is scored by a discriminator that learns alongside
 the policy: as the policy improves, the discriminator sharpens, so the logged reward can stay
 flat while imitation gets better. Here every snapshot (checkpoints/policy_*.pt and the last
@@ -28,10 +29,12 @@ class JudgeResult:
     out: Path
     rows: list[dict[str, Any]]
     plot: Path
+    judge: Path  # the checkpoint whose discriminator scored every snapshot
+    judge_update: int
 
     def summary(self) -> str:
         lines = [f"play-llc --snapshots: {len(self.rows)} snapshots judged by the discriminator of update "
-                 f"{self.rows[-1]['update']}" if self.rows else "play-llc --snapshots: no snapshots"]
+                 f"{self.judge_update} ({self.judge.name})"]
         lines.append(f"  {'update':>7} {'steps':>10} {'reward':>8} {'upright':>8} {'fell':>6} {'retrieval':>9}")
         for r in self.rows:
             lines.append(f"  {r['update']:7d} {r['steps']:10d} {r['judge/reward']:8.3f} {r['judge/upright']:8.2f} "
@@ -42,7 +45,8 @@ class JudgeResult:
 
 
 def snapshot_paths(latest: Path) -> list[Path]:
-    """The run's policy snapshots in update order, then `latest` unless a snapshot has its update."""
+    """The policy snapshots beside checkpoint `latest` in update order, then `latest` itself unless
+    a snapshot has its update."""
     snaps = sorted(latest.parent.glob("policy_*.pt"), key=lambda p: int(re.sub(r"\D", "", p.stem) or 0))
     updates = {int(re.sub(r"\D", "", p.stem) or 0) for p in snaps}
     last = json.loads(latest.with_suffix(".json").read_text()).get("counters", {}).get("update")
@@ -134,4 +138,4 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
     tmp.write_text("".join(json.dumps(r) + "\n" for r in rows))
     tmp.replace(table_path)
     plot = plot_learning_curves(table_path, out / "judge.png", PANELS)
-    return JudgeResult(out, rows, plot)
+    return JudgeResult(out, rows, plot, latest, int(meta.get("counters", {}).get("update", 0)))
