@@ -22,13 +22,18 @@ def _panel(img: np.ndarray, top: int, title: str, t: np.ndarray, lines: dict[str
         y = int(y1 - (y1 - y0) * k / 2)
         cv2.putText(img, f"{v:.2f}", (5, y + 4), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (90, 90, 90), 1, cv2.LINE_AA)
     span = max(float(t[-1] - t[0]), 1e-6)
+    legend_x = x1  # the legend runs right to left along the title line, above the curves
     for k, (name, y) in enumerate(lines.items()):
         px = x0 + (t - t[0]) / span * (x1 - x0)
         py = y1 - (np.clip(y, lo, hi) - lo) / (hi - lo) * (y1 - y0)
         pts = np.stack([px, py], -1).astype(np.int32).reshape(-1, 1, 2)
         color = COLORS.get(name.split(" ")[0], (0, 160, 0))
         cv2.polylines(img, [pts], False, color, 2 if k == 0 else 1, cv2.LINE_AA)
-        cv2.putText(img, name, (x1 - 230, y0 + 16 + 16 * k), cv2.FONT_HERSHEY_SIMPLEX, 0.45, color, 1, cv2.LINE_AA)
+        label = name.split(" ")[0]
+        (w, _), _ = cv2.getTextSize(label, cv2.FONT_HERSHEY_SIMPLEX, 0.45, 1)
+        legend_x -= w + 34
+        cv2.line(img, (legend_x, top + 14), (legend_x + 20, top + 14), color, 2 if k == 0 else 1, cv2.LINE_AA)
+        cv2.putText(img, label, (legend_x + 24, top + 18), cv2.FONT_HERSHEY_SIMPLEX, 0.45, color, 1, cv2.LINE_AA)
     cv2.putText(img, f"{t[-1]:.1f} s", (x1 - 40, y1 + 18), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (90, 90, 90), 1, cv2.LINE_AA)
 
 
