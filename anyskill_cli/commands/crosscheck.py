@@ -42,7 +42,7 @@ def main(args: argparse.Namespace) -> int:
     print(f"cross-checked {len(report['clips'])} clips ({what}) in {', '.join(engines)} -> {cfg.out}/crosscheck.json")
     for c in report["clips"]:
         cells = "  ".join(
-            f"{b}: fall {e['fall_time_s'] if e['fall_time_s'] is not None else '-'} s, err {e['body_pos_error_m']['mean'] * 100:.1f} cm, "
+            f"{b}: {'fell at %.2f s' % e['fall_time_s'] if e['fall_time_s'] is not None else 'no fall'}, err {e['body_pos_error_m']['mean'] * 100:.1f} cm, "
             f"|tau| {e['mean_abs_torque_nm']:.1f}"
             for b, e in c["engines"].items()
         )
