@@ -3,11 +3,11 @@
 The judge is the discriminator of the checkpoint given (a run directory: its last checkpoint).
 The discriminator reward logged during training is scored by a discriminator that learns alongside
 the policy: as the policy improves, the discriminator sharpens, so the logged reward can stay
-flat while imitation gets better. Here every snapshot (checkpoints/policy_*.pt and the last
+flat while imitation gets better. Here every snapshot (checkpoints/policy_*.pt and the judging
 checkpoint) is rolled out the same way, like play-llc: `envs_per_clip` envs per clip from the
 standing pose, deterministic actions, each clip's latent from the snapshot's own encoder, no resets.
-Every 10-frame window after the first 10 steps is scored by the same judge, the last checkpoint's
-discriminator with the last encoder's latent of that clip, through the training reward
+Every 10-frame window after the first 10 steps is scored by the same judge, the judging checkpoint's
+discriminator with that checkpoint's encoder latent of the clip, through the training reward
 r = -log(1 - sigmoid(D)) * disc_reward_scale. Per snapshot: the judge's mean reward (overall and per
 clip), the share of env-steps with the pelvis above `FALL_HEIGHT`, the share of envs that fell,
 and the latent retrieval accuracy of play-llc (the snapshot's own encoder).
@@ -121,6 +121,7 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
             counters = policy.meta.get("counters", {})
             clip_reward = (reward_sum / reward_n.clamp(min=1)).tolist()
             fell_clip = fell.reshape(k_clips, per).mean(1)
+            clip_retrieval = retrieval.per_clip(lib.names)
             rows.append({
                 "update": int(counters.get("update", 0)), "steps": int(counters.get("steps", 0)),
                 "checkpoint": str(path),
@@ -130,7 +131,7 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
                 "judge/retrieval": retrieval.overall()["accuracy"],
                 "per_clip": {name: {"reward": clip_reward[k], "upright": float(upright[k] / (per * cfg.steps)),
                                     "fell": float(fell_clip[k]),
-                                    "retrieval": retrieval.per_clip(lib.names)[name]["accuracy"]}
+                                    "retrieval": clip_retrieval[name]["accuracy"]}
                              for k, name in enumerate(lib.names)},
             })
     table_path = out / "judge.jsonl"

@@ -165,7 +165,7 @@ def adaptive_lr(lr: float, kl: float, desired: float, low: float, high: float) -
     """KL-adaptive learning rate (as in rsl_rl): / 1.5 above 2x `desired`, x 1.5 below half, within [low, high]."""
     if kl > 2.0 * desired:
         return max(low, lr / 1.5)
-    if 0.0 <= kl < 0.5 * desired:
+    if kl < 0.5 * desired:
         return min(high, lr * 1.5)
     return lr
 

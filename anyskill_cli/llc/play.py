@@ -33,8 +33,8 @@ class PlayLLCConfig:
     width: int = field(480, "video width (even)")
     height: int = field(360, "video height (even)")
     seed: int = field(0, "env seed")
-    snapshots: bool = field(False, "instead: judge every policy snapshot of the run with its last discriminator "
-                                   "(OUT/judge.jsonl, OUT/judge.png; see llc/judge.py)")
+    snapshots: bool = field(False, "instead: judge every policy snapshot of the run with one discriminator, the "
+                                   "given checkpoint's (a run directory: its last) (OUT/judge.jsonl, OUT/judge.png)")
 
 
 @dataclass
