@@ -173,12 +173,15 @@ def test_rollout_acts_with_the_current_encoders_latents(tmp_path):
 def test_adaptive_policy_lr_moves_only_the_actor_and_encoder_group():
     from anyskill_cli.llc.trainer import Trainer
 
-    cfg = load_config(TrainLLCConfig, None, dict(SMALL, actor_desired_kl=1e-6))  # every step is "too big"
+    # every step is "too big"; the discriminator has its own lr
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, actor_desired_kl=1e-6, disc_lr=3e-5))
     trainer = Trainer(cfg, FakeEnv(4), _table())
     row = trainer.update()
-    actor, rest = trainer.opt.param_groups
+    actor, critic, disc = trainer.opt.param_groups
     policy = [*trainer.actor.parameters(), *trainer.encoder.parameters()]
     assert {id(p) for p in actor["params"]} == {id(p) for p in policy}
+    assert {id(p) for p in disc["params"]} == {id(p) for p in trainer.disc.parameters()}
     steps = cfg.epochs * (cfg.num_envs * cfg.horizon // cfg.minibatch) - 1  # not after the first minibatch
-    assert actor["lr"] == pytest.approx(max(cfg.lr / 1.5 ** steps, 1e-6)) and rest["lr"] == cfg.lr
+    assert actor["lr"] == pytest.approx(max(cfg.lr / 1.5 ** steps, 1e-6))
+    assert critic["lr"] == cfg.lr and disc["lr"] == 3e-5
     assert row["ppo/actor_lr"] == actor["lr"] and row["ppo/kl"] > 0

@@ -51,7 +51,7 @@ class TrainLLCConfig:
     actor_init: str = field("zero", "initial action means: 'zero' (range centres, as published), 'standing' (PD targets "
                                     "of the rest pose, which stands on its own) or 'motion_mean' (the library's mean pose)")
     # PPO
-    lr: float = field(2e-5, "Adam learning rate (all networks)")
+    lr: float = field(2e-5, "Adam learning rate (all networks; see actor_desired_kl and disc_lr)")
     gamma: float = field(0.99, "discount")
     gae_lambda: float = field(0.95, "GAE lambda")
     clip: float = field(0.2, "PPO ratio clip")
@@ -69,6 +69,7 @@ class TrainLLCConfig:
     # discriminator
     disc_loss: str = field("ternary", "'ternary' (paper eq. 1, mismatched-latent negatives) or 'binary' (published code)")
     disc_coef: float = field(5.0, "discriminator loss coefficient")
+    disc_lr: float = field(0.0, "Adam learning rate of the discriminator (0: `lr`)")
     disc_logit_reg: float = field(0.01, "L2 on the logit layer's weights")
     disc_grad_penalty: float = field(5.0, "gradient penalty on demo windows")
     disc_weight_decay: float = field(1e-4, "L2 on all discriminator weight matrices")
@@ -106,6 +107,7 @@ class TrainLLCConfig:
         need(1 <= self.latent_steps_min < self.latent_steps_max, "need 1 <= latent_steps_min < latent_steps_max")
         need(0.0 <= self.replay_fraction <= 1.0, "replay_fraction must be in [0, 1]")
         need(self.lr > 0 and self.epochs >= 1, "lr > 0 and epochs >= 1")
+        need(self.disc_lr >= 0, "disc_lr must be >= 0 (0: the same as lr)")
         need(self.actor_desired_kl >= 0, "actor_desired_kl must be >= 0 (0: fixed learning rate)")
         need(len(self.actor_lr_bounds) == 2 and 0 < self.actor_lr_bounds[0] <= self.actor_lr_bounds[1],
              "actor_lr_bounds must be [low, high] with 0 < low <= high")

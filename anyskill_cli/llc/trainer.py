@@ -68,16 +68,15 @@ class Trainer:
         self.obs_norm = RunningNorm(o)
         self.amp_norm = RunningNorm(amp)
         self.value_norm = RunningNorm((), clip=0.0)
-        if cfg.actor_desired_kl > 0:
-            # Group 0, whose lr adapts: everything the actions depend on, the actor and the encoder
-            # (z = E(window) is the actor's input; with the encoder at a fixed lr, its steps alone
-            # move the actions by a KL of about 0.01 per update).
-            policy = [*self.actor.parameters(), *self.encoder.parameters()]
-            rest = [p for m in (self.critic, self.disc) for p in m.parameters()]
-            self.opt = torch.optim.Adam([{"params": policy}, {"params": rest}], lr=cfg.lr)
-        else:
-            params = [p for m in self.networks().values() for p in m.parameters()]
-            self.opt = torch.optim.Adam(params, lr=cfg.lr)
+        # Three parameter groups. 0: everything the actions depend on, the actor and the encoder
+        # (z = E(window) is the actor's input; with the encoder at a fixed lr, its steps alone move
+        # the actions by a KL of about 0.01 per update); its lr adapts when actor_desired_kl > 0.
+        # 1: the critic, at `lr`. 2: the discriminator, at `disc_lr` (default `lr`).
+        self.opt = torch.optim.Adam([
+            {"params": [*self.actor.parameters(), *self.encoder.parameters()]},
+            {"params": list(self.critic.parameters())},
+            {"params": list(self.disc.parameters()), "lr": cfg.disc_lr or cfg.lr},
+        ], lr=cfg.lr)
         self.demo = DemoBuffer(table, cfg.demo_buffer_size, ENC_FRAMES, DISC_FRAMES)
         self.demo.refresh(cfg.demo_buffer_size, self.gen)
         self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp, z)
