@@ -185,3 +185,20 @@ def test_adaptive_policy_lr_moves_only_the_actor_and_encoder_group():
     assert actor["lr"] == pytest.approx(max(cfg.lr / 1.5 ** steps, 1e-6))
     assert critic["lr"] == cfg.lr and disc["lr"] == 3e-5
     assert row["ppo/actor_lr"] == actor["lr"] and row["ppo/kl"] > 0
+
+
+def test_disc_coef_scales_the_discriminator_regularisers_too():
+    """As published: disc_coef * (BCE + logit L2 + gradient penalty + weight decay)."""
+    from anyskill_cli.llc.trainer import Trainer
+
+    totals = {}
+    for coef in (1.0, 3.0):
+        cfg = load_config(TrainLLCConfig, None, dict(SMALL, disc_coef=coef, enc_align_coef=0.0, enc_uniform_coef=0.0,
+                                                      disc_grad_penalty=50.0, disc_weight_decay=0.1))
+        trainer = Trainer(cfg, FakeEnv(4), _table())
+        batch = trainer._prepare(*trainer.rollout())
+        total, terms = trainer._disc_terms(batch, torch.arange(batch["obs_n"].shape[0]))
+        totals[coef] = float(total.detach())
+        regs = float(cfg.disc_grad_penalty * terms["loss/grad_penalty"] + cfg.disc_weight_decay * terms["loss/weight_decay"])
+        assert regs > 0.1 * float(terms["loss/disc"])  # the regularisers matter in this comparison
+    assert totals[3.0] == pytest.approx(3.0 * totals[1.0], rel=1e-5)

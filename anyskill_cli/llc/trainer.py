@@ -4,8 +4,11 @@
 runs `update()`: one rollout of `horizon` steps in `num_envs` envs, then `epochs` passes of
 minibatches, each minimising one combined loss
     PPO actor + critic_coef * critic + bound_coef * bound            (encoder gets these gradients)
-  + disc_coef * discriminator + logit L2 + gradient penalty + weight decay
+  + disc_coef * (discriminator + logit L2 + gradient penalty + weight decay)
   + enc_align_coef * alignment + enc_uniform_coef * uniformity.
+The discriminator's regularisers sit inside the disc_coef bracket, as in the published code
+(its `disc_loss` accumulates them before `disc_coef * disc_loss`): with disc_coef 5, the
+gradient penalty's effective weight is 25.
 The stage around it (run directory, resume, Ctrl-C) is `anyskill_cli.stages.train_llc`. The
 learner sees only the vectorised env interface (`anyskill_cli.envs.interface`).
 """
@@ -285,8 +288,8 @@ class Trainer:
         z_b = self.encoder(self.amp_norm(self.table.windows(clips, end_b, ENC_FRAMES)))
         align = L.alignment_loss(z_demo, z_b)
         unif = L.uniformity_loss(z_demo)
-        total = (cfg.disc_coef * d["loss"] + cfg.disc_logit_reg * logit_l2 + cfg.disc_grad_penalty * gp
-                 + cfg.disc_weight_decay * wd + cfg.enc_align_coef * align + cfg.enc_uniform_coef * unif)
+        disc = d["loss"] + cfg.disc_logit_reg * logit_l2 + cfg.disc_grad_penalty * gp + cfg.disc_weight_decay * wd
+        total = cfg.disc_coef * disc + cfg.enc_align_coef * align + cfg.enc_uniform_coef * unif
         with torch.no_grad():
             terms = {
                 "loss/disc": d["loss"], "loss/disc_demo": d["pos"], "loss/disc_agent": d["agent"],
