@@ -199,6 +199,7 @@ def test_disc_coef_scales_the_discriminator_regularisers_too():
         batch = trainer._prepare(*trainer.rollout())
         total, terms = trainer._disc_terms(batch, torch.arange(batch["obs_n"].shape[0]))
         totals[coef] = float(total.detach())
-        regs = float(cfg.disc_grad_penalty * terms["loss/grad_penalty"] + cfg.disc_weight_decay * terms["loss/weight_decay"])
-        assert regs > 0.1 * float(terms["loss/disc"])  # the regularisers matter in this comparison
+        t = {k: float(v.detach()) for k, v in terms.items()}
+        regs = cfg.disc_grad_penalty * t["loss/grad_penalty"] + cfg.disc_weight_decay * t["loss/weight_decay"]
+        assert regs > 0.1 * t["loss/disc"]  # the regularisers matter in this comparison
     assert totals[3.0] == pytest.approx(3.0 * totals[1.0], rel=1e-5)
