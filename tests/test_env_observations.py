@@ -96,3 +96,30 @@ def test_lowest_points_match_kinematics():
 def test_window_times_oldest_first():
     t = O.window_times(np.array([1.0, 0.1]), 4, 0.1)
     np.testing.assert_allclose(t, [[0.7, 0.8, 0.9, 1.0], [-0.2, -0.1, 0.0, 0.1]])
+
+
+def test_hand_speed_of_a_real_wave_matches_body_positions(small_library):
+    """play-llc's hand speed, from motion-frame dims, equals the speed of the hands' positions
+    relative to the pelvis in the heading frame, computed here from the clip's body positions."""
+    import pytest
+
+    from anyskill_cli.geometry.rotations import quat_to_matrix
+    from anyskill_cli.humanoid.spec import KEY_BODY_IDS
+    from anyskill_cli.llc.play import HANDS, hand_speed
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(small_library)
+    k = next(i for i, n in enumerate(lib.names) if "wave" in n)
+    dt = 1.0 / 30.0
+    t = np.arange(0.0, float(lib.durations[k]), dt)
+    st = lib.state(np.full(len(t), k), t)
+    frames = O.amp_frame_from_state(st)
+    rel = st.body_pos[:, list(KEY_BODY_IDS[:2])] - st.body_pos[:, None, 0]
+    c, s = O.heading_cos_sin(quat_to_matrix(st.root_quat))
+    x = c[:, None] * rel[..., 0] + s[:, None] * rel[..., 1]  # rotate by -heading
+    y = -s[:, None] * rel[..., 0] + c[:, None] * rel[..., 1]
+    local = np.stack([x, y, rel[..., 2]], -1)
+    expected = np.linalg.norm(np.diff(local, axis=0), axis=-1).mean() / dt
+    assert hand_speed(frames[:, HANDS], dt) == pytest.approx(expected, rel=1e-4)
+    assert expected > 0.3  # the clip's hands do move
+    assert hand_speed(np.repeat(frames[:1, HANDS], 20, axis=0), dt) == 0.0  # a held pose does not

@@ -4,7 +4,9 @@ For clip k: z_k = normalise(mean of E(every 2-s window of clip k)); `envs_per_cl
 from the standing pose and act deterministically with z_k held. Every `stride` steps, once an env
 has 60 frames of its own motion, its window is encoded and matched to the nearest demo window
 encoding (cosine); retrieval accuracy is the share whose nearest demo window belongs to clip k
-(chance: 1 / number of clips). One video per clip shows the first of its envs.
+(chance: 1 / number of clips). Hand speed (m/s, relative to the pelvis) compares how much the
+rollouts move against the clip itself: a policy that holds a clip's pose without its motion
+(a wave without the waving) scores near zero. One video per clip shows the first of its envs.
 Imports of torch and MuJoCo stay inside functions (the CLI imports this module for --help).
 """
 
@@ -50,7 +52,8 @@ class PlayLLCResult:
                  f"{r['windows']} rollout windows, {self.info['clips']} clips"]
         for name, c in self.info["per_clip"].items():
             lines.append(f"  {name[:40]:40s} acc {c['accuracy']:.2f}  cos own {c['cos_own']:.2f} / other {c['cos_other']:.2f}"
-                         f"  fell {c['falls']}/{self.info['envs_per_clip']}")
+                         f"  fell {c['falls']}/{self.info['envs_per_clip']}"
+                         f"  hand speed {c['hand_speed']:.2f} m/s (clip {c['hand_speed_clip']:.2f})")
         lines.append(f"  videos: {len(self.videos)} in {self.out}" if self.videos else "  videos: none")
         if self.sheet:
             lines.append(f"  sheet:  {self.sheet} (reference and policy frames per clip)")
@@ -59,6 +62,17 @@ class PlayLLCResult:
 
 
 FALL_HEIGHT = 0.5  # pelvis below this (m): the rollout counts as fallen (once per env)
+HANDS = slice(113, 119)  # motion-frame dims: both hands' positions relative to the root, heading frame
+
+
+def hand_speed(hands: Any, dt: float) -> float:
+    """Mean speed (m/s) of the hands relative to the root: `hands` (T, ..., 6) are the HANDS dims
+    of consecutive motion frames."""
+    import numpy as np
+
+    h = np.asarray(hands)
+    h = h.reshape(*h.shape[:-1], 2, 3)
+    return float(np.linalg.norm(np.diff(h, axis=0), axis=-1).mean() / dt) if len(h) > 1 else float("nan")
 
 
 def _safe(name: str) -> str:
@@ -204,6 +218,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
 
     want_video = cfg.video and hasattr(getattr(env, "backend", None), "qpos_qvel")
     qpos_log: list[np.ndarray] = []
+    amp_log: list[np.ndarray] = []
     falls = np.zeros(k_clips, dtype=int)
     fallen = np.zeros(k_clips * per, dtype=bool)
     try:
@@ -211,6 +226,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
             for t, obs in rollout(policy, env, z, cfg.steps):
                 if want_video:
                     qpos_log.append(env.backend.qpos_qvel()[0][::per].copy())
+                amp_log.append(np.asarray(obs["amp"])[:, HANDS].copy())
                 down = (np.asarray(obs["obs"])[:, 0] < FALL_HEIGHT) & ~fallen
                 fallen |= down
                 np.add.at(falls, env_clip.numpy()[down], 1)
@@ -241,8 +257,13 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
         sheet = _write_sheet(lib, frames, float(env.control_dt), out / "sheet.png", min(k_clips, cfg.max_videos))
 
     per_clip = retrieval.per_clip(lib.names)
+    dt = float(env.control_dt)
+    hands = np.stack(amp_log)  # (T, N, 6)
     for k, name in enumerate(lib.names):
         per_clip[name]["falls"] = int(falls[k])
+        per_clip[name]["hand_speed"] = hand_speed(hands[:, env_clip.numpy() == k], dt)
+        clip_frames = table.data[table.starts[k]:table.starts[k] + table.lengths[k]].numpy()
+        per_clip[name]["hand_speed_clip"] = hand_speed(clip_frames[:, HANDS], dt)
     info = {
         "checkpoint": str(ckpt), "motions": str(motions), "clips": k_clips, "steps": cfg.steps,
         "envs_per_clip": per, "counters": policy.meta.get("counters", {}),
