@@ -91,7 +91,7 @@ def test_snapshots_are_judged_by_the_last_discriminator(small_library, tmp_path,
     assert [r["update"] for r in rows] == [0, 1, 2]  # latest.pt has update 2 too: judged once
     for r in rows:
         assert r["judge/reward"] >= 0.0 and 0.0 <= r["judge/upright"] <= 1.0 and 0.0 <= r["judge/fell"] <= 1.0
-        assert len(r["per_clip"]) == 3
+        assert len(r["per_clip"]) == 3 and r["judge/hand_speed_ratio"] >= 0.0
     assert len({r["judge/reward"] for r in rows}) == 3  # different policies, different scores
     assert (out / "judge.png").is_file()
     assert "judged by the discriminator of update 2 (latest.pt)" in capsys.readouterr().out

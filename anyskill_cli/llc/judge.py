@@ -10,7 +10,8 @@ Every 10-frame window after the first 10 steps is scored by the same judge, the 
 discriminator with that checkpoint's encoder latent of the clip, through the training reward
 r = -log(1 - sigmoid(D)) * disc_reward_scale. Per snapshot: the judge's mean reward (overall and per
 clip), the share of env-steps with the pelvis above `FALL_HEIGHT`, the share of envs that fell,
-and the latent retrieval accuracy of play-llc (the snapshot's own encoder).
+the latent retrieval accuracy of play-llc (the snapshot's own encoder), and the rollouts' hand
+speed as a share of each clip's own (mean over clips; 0 for a policy that only holds poses).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-PANELS = ("judge/reward", "judge/upright", "judge/fell", "judge/retrieval")
+PANELS = ("judge/reward", "judge/upright", "judge/fell", "judge/retrieval", "judge/hand_speed_ratio")
 
 
 @dataclass
@@ -35,10 +36,12 @@ class JudgeResult:
     def summary(self) -> str:
         lines = [f"play-llc --snapshots: {len(self.rows)} snapshots judged by the discriminator of update "
                  f"{self.judge_update} ({self.judge.name})"]
-        lines.append(f"  {'update':>7} {'steps':>10} {'reward':>8} {'upright':>8} {'fell':>6} {'retrieval':>9}")
+        lines.append(f"  {'update':>7} {'steps':>10} {'reward':>8} {'upright':>8} {'fell':>6} {'retrieval':>9} "
+                     f"{'hand speed':>10}")
         for r in self.rows:
             lines.append(f"  {r['update']:7d} {r['steps']:10d} {r['judge/reward']:8.3f} {r['judge/upright']:8.2f} "
-                         f"{r['judge/fell']:6.2f} {r['judge/retrieval']:9.2f}")
+                         f"{r['judge/fell']:6.2f} {r['judge/retrieval']:9.2f} {r['judge/hand_speed_ratio']:10.2f}")
+        lines.append("  (hand speed: the rollouts' as a share of the clip's own, mean over clips)")
         lines.append(f"  table: {self.out / 'judge.jsonl'}")
         lines.append(f"  plot:  {self.plot}")
         return "\n".join(lines)
@@ -64,8 +67,8 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
     from anyskill_cli.llc.checkpoint import load, load_policy, resolve
     from anyskill_cli.llc.networks import build
     from anyskill_cli.llc.normalizer import RunningNorm
-    from anyskill_cli.llc.play import (FALL_HEIGHT, Retrieval, clip_encodings, clip_latents, library_and_out,
-                                       make_play_env, rollout)
+    from anyskill_cli.llc.play import (FALL_HEIGHT, HANDS, Retrieval, clip_encodings, clip_hand_speeds, clip_latents, hand_speed,
+                                       library_and_out, make_play_env, rollout)
     from anyskill_cli.llc.plots import plot_learning_curves
     from anyskill_cli.stages.train_llc import build_demo_table
     from anyskill_cli.progress import Progress
@@ -97,14 +100,17 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
             env = make_play_env(saved, lib, k_clips * per, cfg.steps, cfg.seed)
             if table is None:
                 table = build_demo_table(lib, float(env.control_dt))
+                clip_speed = clip_hand_speeds(table, float(env.control_dt))
                 judge_z = clip_latents(clip_encodings(final, table, cfg.stride))[env_clip]
             retrieval = Retrieval(clip_encodings(policy, table, cfg.stride))
             z = clip_latents(retrieval.encodings)[env_clip]
             reward_sum, reward_n = torch.zeros(k_clips), torch.zeros(k_clips)
             upright = np.zeros(k_clips)
             fell = np.zeros(k_clips * per, dtype=bool)
+            hands = []
             try:
                 for t, obs in rollout(policy, env, z, cfg.steps):
+                    hands.append(np.asarray(obs["amp"])[:, HANDS].copy())
                     up = np.asarray(obs["obs"])[:, 0] >= FALL_HEIGHT
                     fell |= ~up
                     np.add.at(upright, env_clip.numpy(), up)
@@ -122,6 +128,10 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
             clip_reward = (reward_sum / reward_n.clamp(min=1)).tolist()
             fell_clip = fell.reshape(k_clips, per).mean(1)
             clip_retrieval = retrieval.per_clip(lib.names)
+            dt = float(env.control_dt)
+            hands_t = np.stack(hands)
+            speed_ratio = [hand_speed(hands_t[:, env_clip.numpy() == k], dt) / max(clip_speed[k], 1e-6)
+                           for k in range(k_clips)]
             rows.append({
                 "update": int(counters.get("update", 0)), "steps": int(counters.get("steps", 0)),
                 "checkpoint": str(path),
@@ -129,9 +139,11 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
                 "judge/upright": float(upright.sum() / (k_clips * per * cfg.steps)),
                 "judge/fell": float(fell.mean()),
                 "judge/retrieval": retrieval.overall()["accuracy"],
+                "judge/hand_speed_ratio": float(np.mean(speed_ratio)),
                 "per_clip": {name: {"reward": clip_reward[k], "upright": float(upright[k] / (per * cfg.steps)),
                                     "fell": float(fell_clip[k]),
-                                    "retrieval": clip_retrieval[name]["accuracy"]}
+                                    "retrieval": clip_retrieval[name]["accuracy"],
+                                    "hand_speed_ratio": speed_ratio[k]}
                              for k, name in enumerate(lib.names)},
             })
     table_path = out / "judge.jsonl"

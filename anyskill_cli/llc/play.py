@@ -75,6 +75,12 @@ def hand_speed(hands: Any, dt: float) -> float:
     return float(np.linalg.norm(np.diff(h, axis=0), axis=-1).mean() / dt) if len(h) > 1 else float("nan")
 
 
+def clip_hand_speeds(table: Any, dt: float) -> list[float]:
+    """`hand_speed` of each clip of a DemoTable (frames at the control rate)."""
+    return [hand_speed(table.data[table.starts[k]:table.starts[k] + table.lengths[k], HANDS].numpy(), dt)
+            for k in range(table.num_clips)]
+
+
 def _safe(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9._-]+", "_", name)[:80]
 
@@ -259,11 +265,11 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     per_clip = retrieval.per_clip(lib.names)
     dt = float(env.control_dt)
     hands = np.stack(amp_log)  # (T, N, 6)
+    clip_speed = clip_hand_speeds(table, dt)
     for k, name in enumerate(lib.names):
         per_clip[name]["falls"] = int(falls[k])
         per_clip[name]["hand_speed"] = hand_speed(hands[:, env_clip.numpy() == k], dt)
-        clip_frames = table.data[table.starts[k]:table.starts[k] + table.lengths[k]].numpy()
-        per_clip[name]["hand_speed_clip"] = hand_speed(clip_frames[:, HANDS], dt)
+        per_clip[name]["hand_speed_clip"] = clip_speed[k]
     info = {
         "checkpoint": str(ckpt), "motions": str(motions), "clips": k_clips, "steps": cfg.steps,
         "envs_per_clip": per, "counters": policy.meta.get("counters", {}),
