@@ -67,8 +67,8 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
     from anyskill_cli.llc.checkpoint import load, load_policy, resolve
     from anyskill_cli.llc.networks import build
     from anyskill_cli.llc.normalizer import RunningNorm
-    from anyskill_cli.llc.play import (FALL_HEIGHT, HANDS, Retrieval, clip_encodings, clip_hand_speeds, clip_latents, hand_speed,
-                                       library_and_out, make_play_env, rollout)
+    from anyskill_cli.llc.play import (FALL_HEIGHT, HANDS, Retrieval, clip_encodings, clip_hand_speeds, clip_latents,
+                                       hand_speed, library_and_out, make_play_env, rollout)
     from anyskill_cli.llc.plots import plot_learning_curves
     from anyskill_cli.stages.train_llc import build_demo_table
     from anyskill_cli.progress import Progress
