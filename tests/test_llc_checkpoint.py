@@ -203,3 +203,26 @@ def test_disc_coef_scales_the_discriminator_regularisers_too():
         regs = cfg.disc_grad_penalty * t["loss/grad_penalty"] + cfg.disc_weight_decay * t["loss/weight_decay"]
         assert regs > 0.1 * t["loss/disc"]  # the regularisers matter in this comparison
     assert totals[3.0] == pytest.approx(3.0 * totals[1.0], rel=1e-5)
+
+
+def test_discriminator_negatives_take_latents_from_the_current_encoder():
+    """Rollout and replay latents are re-encoded from their source windows: after the encoder moves,
+    every agent negative's z is the moved encoder's encoding of a stored source, none a stale one."""
+    from anyskill_cli.llc.trainer import Trainer
+
+    cfg = load_config(TrainLLCConfig, None, SMALL)
+    trainer = Trainer(cfg, FakeEnv(4), _table())
+    trainer.update()  # fills the replay buffer
+    batch = trainer._prepare(*trainer.rollout())
+    with torch.no_grad():
+        for p in trainer.encoder.parameters():
+            p.add_(0.05 * torch.randn_like(p))
+    _, z = trainer._agent_negatives(batch, torch.arange(batch["obs_n"].shape[0]), 64)
+    n = trainer.replay.size
+    assert n > 0
+    clips = torch.cat([batch["src_clip"], trainer.replay.src_clip[:n]])
+    ends = torch.cat([batch["src_end"], trainer.replay.src_end[:n]])
+    with torch.no_grad():
+        bank = trainer.encode_sources(clips, ends)
+    assert (z @ bank.T).max(1).values.min() > 1 - 1e-5  # the current encoding of a stored source
+    assert (z @ batch["z"].T).max(1).values.mean() < 0.999  # not the rollout's (now stale) latent

@@ -107,37 +107,45 @@ class DemoBuffer:
 
 
 class ReplayBuffer:
-    """FIFO of past policy windows (raw frames, (cap, 10, A)) with their latents (cap, Z)."""
+    """FIFO of past policy windows (raw frames, (cap, 10, A)) with the demo windows their latents
+    were encoded from (clip, end frame), not the latents: a stored latent would be the output of
+    an older encoder, which the discriminator can tell from the current encoder's demo latents."""
 
-    def __init__(self, capacity: int, frames: int, amp_dim: int, latent_dim: int):
+    def __init__(self, capacity: int, frames: int, amp_dim: int):
         self.capacity = capacity
         self.windows = torch.zeros(capacity, frames, amp_dim)
-        self.latents = torch.zeros(capacity, latent_dim)
+        self.src_clip = torch.zeros(capacity, dtype=torch.long)
+        self.src_end = torch.zeros(capacity, dtype=torch.long)
         self.pos = 0
         self.size = 0
 
-    def push(self, windows: torch.Tensor, latents: torch.Tensor) -> None:
+    def push(self, windows: torch.Tensor, src_clip: torch.Tensor, src_end: torch.Tensor) -> None:
         n = windows.shape[0]
         if n >= self.capacity:
-            windows, latents, n = windows[-self.capacity:], latents[-self.capacity:], self.capacity
+            windows, src_clip, src_end = windows[-self.capacity:], src_clip[-self.capacity:], src_end[-self.capacity:]
+            n = self.capacity
         idx = (self.pos + torch.arange(n)) % self.capacity
         self.windows[idx] = windows
-        self.latents[idx] = latents
+        self.src_clip[idx], self.src_end[idx] = src_clip, src_end
         self.pos = int((self.pos + n) % self.capacity)
         self.size = min(self.size + n, self.capacity)
 
-    def sample(self, n: int, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+    def sample(self, n: int, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """(windows, source clips, source end frames) of n random entries."""
         i = torch.randint(0, self.size, (n,), generator=gen)
-        return self.windows[i], self.latents[i]
+        return self.windows[i], self.src_clip[i], self.src_end[i]
 
     def state_dict(self) -> dict:
-        return {"windows": self.windows[: self.size].clone(), "latents": self.latents[: self.size].clone(),
-                "pos": self.pos, "size": self.size}
+        n = self.size
+        return {"windows": self.windows[:n].clone(), "src_clip": self.src_clip[:n].clone(),
+                "src_end": self.src_end[:n].clone(), "pos": self.pos, "size": n}
 
     def load_state_dict(self, d: dict) -> None:
+        if "src_clip" not in d:
+            raise ValueError("its replay buffer holds latents, not their source windows")
         n = int(d["size"])
         self.windows[:n] = d["windows"]
-        self.latents[:n] = d["latents"]
+        self.src_clip[:n], self.src_end[:n] = d["src_clip"], d["src_end"]
         self.pos, self.size = int(d["pos"]), n
 
 

@@ -82,7 +82,7 @@ class Trainer:
         ], lr=cfg.lr)
         self.demo = DemoBuffer(table, cfg.demo_buffer_size, ENC_FRAMES, DISC_FRAMES)
         self.demo.refresh(cfg.demo_buffer_size, self.gen)
-        self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp, z)
+        self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp)
         if cfg.actor_init != "zero":
             a0 = spec.pose_action(np.zeros(env.num_actions)) if cfg.actor_init == "standing" else mean_pose_action(env)
             with torch.no_grad():
@@ -204,7 +204,7 @@ class Trainer:
             batch = self._prepare(ro, metrics)
         metrics.update(self._optimise(batch))
         with self.timer.section("update/replay"):
-            self.replay.push(batch["amp10"], batch["z"])
+            self.replay.push(batch["amp10"], batch["src_clip"], batch["src_end"])
         self.counters["update"] += 1
         dt = time.perf_counter() - t0
         self.counters["seconds"] += dt
@@ -257,6 +257,23 @@ class Trainer:
             "targets": self.value_norm(returns), "adv": L.normalize_advantages(adv),
         }
 
+    def _agent_negatives(self, batch: dict[str, torch.Tensor], idx: torch.Tensor, n: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """n policy windows (raw) for the discriminator, from minibatch `idx` and the replay buffer,
+        with latents from the *current* encoder (no gradient). Demo positives get their latents
+        from the current encoder too; latents from an older one (the rollout's, a replayed
+        window's) would let the discriminator tell agent from demo by z alone, and its
+        positive term would then drag the encoder after it (measured: the encoder collapsed,
+        every window to nearly one latent, within 250 updates)."""
+        n_rep = int(round(n * self.cfg.replay_fraction)) if self.replay.size > 0 else 0
+        pick = idx[torch.randint(0, idx.numel(), (n - n_rep,), generator=self.gen)]
+        w, clips, ends = batch["amp10"][pick], batch["src_clip"][pick], batch["src_end"][pick]
+        if n_rep:
+            rw, rc, re = self.replay.sample(n_rep, self.gen)
+            w, clips, ends = torch.cat([w, rw]), torch.cat([clips, rc]), torch.cat([ends, re])
+        with torch.no_grad():
+            z = self.encode_sources(clips, ends)
+        return w, z
+
     def _disc_terms(self, batch: dict[str, torch.Tensor], idx: torch.Tensor) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         cfg = self.cfg
         nd = cfg.disc_minibatch
@@ -264,12 +281,7 @@ class Trainer:
         w10 = self.amp_norm(self.table.windows(clips, end10, DISC_FRAMES)).requires_grad_(True)
         z_demo = self.encoder(self.amp_norm(self.table.windows(clips, end60, ENC_FRAMES)))
         pos = self.disc(w10, z_demo)
-        n_rep = int(round(nd * cfg.replay_fraction)) if self.replay.size > 0 else 0
-        pick = idx[torch.randint(0, idx.numel(), (nd - n_rep,), generator=self.gen)]
-        agent_w, agent_z = batch["amp10"][pick], batch["z"][pick]
-        if n_rep:
-            rw, rz = self.replay.sample(n_rep, self.gen)
-            agent_w, agent_z = torch.cat([agent_w, rw]), torch.cat([agent_z, rz])
+        agent_w, agent_z = self._agent_negatives(batch, idx, nd)
         agent = self.disc(self.amp_norm(agent_w), agent_z)
         if cfg.disc_loss == "ternary":
             perm = torch.randperm(nd, generator=self.gen)
@@ -378,9 +390,13 @@ class Trainer:
             m.load_state_dict(state["networks"][k])
         for k, m in self.normalizers().items():
             m.load_state_dict(state["normalizers"][k])
-        self.opt.load_state_dict(state["optimizer"])
+        try:
+            self.opt.load_state_dict(state["optimizer"])
+            self.replay.load_state_dict(state["buffers"]["replay"])
+        except (ValueError, KeyError) as e:
+            raise AnyskillError(f"this checkpoint was saved by an older train-llc ({e}); it can be played "
+                                "but not resumed: start a new run") from None
         self.demo.load_state_dict(state["buffers"]["demo"])
-        self.replay.load_state_dict(state["buffers"]["replay"])
         self.gen.set_state(state["rng"]["trainer"])
         torch.set_rng_state(state["rng"]["torch"])
         self.counters.update(state["counters"])
