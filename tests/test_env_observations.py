@@ -119,7 +119,11 @@ def test_hand_speed_of_a_real_wave_matches_body_positions(small_library):
     x = c[:, None] * rel[..., 0] + s[:, None] * rel[..., 1]  # rotate by -heading
     y = -s[:, None] * rel[..., 0] + c[:, None] * rel[..., 1]
     local = np.stack([x, y, rel[..., 2]], -1)
-    expected = np.linalg.norm(np.diff(local, axis=0), axis=-1).mean() / dt
-    assert hand_speed(frames[:, HANDS], dt) == pytest.approx(expected, rel=1e-4)
+    lag = 5
+    expected = np.linalg.norm(local[lag:] - local[:-lag], axis=-1).mean() / (lag * dt)
+    assert hand_speed(frames[:, HANDS], dt, lag) == pytest.approx(expected, rel=1e-4)
+    # A tremor of 1 cm at 15 Hz on a held pose: per-frame differences see 0.6 m/s, 5-frame ones far less.
+    held = np.repeat(frames[:1, HANDS], 60, axis=0) + 0.01 * (np.arange(60) % 2)[:, None]
+    assert hand_speed(held, dt, 1) > 0.5 and hand_speed(held, dt, lag) < 0.15
     assert expected > 0.3  # the clip's hands do move
     assert hand_speed(np.repeat(frames[:1, HANDS], 20, axis=0), dt) == 0.0  # a held pose does not

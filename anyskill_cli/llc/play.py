@@ -4,8 +4,8 @@ For clip k: z_k = normalise(mean of E(every 2-s window of clip k)); `envs_per_cl
 from the standing pose and act deterministically with z_k held. Every `stride` steps, once an env
 has 60 frames of its own motion, its window is encoded and matched to the nearest demo window
 encoding (cosine); retrieval accuracy is the share whose nearest demo window belongs to clip k
-(chance: 1 / number of clips). Hand speed (m/s, relative to the pelvis) compares how much the
-rollouts move against the clip itself: a policy that holds a clip's pose without its motion
+(chance: 1 / number of clips). Hand speed (m/s, relative to the pelvis, over 1/6-s steps) compares
+how much the rollouts move against the clip itself: a policy that holds a clip's pose without its motion
 (a wave without the waving) scores near zero. One video per clip shows the first of its envs.
 Imports of torch and MuJoCo stay inside functions (the CLI imports this module for --help).
 """
@@ -65,14 +65,20 @@ FALL_HEIGHT = 0.5  # pelvis below this (m): the rollout counts as fallen (once p
 HANDS = slice(113, 119)  # motion-frame dims: both hands' positions relative to the root, heading frame
 
 
-def hand_speed(hands: Any, dt: float) -> float:
-    """Mean speed (m/s) of the hands relative to the root: `hands` (T, ..., 6) are the HANDS dims
-    of consecutive motion frames."""
+HAND_SPEED_LAG = 5  # frames (1/6 s at 30 Hz): a frame-to-frame tremor counts once per 1/6 s, a wave in full
+
+
+def hand_speed(hands: Any, dt: float, lag: int = HAND_SPEED_LAG) -> float:
+    """Mean speed (m/s) of the hands relative to the root, from displacements over `lag` frames:
+    `hands` (T, ..., 6) are the HANDS dims of consecutive motion frames. A rollout that falls
+    scores high too: read it for rollouts that stay up."""
     import numpy as np
 
     h = np.asarray(hands)
     h = h.reshape(*h.shape[:-1], 2, 3)
-    return float(np.linalg.norm(np.diff(h, axis=0), axis=-1).mean() / dt) if len(h) > 1 else float("nan")
+    if len(h) <= lag:
+        return float("nan")
+    return float(np.linalg.norm(h[lag:] - h[:-lag], axis=-1).mean() / (lag * dt))
 
 
 def clip_hand_speeds(table: Any, dt: float) -> list[float]:
