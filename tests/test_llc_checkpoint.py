@@ -197,7 +197,8 @@ def test_disc_coef_scales_the_discriminator_regularisers_too():
                                                       disc_grad_penalty=50.0, disc_weight_decay=0.1))
         trainer = Trainer(cfg, FakeEnv(4), _table())
         batch = trainer._prepare(*trainer.rollout())
-        total, terms = trainer._disc_terms(batch, torch.arange(batch["obs_n"].shape[0]))
+        idx = torch.arange(batch["obs_n"].shape[0])
+        total, terms = trainer._disc_terms(batch, idx, trainer.encode_sources(batch["src_clip"], batch["src_end"]))
         totals[coef] = float(total.detach())
         t = {k: float(v.detach()) for k, v in terms.items()}
         regs = cfg.disc_grad_penalty * t["loss/grad_penalty"] + cfg.disc_weight_decay * t["loss/weight_decay"]
@@ -217,7 +218,10 @@ def test_discriminator_negatives_take_latents_from_the_current_encoder():
     with torch.no_grad():
         for p in trainer.encoder.parameters():
             p.add_(0.05 * torch.randn_like(p))
-    _, z = trainer._agent_negatives(batch, torch.arange(batch["obs_n"].shape[0]), 64)
+    idx = torch.arange(batch["obs_n"].shape[0])
+    with torch.no_grad():
+        z_idx = trainer.encode_sources(batch["src_clip"], batch["src_end"])  # as the PPO forward does
+    _, z = trainer._agent_negatives(batch, idx, z_idx, 64)
     n = trainer.replay.size
     assert n > 0
     clips = torch.cat([batch["src_clip"], trainer.replay.src_clip[:n]])

@@ -257,31 +257,34 @@ class Trainer:
             "targets": self.value_norm(returns), "adv": L.normalize_advantages(adv),
         }
 
-    def _agent_negatives(self, batch: dict[str, torch.Tensor], idx: torch.Tensor, n: int) -> tuple[torch.Tensor, torch.Tensor]:
+    def _agent_negatives(self, batch: dict[str, torch.Tensor], idx: torch.Tensor, z_idx: torch.Tensor,
+                         n: int) -> tuple[torch.Tensor, torch.Tensor]:
         """n policy windows (raw) for the discriminator, from minibatch `idx` and the replay buffer,
-        with latents from the *current* encoder (no gradient). Demo positives get their latents
-        from the current encoder too; latents from an older one (the rollout's, a replayed
-        window's) would let the discriminator tell agent from demo by z alone, and its
-        positive term would then drag the encoder after it (measured: the encoder collapsed,
-        every window to nearly one latent, within 250 updates)."""
+        with latents from the *current* encoder (no gradient): `z_idx` (len(idx), Z) are the
+        minibatch's, the replayed windows' sources are encoded here. Demo positives get their
+        latents from the current encoder too; latents from an older one (the rollout's, a replayed
+        window's) would let the discriminator tell agent from demo by z alone, and its positive
+        term would then drag the encoder after it (measured: the encoder collapsed, every window
+        to nearly one latent, within 250 updates)."""
         n_rep = int(round(n * self.cfg.replay_fraction)) if self.replay.size > 0 else 0
-        pick = idx[torch.randint(0, idx.numel(), (n - n_rep,), generator=self.gen)]
-        w, clips, ends = batch["amp10"][pick], batch["src_clip"][pick], batch["src_end"][pick]
+        pick = torch.randint(0, idx.numel(), (n - n_rep,), generator=self.gen)
+        w, z = batch["amp10"][idx[pick]], z_idx.detach()[pick]
         if n_rep:
             rw, rc, re = self.replay.sample(n_rep, self.gen)
-            w, clips, ends = torch.cat([w, rw]), torch.cat([clips, rc]), torch.cat([ends, re])
-        with torch.no_grad():
-            z = self.encode_sources(clips, ends)
+            with torch.no_grad():
+                rz = self.encode_sources(rc, re)
+            w, z = torch.cat([w, rw]), torch.cat([z, rz])
         return w, z
 
-    def _disc_terms(self, batch: dict[str, torch.Tensor], idx: torch.Tensor) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
+    def _disc_terms(self, batch: dict[str, torch.Tensor], idx: torch.Tensor,
+                    z_idx: torch.Tensor) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         cfg = self.cfg
         nd = cfg.disc_minibatch
         clips, end60, end10 = self.demo.sample(nd, self.gen)
         w10 = self.amp_norm(self.table.windows(clips, end10, DISC_FRAMES)).requires_grad_(True)
         z_demo = self.encoder(self.amp_norm(self.table.windows(clips, end60, ENC_FRAMES)))
         pos = self.disc(w10, z_demo)
-        agent_w, agent_z = self._agent_negatives(batch, idx, nd)
+        agent_w, agent_z = self._agent_negatives(batch, idx, z_idx, nd)
         agent = self.disc(self.amp_norm(agent_w), agent_z)
         if cfg.disc_loss == "ternary":
             perm = torch.randperm(nd, generator=self.gen)
@@ -337,7 +340,7 @@ class Trainer:
                                           cfg.clip if cfg.value_clip else None)
                     b_loss = L.bound_loss(mean)
                 with self.timer.section("update/disc_encoder_forward"):
-                    d_total, terms = self._disc_terms(batch, idx)
+                    d_total, terms = self._disc_terms(batch, idx, z)
                 loss = a_loss + cfg.critic_coef * c_loss + cfg.bound_coef * b_loss + d_total
                 with self.timer.section("update/backward_step"):
                     self.opt.zero_grad(set_to_none=True)
