@@ -303,8 +303,8 @@ class Trainer:
         z_b = self.encoder(self.amp_norm(self.table.windows(clips, end_b, ENC_FRAMES)))
         align = L.alignment_loss(z_demo, z_b)
         unif = L.uniformity_loss(z_demo)
-        disc = d["loss"] + cfg.disc_logit_reg * logit_l2 + cfg.disc_grad_penalty * gp + cfg.disc_weight_decay * wd
-        total = cfg.disc_coef * disc + cfg.enc_align_coef * align + cfg.enc_uniform_coef * unif
+        disc_loss = d["loss"] + cfg.disc_logit_reg * logit_l2 + cfg.disc_grad_penalty * gp + cfg.disc_weight_decay * wd
+        total = cfg.disc_coef * disc_loss + cfg.enc_align_coef * align + cfg.enc_uniform_coef * unif
         with torch.no_grad():
             terms = {
                 "loss/disc": d["loss"], "loss/disc_demo": d["pos"], "loss/disc_agent": d["agent"],
