@@ -105,7 +105,7 @@ def test_hand_speed_of_a_real_wave_matches_body_positions(small_library):
 
     from anyskill_cli.geometry.rotations import quat_to_matrix
     from anyskill_cli.humanoid.spec import KEY_BODY_IDS
-    from anyskill_cli.llc.play import HANDS, hand_speed
+    from anyskill_cli.llc.play import hand_speed
     from anyskill_cli.motion.library import MotionLibrary
 
     lib = MotionLibrary.load(small_library)
@@ -121,9 +121,9 @@ def test_hand_speed_of_a_real_wave_matches_body_positions(small_library):
     local = np.stack([x, y, rel[..., 2]], -1)
     lag = 5
     expected = np.linalg.norm(local[lag:] - local[:-lag], axis=-1).mean() / (lag * dt)
-    assert hand_speed(frames[:, HANDS], dt, lag) == pytest.approx(expected, rel=1e-4)
+    assert hand_speed(frames[:, O.AMP_HANDS], dt, lag) == pytest.approx(expected, rel=1e-4)
     # A tremor of 1 cm at 15 Hz on a held pose: per-frame differences see 0.6 m/s, 5-frame ones far less.
-    held = np.repeat(frames[:1, HANDS], 60, axis=0) + 0.01 * (np.arange(60) % 2)[:, None]
+    held = np.repeat(frames[:1, O.AMP_HANDS], 60, axis=0) + 0.01 * (np.arange(60) % 2)[:, None]
     assert hand_speed(held, dt, 1) > 0.5 and hand_speed(held, dt, lag) < 0.15
     assert expected > 0.3  # the clip's hands do move
-    assert hand_speed(np.repeat(frames[:1, HANDS], 20, axis=0), dt) == 0.0  # a held pose does not
+    assert hand_speed(np.repeat(frames[:1, O.AMP_HANDS], 20, axis=0), dt) == 0.0  # a held pose does not

@@ -28,6 +28,8 @@ from anyskill_cli.humanoid import kinematics, spec
 
 OBS_DIM = 223
 AMP_DIM = 125
+AMP_KEY_POS = slice(113, 125)  # motion-frame dims: hands then feet (spec.KEY_BODIES) relative to the root
+AMP_HANDS = slice(113, 119)  # ... the two hands only
 NQ = 7 + spec.NUM_DOFS
 NV = 6 + spec.NUM_DOFS
 
@@ -201,7 +203,7 @@ def amp_frame(
     out[:, 1:13] = h[:, :4].reshape(n, 12)
     _tan_norm_vectors(out[:, 13:85].reshape(n, 24, 3), joint_rot)
     out[:, 85:113] = dof_vel
-    out[:, 113:] = h[:, 4:].reshape(n, 12)
+    out[:, AMP_KEY_POS] = h[:, 4:].reshape(n, 12)
     return out
 
 

@@ -67,7 +67,8 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
     from anyskill_cli.llc.checkpoint import load, load_policy, resolve
     from anyskill_cli.llc.networks import build
     from anyskill_cli.llc.normalizer import RunningNorm
-    from anyskill_cli.llc.play import (FALL_HEIGHT, HANDS, Retrieval, clip_encodings, clip_hand_speeds, clip_latents,
+    from anyskill_cli.envs.observations import AMP_HANDS
+    from anyskill_cli.llc.play import (FALL_HEIGHT, Retrieval, clip_encodings, clip_hand_speeds, clip_latents,
                                        hand_speed, library_and_out, make_play_env, rollout)
     from anyskill_cli.llc.plots import plot_learning_curves
     from anyskill_cli.stages.train_llc import build_demo_table
@@ -110,7 +111,7 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
             hands = []
             try:
                 for t, obs in rollout(policy, env, z, cfg.steps):
-                    hands.append(np.asarray(obs["amp"])[:, HANDS].copy())
+                    hands.append(np.asarray(obs["amp"])[:, AMP_HANDS].copy())
                     up = np.asarray(obs["obs"])[:, 0] >= FALL_HEIGHT
                     fell |= ~up
                     np.add.at(upright, env_clip.numpy(), up)

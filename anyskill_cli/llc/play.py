@@ -62,7 +62,6 @@ class PlayLLCResult:
 
 
 FALL_HEIGHT = 0.5  # pelvis below this (m): the rollout counts as fallen (once per env)
-HANDS = slice(113, 119)  # motion-frame dims: both hands' positions relative to the root, heading frame
 
 
 HAND_SPEED_LAG = 5  # frames (1/6 s at 30 Hz): a frame-to-frame tremor counts once per 1/6 s, a wave in full
@@ -70,7 +69,7 @@ HAND_SPEED_LAG = 5  # frames (1/6 s at 30 Hz): a frame-to-frame tremor counts on
 
 def hand_speed(hands: Any, dt: float, lag: int = HAND_SPEED_LAG) -> float:
     """Mean speed (m/s) of the hands relative to the root, from displacements over `lag` frames:
-    `hands` (T, ..., 6) are the HANDS dims of consecutive motion frames. A rollout that falls
+    `hands` (T, ..., 6) are the `observations.AMP_HANDS` dims of consecutive motion frames. A rollout that falls
     scores high too: read it for rollouts that stay up."""
     import numpy as np
 
@@ -83,7 +82,9 @@ def hand_speed(hands: Any, dt: float, lag: int = HAND_SPEED_LAG) -> float:
 
 def clip_hand_speeds(table: Any, dt: float) -> list[float]:
     """`hand_speed` of each clip of a DemoTable (frames at the control rate)."""
-    return [hand_speed(table.data[table.starts[k]:table.starts[k] + table.lengths[k], HANDS].numpy(), dt)
+    from anyskill_cli.envs.observations import AMP_HANDS
+
+    return [hand_speed(table.data[table.starts[k]:table.starts[k] + table.lengths[k], AMP_HANDS].numpy(), dt)
             for k in range(table.num_clips)]
 
 
@@ -209,6 +210,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     import torch
 
     from anyskill_cli.envs.interface import ENC_FRAMES
+    from anyskill_cli.envs.observations import AMP_HANDS
     from anyskill_cli.llc.checkpoint import load_policy, resolve
     from anyskill_cli.stages.train_llc import build_demo_table
     from anyskill_cli.progress import Progress
@@ -238,7 +240,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
             for t, obs in rollout(policy, env, z, cfg.steps):
                 if want_video:
                     qpos_log.append(env.backend.qpos_qvel()[0][::per].copy())
-                amp_log.append(np.asarray(obs["amp"])[:, HANDS].copy())
+                amp_log.append(np.asarray(obs["amp"])[:, AMP_HANDS].copy())
                 down = (np.asarray(obs["obs"])[:, 0] < FALL_HEIGHT) & ~fallen
                 fallen |= down
                 np.add.at(falls, env_clip.numpy()[down], 1)
