@@ -10,6 +10,7 @@ import argparse
 import dataclasses
 import json
 import tomllib
+import types
 import typing
 from pathlib import Path
 from typing import Any, TypeVar
@@ -31,14 +32,28 @@ def _field_types(cls: type) -> dict[str, Any]:
     return {f.name: hints[f.name] for f in dataclasses.fields(cls)}
 
 
+def _is_optional(tp: Any) -> bool:
+    """`X | None` (types.UnionType) or `Optional[X]` / `Union[X, None]` (typing.Union)."""
+    return typing.get_origin(tp) in (typing.Union, types.UnionType) and type(None) in typing.get_args(tp)
+
+
+def _unwrap_optional(tp: Any) -> Any:
+    """`X | None` -> X; other types unchanged. Unions of several real types are not config types."""
+    if not _is_optional(tp):
+        return tp
+    rest = [a for a in typing.get_args(tp) if a is not type(None)]
+    if len(rest) != 1:
+        raise TypeError(f"config field type {tp} is a union of several types; use one type or `X | None`")
+    return rest[0]
+
+
 def _coerce(name: str, value: Any, tp: Any, source: str) -> Any:
+    if _is_optional(tp):
+        if value is None:
+            return None
+        tp = _unwrap_optional(tp)
     origin = typing.get_origin(tp)
     args = typing.get_args(tp)
-    if origin is typing.Union or (origin is not None and str(origin) == "<class 'types.UnionType'>"):
-        if value is None and type(None) in args:
-            return None
-        tp = next(a for a in args if a is not type(None))
-        origin = typing.get_origin(tp)
     try:
         if tp is bool:
             if isinstance(value, bool):
@@ -94,8 +109,11 @@ def read_toml(path: str | Path, flag: str) -> dict[str, Any]:
         raise InputFileError(p, f"not valid TOML ({exc})") from None
 
 
-def load_config(cls: type[T], path: str | Path | None = None, overrides: dict[str, Any] | None = None) -> T:
-    """Build a `cls` from its defaults, an optional TOML file, then overrides; unknown keys are errors."""
+def load_config(cls: type[T], path: str | Path | None = None, overrides: dict[str, Any] | None = None,
+                validate: bool = True) -> T:
+    """Build a `cls` from its defaults, an optional TOML file, then overrides; unknown keys are errors.
+
+    `validate=False` skips the class's own `validate()` (the tests of flag plumbing use it)."""
     types = _field_types(cls)
     values: dict[str, Any] = {}
     if path is not None:
@@ -110,9 +128,9 @@ def load_config(cls: type[T], path: str | Path | None = None, overrides: dict[st
             raise AnyskillError(f"--set {key}=...: unknown key '{key}' (known: {', '.join(sorted(types))})")
         values[key] = _coerce(key, value, types[key], f"--set {key}")
     cfg = cls(**values)
-    validate = getattr(cfg, "validate", None)
-    if callable(validate):
-        validate()
+    check = getattr(cfg, "validate", None)
+    if validate and callable(check):
+        check()
     return cfg
 
 
@@ -131,21 +149,56 @@ def config_to_dict(cfg: Any) -> dict[str, Any]:
     return dataclasses.asdict(cfg)
 
 
+def _flag_help(help_: str, default: Any) -> str:
+    # A help text that already says what an empty value means ("default: the run's library") keeps
+    # its own wording; a second "(default none)" beside it would contradict it.
+    if "default" in help_.lower():
+        return help_
+    shown = "none" if default in (None, "") else default
+    return f"{help_} (default {shown})"
+
+
 def add_dataclass_flags(parser: argparse.ArgumentParser, cls: type, skip: tuple[str, ...] = ()) -> None:
-    """Add `--field-name` flags for every scalar field of `cls` (default None: unset keeps the config's)."""
-    types = _field_types(cls)
+    """Add a `--field-name` flag for every field of `cls` not in `skip`.
+
+    Every flag defaults to None, so an unset flag keeps the config's value (or the TOML file's).
+    bool: --x / --no-x. int, float, str and `X | None` of those: one value. list: comma-separated
+    or a JSON list. dict: a JSON object. Values are coerced and checked by `load_config`.
+    """
+    types_ = _field_types(cls)
     for f in dataclasses.fields(cls):
         if f.name in skip:
             continue
-        tp = types[f.name]
+        tp = _unwrap_optional(types_[f.name])
+        origin = typing.get_origin(tp) or tp
         flag = "--" + f.name.replace("_", "-")
-        help_ = f.metadata.get("help", "")
-        default = f.default if f.default is not dataclasses.MISSING else None
-        default = "none" if default in (None, "") else default
+        if f.default is not dataclasses.MISSING:
+            default = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            default = f.default_factory()
+        else:
+            default = None
+        help_ = _flag_help(f.metadata.get("help", ""), default)
         if tp is bool:
-            parser.add_argument(flag, dest=f.name, default=None, action=argparse.BooleanOptionalAction, help=f"{help_} (default {default})")
-        elif tp in (int, float, str) or typing.get_origin(tp) is typing.Union:
-            parser.add_argument(flag, dest=f.name, default=None, metavar=f.name.upper(), help=f"{help_} (default {default})")
+            parser.add_argument(flag, dest=f.name, default=None, action=argparse.BooleanOptionalAction, help=help_)
+        elif tp in (int, float, str):
+            parser.add_argument(flag, dest=f.name, default=None, metavar=f.name.upper(), help=help_)
+        elif origin in (list, tuple):
+            parser.add_argument(flag, dest=f.name, default=None, metavar="A,B,...", help=help_ + "; comma-separated or a JSON list")
+        elif origin is dict:
+            parser.add_argument(flag, dest=f.name, default=None, metavar="JSON", help=help_ + "; a JSON object")
+        else:  # a new field type must be given a flag here, not skipped silently
+            raise TypeError(f"{cls.__name__}.{f.name}: no command-line flag for type {tp}; extend add_dataclass_flags")
+
+
+def config_class(spec: str | type) -> type:
+    """A command's `CONFIG`: the class itself or "module:Class" (imported only when needed)."""
+    if isinstance(spec, type):
+        return spec
+    import importlib
+
+    module, _, name = spec.partition(":")
+    return getattr(importlib.import_module(module), name)
 
 
 def flags_to_overrides(args: argparse.Namespace, cls: type) -> dict[str, Any]:

@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import argparse
 
+# The stage config this command reaches (its own flags plus --set; tests/test_cli_config_flags.py checks every field).
+CONFIG = "anyskill_cli.envs.crosscheck:CrosscheckConfig"
+
 
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(

@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import argparse
 
+# The stage config whose every field this command's flags reach (tests/test_cli_config_flags.py checks it).
+CONFIG = "anyskill_cli.llc.play:PlayLLCConfig"
+
 
 def add_parser(sub) -> argparse.ArgumentParser:
     from anyskill_cli.config import add_dataclass_flags

@@ -15,6 +15,9 @@ from anyskill_cli.config import add_dataclass_flags, flags_to_overrides, load_co
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.prompts.enhance import EnhanceConfig
 
+# Stage configs per action, whose every field the action's flags reach (tests/test_cli_config_flags.py).
+CONFIG = {"enhance": EnhanceConfig}
+
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register `prompts` and its actions."""

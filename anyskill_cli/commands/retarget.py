@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import argparse
 
-from anyskill_cli.config import add_dataclass_flags, flags_to_overrides, load_config
+from anyskill_cli.config import add_dataclass_flags, config_class, flags_to_overrides, load_config
+
+# The stage config whose every field this command's flags reach (checked by tests/test_cli_config_flags.py).
+CONFIG = "anyskill_cli.stages.retarget:RetargetConfig"
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
-    from anyskill_cli.stages.retarget import RetargetConfig
-
+    RetargetConfig = config_class(CONFIG)
     p = sub.add_parser(
         "retarget",
         help="retarget BVH / ASF-AMC clips to the 15-body humanoid (categories, weights, quality report)",
@@ -24,8 +26,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 def main(args: argparse.Namespace) -> int:
-    from anyskill_cli.stages.retarget import RetargetConfig, run
+    from anyskill_cli.stages.retarget import run
 
+    RetargetConfig = config_class(CONFIG)
     overrides = flags_to_overrides(args, RetargetConfig)
     overrides["inputs"] = args.inputs
     cfg = load_config(RetargetConfig, None, overrides)

@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
+# The stage config this command reaches (--set reaches every key; tests/test_cli_config_flags.py checks it).
+CONFIG = "anyskill_cli.llc.config:TrainLLCConfig"
+
 
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(

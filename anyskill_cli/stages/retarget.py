@@ -189,14 +189,42 @@ def _overrides(path: str | None) -> dict[str, dict]:
 
 
 def run(cfg: RetargetConfig, progress: bool = True) -> RetargetResult:
-    from anyskill_cli.motion.categories import PRIMARY, SECONDARY, MotionFeatures, classify, group_shares, sampling_weights
     from anyskill_cli.motion.conventions import read_joint_map
 
     files = collect_inputs(cfg.inputs)
     joint_map = read_joint_map(cfg.joint_map) if cfg.joint_map else None
     overrides = _overrides(cfg.categories)
     out = Path(cfg.out)
+    created = _make_output_dirs(out)
+    try:
+        return _run(cfg, files, joint_map, overrides, out, progress)
+    except Exception:
+        # A failed run leaves nothing it created; Ctrl-C keeps the clips written so far, to resume from.
+        _remove_created(created)
+        raise
+
+
+def _make_output_dirs(out: Path) -> list[Path]:
+    """Create OUT/clips; returns the folders this call created, outermost first."""
+    for p in (out, *out.parents):
+        if p.exists() and not p.is_dir():
+            raise AnyskillError(f"--out {out}: {p} is a file, not a folder; pass a new or existing folder for the library")
+    created = [p for p in (*reversed(out.parents), out, out / "clips") if not p.exists()]
     (out / "clips").mkdir(parents=True, exist_ok=True)
+    return created
+
+
+def _remove_created(created: list[Path]) -> None:
+    import shutil
+
+    if created:
+        shutil.rmtree(created[0], ignore_errors=True)
+
+
+def _run(cfg: RetargetConfig, files: list[tuple[Path, str]], joint_map: dict | None, overrides: dict[str, dict],
+         out: Path, progress: bool) -> RetargetResult:
+    from anyskill_cli.motion.categories import PRIMARY, SECONDARY, MotionFeatures, classify, group_shares, sampling_weights
+
     jobs = [(f, n, str(out), asdict(cfg), joint_map) for f, n in files]
     results: list[dict] = []
     with Progress(len(jobs), "retarget", unit="clips", enabled=None if progress else False) as bar:
@@ -212,7 +240,10 @@ def run(cfg: RetargetConfig, progress: bool = True) -> RetargetResult:
     ok = [r for r in results if r["status"] != "failed"]
     failed = [r for r in results if r["status"] == "failed"]
     if not ok:
-        raise AnyskillError("no clip could be retargeted:\n  " + "\n  ".join(r["error"] for r in failed))
+        # One line, as every error: the only input's own message, or the first of several.
+        if len(failed) == 1:
+            raise AnyskillError(failed[0]["error"])
+        raise AnyskillError(f"none of the {len(failed)} inputs could be retargeted; the first: {failed[0]['error']}")
     for r in ok:
         o = overrides.get(r["name"], {})
         primary, secondary = classify(MotionFeatures(**r["features"]))
@@ -250,7 +281,7 @@ def _overall(clips: list[dict]) -> dict:
     return {
         "clips": len(clips),
         "frames": int(frames.sum()),
-        "duration_s": round(float(frames.sum()) / 30.0, 2),
+        "duration_s": round(sum(c["duration"] for c in clips), 2),  # (frames - 1) / fps each, as `motions info`
         "max_penetration_m": max(r["max_penetration_m"] for r in reps),
         "foot_skate_mps": round(float(np.average([r["foot_skate_mps"] for r in reps], weights=frames)), 5),
         "source_foot_skate_mps": round(float(np.average([r["source_foot_skate_mps"] for r in reps], weights=frames)), 5),
