@@ -8,19 +8,31 @@ from pathlib import Path
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
-    p = sub.add_parser("motions", help="inspect, validate or render a motion library")
+    p = sub.add_parser("motions", help="inspect, validate or render a motion library",
+                       description="Look at and check a motion library made by `anyskill retarget` "
+                       "(DIR/library.toml, DIR/clips/*.npz, DIR/report.json).")
     s = p.add_subparsers(dest="motions_command", metavar="ACTION", required=True)
-    i = s.add_parser("info", help="table of clips, categories, weights and quality")
-    i.add_argument("library", metavar="DIR")
+    i = s.add_parser("info", help="table of clips, categories, weights and quality",
+                     description="One row per clip of DIR/library.toml: frames, seconds, primary and secondary "
+                     "category, sampling weight, and from DIR/report.json the mean segment-angle error (deg), "
+                     "foot skate while planted (m/s) and the number of values clamped to joint ranges; then the "
+                     "total duration, each clip counted as (frames - 1) / fps as `retarget` does.")
+    i.add_argument("library", metavar="DIR", help="motion library directory")
     i.set_defaults(func=info)
-    v = s.add_parser("validate", help="check every clip: schema, shapes, finite values, joint ranges, floor contact")
-    v.add_argument("library", metavar="DIR")
+    v = s.add_parser("validate", help="check every clip: schema, shapes, finite values, joint ranges, floor contact",
+                     description="Check every clip listed in DIR/library.toml: readable and of the current schema, "
+                     "array shapes, finite values, DoFs inside their ranges, body positions equal to the forward "
+                     "kinematics of the DoFs, no geometry more than 1 cm below the floor. Every problem is one "
+                     "line; a damaged clip is reported and the others are still checked. Exit code 2 if any.")
+    v.add_argument("library", metavar="DIR", help="motion library directory")
     v.set_defaults(func=validate)
-    r = s.add_parser("render", help="render a clip to a browser-playable MP4 (headless MuJoCo, tracking camera)")
+    r = s.add_parser("render", help="render a clip to a browser-playable MP4 (headless MuJoCo, tracking camera)",
+                     description="Play a clip back kinematically in MuJoCo's offscreen renderer and write an H.264 "
+                     "MP4 (yuv420p, plays in browsers); --sheet adds a contact sheet of six frames.")
     r.add_argument("clip", metavar="CLIP.npz")
     r.add_argument("--out", required=True, help="output .mp4 path")
-    r.add_argument("--width", type=int, default=640)
-    r.add_argument("--height", type=int, default=480)
+    r.add_argument("--width", type=int, default=640, help="video width in pixels, even (default 640)")
+    r.add_argument("--height", type=int, default=480, help="video height in pixels, even (default 480)")
     r.add_argument("--sheet", metavar="PNG", help="also write a contact sheet of six frames to this PNG")
     r.set_defaults(func=render)
     return p
@@ -43,40 +55,17 @@ def info(args: argparse.Namespace) -> int:
 
 
 def validate(args: argparse.Namespace) -> int:
-    import numpy as np
-
     from anyskill_cli.errors import AnyskillError
-    from anyskill_cli.humanoid import kinematics, spec
-    from anyskill_cli.motion.library import MotionLibrary
+    from anyskill_cli.motion.validate import validate_library
 
-    lib = MotionLibrary.load(args.library)
-    problems = []
-    for name, clip in zip(lib.names, lib.clips):
-        T = clip.num_frames
-        shapes = {"root_pos": (T, 3), "root_quat": (T, 4), "dof_pos": (T, spec.NUM_DOFS), "body_pos": (T, spec.NUM_BODIES, 3), "contacts": (T, 2)}
-        for key, shape in shapes.items():
-            if getattr(clip, key).shape != shape:
-                problems.append(f"{name}: {key} has shape {getattr(clip, key).shape}, expected {shape}")
-        for key in ("root_pos", "root_quat", "dof_pos", "dof_vel", "body_pos", "body_quat", "body_lin_vel", "body_ang_vel"):
-            if not np.all(np.isfinite(getattr(clip, key))):
-                problems.append(f"{name}: {key} has non-finite values")
-        tol = 1e-4
-        out = (clip.dof_pos < spec.DOF_LOWER - tol) | (clip.dof_pos > spec.DOF_UPPER + tol)
-        if out.any():
-            problems.append(f"{name}: {int(out.sum())} DoF values outside their ranges")
-        from anyskill_cli.geometry.rotations import quat_to_matrix
-
-        pos, rot = kinematics.forward(clip.root_pos.astype(float), quat_to_matrix(clip.root_quat.astype(float)), clip.dof_pos.astype(float))
-        if np.abs(pos - clip.body_pos).max() > 1e-3:
-            problems.append(f"{name}: body positions disagree with forward kinematics of the DoFs")
-        pen = -kinematics.lowest_points(pos, rot).min()
-        if pen > 0.01:
-            problems.append(f"{name}: geometry {pen * 100:.1f} cm below the floor")
-    for p in problems:
-        print(p)
-    if problems:
-        raise AnyskillError(f"{args.library}: {len(problems)} problem(s) found (listed above); re-run `anyskill retarget`")
-    print(f"{args.library}: {lib.num_clips} clips valid")
+    report = validate_library(args.library)
+    for problem in report.problems:
+        print(problem)
+    if report.problems:
+        bad = report.clips - len(report.valid)
+        raise AnyskillError(f"{args.library}: {bad} of {report.clips} clips invalid, {len(report.problems)} problem(s) "
+                            "listed above; re-run `anyskill retarget` on their sources")
+    print(f"{args.library}: {report.clips} clips valid")
     return 0
 
 

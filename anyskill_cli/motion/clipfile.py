@@ -22,6 +22,8 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -86,8 +88,17 @@ def from_kinematics(
     )
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def save_clip(clip: Clip, path: str | Path) -> None:
-    """Write atomically (temp file + rename), so an interrupted run leaves no partial clip."""
+    """Write atomically (temp file + rename), so an interrupted run leaves no partial clip.
+
+    The file gets the mode a plain `open()` would give (0666 less the umask): mkstemp's 0600 would
+    make a library folder shared with other users unreadable to them."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     meta = dict(clip.meta, schema=SCHEMA, body_names=list(spec.BODY_NAMES), dof_names=list(spec.DOF_NAMES))
@@ -96,6 +107,7 @@ def save_clip(clip: Clip, path: str | Path) -> None:
     try:
         with open(tmp, "wb") as fh:
             np.savez_compressed(fh, fps=np.float32(clip.fps), meta=np.array(json.dumps(meta)), **{k: getattr(clip, k) for k in ARRAYS})
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
@@ -103,6 +115,7 @@ def save_clip(clip: Clip, path: str | Path) -> None:
 
 
 def load_clip(path: str | Path) -> Clip:
+    """Read a clip; a missing, damaged or foreign file is an InputFileError naming it."""
     path = Path(path)
     if not path.is_file():
         raise InputFileError(path, "motion clip not found; run `anyskill retarget` to create clips")
@@ -114,6 +127,8 @@ def load_clip(path: str | Path) -> Clip:
                 raise InputFileError(path, f"motion schema {schema!r} is not {SCHEMA!r}; re-run `anyskill retarget` on the source clips")
             arrays = {k: data[k] for k in ARRAYS}
             fps = float(data["fps"])
+    except (zipfile.BadZipFile, zlib.error, EOFError) as exc:  # truncated or overwritten: np.load reads a zip
+        raise InputFileError(path, f"damaged motion clip ({exc}); re-run `anyskill retarget` to rewrite it") from None
     except (OSError, ValueError, KeyError) as exc:
         raise InputFileError(path, f"not an anyskill motion clip ({exc}); re-run `anyskill retarget`") from None
     if list(meta.get("dof_names", [])) != list(spec.DOF_NAMES):

@@ -66,19 +66,9 @@ class MotionLibrary:
 
     @classmethod
     def load(cls, directory: str | Path) -> "MotionLibrary":
+        """Index and every clip; the first unreadable file is an InputFileError naming it."""
         d = Path(directory)
-        index = d / "library.toml"
-        if not index.is_file():
-            raise InputFileError(d, "no library.toml here; create a motion library with `anyskill retarget CLIPS --out DIR`")
-        try:
-            data = tomllib.loads(index.read_text())
-        except tomllib.TOMLDecodeError as exc:
-            raise InputFileError(index, f"not valid TOML ({exc})") from None
-        if data.get("schema") != LIBRARY_SCHEMA:
-            raise InputFileError(index, f"library schema {data.get('schema')!r} is not {LIBRARY_SCHEMA!r}; re-run `anyskill retarget`")
-        entries = data.get("clips", [])
-        if not entries:
-            raise InputFileError(index, "the library lists no clips")
+        entries = read_index(d)
         clips = [load_clip(d / e["file"]) for e in entries]
         return cls(clips, [e["name"] for e in entries], np.array([e["weight"] for e in entries]), entries)
 
@@ -108,3 +98,27 @@ class MotionLibrary:
         out["body_quat"] = quat_slerp(self._body_quat[i0], self._body_quat[i1], w[:, None])
         out["contacts"] = np.where((w < 0.5)[:, None], self._contacts[i0], self._contacts[i1])
         return MotionState(**out)
+
+
+def read_index(directory: str | Path) -> list[dict]:
+    """The clip entries of DIR/library.toml, each with a name, a file and a weight."""
+    d = Path(directory)
+    index = d / "library.toml"
+    if not index.is_file():
+        raise InputFileError(d, "no library.toml here; create a motion library with `anyskill retarget CLIPS --out DIR`")
+    try:
+        data = tomllib.loads(index.read_text())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputFileError(index, f"not valid TOML ({exc}); re-run `anyskill retarget` to rewrite it") from None
+    if data.get("schema") != LIBRARY_SCHEMA:
+        raise InputFileError(index, f"library schema {data.get('schema')!r} is not {LIBRARY_SCHEMA!r}; re-run `anyskill retarget`")
+    entries = data.get("clips", [])
+    if not entries:
+        raise InputFileError(index, "the library lists no clips")
+    for i, e in enumerate(entries):
+        lacking = [k for k in ("name", "file", "weight") if k not in e]
+        if lacking:
+            raise InputFileError(index, f"clip entry {i + 1} has no {', '.join(lacking)}; re-run `anyskill retarget`")
+        if not isinstance(e["weight"], (int, float)) or e["weight"] < 0:
+            raise InputFileError(index, f"clip {e['name']!r}: weight must be a non-negative number, got {e['weight']!r}")
+    return entries
