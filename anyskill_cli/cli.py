@@ -23,6 +23,7 @@ COMMANDS = [
     "train_llc",
     "play_llc",
     "prompts",
+    "eval",
     "bench",
 ]
 
