@@ -1,4 +1,9 @@
-"""Shared fixtures: the real mocap set (../shared/mocap) and retargeted libraries built once per session."""
+"""Shared fixtures: the real mocap set and retargeted libraries built once per session.
+
+The real mocap is `$ANYSKILL_MOCAP` when set, else `../shared/mocap` beside the repository (a
+folder with the README that indexes the clips). Without it the tests that need it are skipped,
+and the session header says so; `ANYSKILL_REQUIRE_MOCAP=1` (set by `.ci/run`) makes them fail.
+"""
 
 from __future__ import annotations
 
@@ -11,22 +16,50 @@ REPO = Path(__file__).resolve().parents[1]
 BUNDLED = REPO / "motions" / "default"
 
 
-def _mocap_dir() -> Path | None:
-    for c in (os.environ.get("ANYSKILL_MOCAP"), REPO.parent / "shared" / "mocap", Path("/work/shared/mocap")):
-        if c and Path(c, "README.md").is_file():
-            return Path(c)
-    return None
+def _mocap_dir() -> tuple[Path | None, str]:
+    """(the mocap folder or None, where it was looked for and why there)."""
+    env = os.environ.get("ANYSKILL_MOCAP")
+    # An explicit $ANYSKILL_MOCAP that is wrong is not replaced by the default: the user asked for it.
+    where = Path(env).expanduser() if env else REPO.parent / "shared" / "mocap"
+    how = "$ANYSKILL_MOCAP" if env else "../shared/mocap beside the repository"
+    found = (where / "README.md").is_file()
+    return (where.resolve() if found else None), (how if found else f"{where} ({how})")
 
 
-MOCAP = _mocap_dir()
-needs_mocap = pytest.mark.skipif(MOCAP is None, reason="real mocap not found (set ANYSKILL_MOCAP or put it at ../shared/mocap)")
+MOCAP, MOCAP_SOURCE = _mocap_dir()
+REQUIRE_MOCAP = os.environ.get("ANYSKILL_REQUIRE_MOCAP", "") not in ("", "0")
+_MISSING = f"real mocap not found at {MOCAP_SOURCE} (no README.md there); set ANYSKILL_MOCAP or put it at ../shared/mocap"
+
+
+def _mocap_line() -> str:
+    if MOCAP is not None:
+        return f"real mocap: {MOCAP} (from {MOCAP_SOURCE})"
+    if REQUIRE_MOCAP:
+        return f"real mocap: MISSING, and ANYSKILL_REQUIRE_MOCAP=1 makes the tests that need it fail ({_MISSING})"
+    return f"real mocap: not found at {MOCAP_SOURCE}; the tests that need it are skipped (see -rs)"
+
+
+def pytest_report_header(config) -> str:
+    return _mocap_line()
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config) -> None:
+    # The header is not printed under -q (the project's default addopts); say it once at the end then.
+    if config.get_verbosity() < 0:
+        terminalreporter.write_line(_mocap_line())
 
 
 @pytest.fixture(scope="session")
 def mocap_dir() -> Path:
     if MOCAP is None:
-        pytest.skip("real mocap not found (set ANYSKILL_MOCAP or put it at ../shared/mocap)")
+        if REQUIRE_MOCAP:
+            pytest.fail(f"ANYSKILL_REQUIRE_MOCAP=1: {_MISSING}", pytrace=False)
+        pytest.skip(_MISSING)
     return MOCAP
+
+
+# For tests that read MOCAP directly: skip or fail through the fixture above.
+needs_mocap = pytest.mark.usefixtures("mocap_dir")
 
 
 @pytest.fixture(scope="session")

@@ -64,3 +64,27 @@ def test_retarget_and_motions_info_agree_on_the_total_duration(tmp_path, capsys)
     assert cli.main(["motions", "info", str(out)]) == 0
     listed = re.search(r"clips, ([\d.]+) s at", capsys.readouterr().out).group(1)
     assert said == listed
+
+
+def test_quality_thresholds_on_the_bundled_clips(bundled_library):
+    """The thresholds of tests/test_retarget.py (real mocap), on clips every clone has."""
+    import json
+
+    import numpy as np
+
+    from anyskill_cli.humanoid import spec
+    from anyskill_cli.motion.clipfile import load_clip
+
+    report = json.loads((bundled_library / "report.json").read_text())
+    assert not report["failed"] and len(report["clips"]) == len(list(BUNDLED.glob("*.bvh")))
+    o = report["overall"]
+    assert o["max_penetration_m"] <= 0.01
+    assert o["segment_angle_error_deg"]["mean"] <= 6.0
+    assert o["segment_angle_error_deg"]["p95_upper_bound"] <= 15.0
+    for name, r in report["clips"].items():
+        assert r["max_penetration_m"] <= 0.01, name
+        assert r["foot_skate_mps"] <= r["source_foot_skate_mps"] + 1e-3, name
+        clip = load_clip(bundled_library / "clips" / f"{name}.npz")
+        assert clip.fps == 30.0
+        assert (clip.dof_pos >= spec.DOF_LOWER - 1e-5).all() and (clip.dof_pos <= spec.DOF_UPPER + 1e-5).all(), name
+        assert np.isfinite(clip.body_pos).all()
