@@ -7,13 +7,19 @@ turn, `--repeats` times, and the medians reported, so a change in machine speed 
 affects all of them alike. Actions are the standing pose's
 targets plus noise (sigma 0.3), so characters stand, stumble, fall and get reset as in training.
 Targets: full step at N=64 >= 0.6x raw physics; both cores >= 1.6x one thread.
+The core-scaling figure needs idle cores (it fell to 0.9x on a loaded machine), so the load average
+before and after the run is printed and saved, with a warning when other work was running.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import sys
 import time
+
+# A 1-minute load average above this share of the cores means other work competes with the bench.
+BUSY_LOAD_PER_CORE = 0.25
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -22,6 +28,22 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--repeats", type=int, default=3, help="alternating repeats of each measurement (the median is reported)")
     p.add_argument("--pybullet-envs", type=int, default=4, help="envs for the PyBullet measurement (0 = skip)")
     p.add_argument("--motions", default="", help="motion library for reference-state resets (default: standing resets only)")
+
+
+def load_average() -> list[float] | None:
+    """The 1-, 5- and 15-minute load averages (None where the OS has none)."""
+    try:
+        return [round(x, 2) for x in os.getloadavg()]
+    except (OSError, AttributeError):
+        return None
+
+
+def busy_warning(load: list[float] | None, cores: int) -> str | None:
+    """A warning when the machine was busy before the bench started, else None."""
+    if load is None or load[0] <= BUSY_LOAD_PER_CORE * cores:
+        return None
+    return (f"bench sim: warning: the machine is busy (load average {load[0]:.2f} over {cores} cores before the "
+            "run); other work competes for the cores, so the rates, and the core speed-up most, read low")
 
 
 def _actions(env, rng, n):
@@ -86,6 +108,10 @@ def run(args: argparse.Namespace) -> dict:
 
         lib = MotionLibrary.load(args.motions)
     cores = os.cpu_count() or 1
+    load_before = load_average()
+    warning = busy_warning(load_before, cores)
+    if warning:
+        print(warning, file=sys.stderr)
     rows = []
     for n in [int(x) for x in args.envs.split(",") if x]:
         base = dict(num_envs=n, init_fall_prob=0.0)
@@ -115,6 +141,10 @@ def run(args: argparse.Namespace) -> dict:
             mjt.close()
         pyb = {"envs": nb, "pybullet_env": round(rate, 1), "mujoco_env_1thread": round(mj, 1), "mujoco_vs_pybullet": round(mj / rate, 2)}
     substeps = EnvConfig().substeps
+    load_after = load_average()
+    if load_before is not None:
+        print(f"load average (1, 5, 15 min): {', '.join(map(str, load_before))} before, "
+              f"{', '.join(map(str, load_after or []))} after (the bench itself adds up to {cores})")
     print(f"env steps per second ({substeps} physics steps each, {cores} cores); raw = mj_step alone, one thread")
     print(f"{'N':>5s} {'raw':>9s} {'env 1 thr':>10s} {'env all':>9s} {'env/raw':>8s} {'cores x':>8s}")
     for r in rows:
@@ -125,5 +155,9 @@ def run(args: argparse.Namespace) -> dict:
     at64 = next((r for r in rows if r["envs"] == 64), None)
     if at64:
         ok = at64["env_vs_raw"] >= 0.6 and at64["cores_speedup"] >= 1.6
-        print(f"targets at N=64 (env >= 0.6x raw, cores >= 1.6x): {'met' if ok else 'NOT met'}")
-    return {"bench": "sim", "cores": cores, "substeps": substeps, "rows": rows, "pybullet": pyb}
+        print(f"targets at N=64 (env >= 0.6x raw, cores >= 1.6x): {'met' if ok else 'NOT met'}"
+              + (" (measured on a busy machine)" if warning else ""))
+    if warning:  # repeated at the end, where the figures are read
+        print(warning, file=sys.stderr)
+    return {"bench": "sim", "cores": cores, "substeps": substeps, "rows": rows, "pybullet": pyb,
+            "load_average": {"before": load_before, "after": load_after}, "busy": warning is not None}

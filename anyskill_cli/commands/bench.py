@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import inspect
 import json
 
 BENCHES = {
@@ -14,7 +15,9 @@ BENCHES = {
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
-    p = sub.add_parser("bench", help="run a benchmark: " + ", ".join(BENCHES))
+    p = sub.add_parser("bench", help="run a benchmark: " + ", ".join(BENCHES),
+                       description="Benchmarks, separate from the tests: each prints a table and ends with one JSON "
+                       "line of its figures. " + "; ".join(f"{k}: {v}" for k, v in BENCHES.items()) + ".")
     s = p.add_subparsers(dest="bench_name", metavar="NAME", required=True)
     for name, help_ in BENCHES.items():
         try:
@@ -23,7 +26,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
             if exc.name == f"anyskill_cli.bench.{name}":
                 continue
             raise
-        b = s.add_parser(name, help=help_)
+        # The module's docstring says what is measured and against which targets.
+        b = s.add_parser(name, help=help_, description=inspect.cleandoc(module.__doc__ or help_),
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
         module.add_arguments(b)
         b.set_defaults(func=lambda a, m=module: _run(m, a))
     return p

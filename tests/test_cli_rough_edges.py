@@ -1,0 +1,75 @@
+"""Smaller things a new user meets: --help descriptions, `info`'s torch line, `bench sim` under load."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pytest
+
+from anyskill_cli import cli
+from anyskill_cli.commands import info
+
+
+def help_of(capsys, *argv: str) -> str:
+    with pytest.raises(SystemExit) as exc:
+        cli.main([*argv, "--help"])
+    assert exc.value.code == 0
+    return capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv", [("info",), ("motions", "info"), ("motions", "validate"), ("motions", "render"),
+                                  ("bench", "sim"), ("bench", "retarget"), ("bench", "llc")])
+def test_help_has_a_description(capsys, argv):
+    text = help_of(capsys, *argv)
+    usage, _, rest = text.partition("\n\n")
+    description = rest.split("\noptions:")[0].split("\npositional arguments:")[0]
+    assert len(description.split()) >= 8, text  # a sentence, not just the usage line
+
+
+def test_info_shows_torch_with_its_build_and_gpu_line(capsys):
+    pytest.importorskip("torch")
+    import torch
+
+    assert cli.main(["info", "--no-probe"]) == 0
+    out = capsys.readouterr().out
+    line = next(l for l in out.splitlines() if l.startswith("torch "))
+    assert torch.__version__ in line  # with its local tag (+cpu, +cu...) when the build has one
+    assert re.search(r"\((CPU-only|CUDA [\d.]+|ROCm [\d.]+) build", line), line
+    assert re.search(r"^torch on GPU +\S", out, re.M), out
+
+
+def test_torch_line_names_the_pypi_cuda_build_and_its_size():
+    assert "CPU-only" in info._torch_line({"version": "2.5.1+cpu", "cuda": None, "hip": None})
+    line = info._torch_line({"version": "2.5.1", "cuda": "12.4", "hip": None})
+    assert "CUDA 12.4 build" in line and "6 GB" in line
+    assert info._torch_line({"version": None}) == "not installed"
+
+
+def test_torch_gpu_probe_answers():
+    pytest.importorskip("torch")
+    import torch
+
+    answer = info.torch_gpu()
+    assert answer.startswith("yes" if torch.cuda.is_available() else "no"), answer
+
+
+def bench_sim(capsys, monkeypatch, load: tuple[float, float, float]) -> tuple[dict, str]:
+    pytest.importorskip("mujoco")
+    monkeypatch.setattr("os.getloadavg", lambda: load)
+    monkeypatch.setattr("os.cpu_count", lambda: 2)
+    assert cli.main(["bench", "sim", "--envs", "2", "--steps", "2", "--repeats", "1", "--pybullet-envs", "0"]) == 0
+    out, err = capsys.readouterr()
+    return json.loads(out.strip().splitlines()[-1]), out + err
+
+
+def test_bench_sim_warns_when_the_machine_is_busy(capsys, monkeypatch):
+    figures, text = bench_sim(capsys, monkeypatch, (1.8, 1.5, 1.2))
+    assert figures["busy"] is True and figures["load_average"]["before"] == [1.8, 1.5, 1.2]
+    assert "load average (1, 5, 15 min): 1.8, 1.5, 1.2 before" in text
+    assert "warning: the machine is busy (load average 1.80 over 2 cores" in text
+
+
+def test_bench_sim_quiet_machine_gets_no_warning(capsys, monkeypatch):
+    figures, text = bench_sim(capsys, monkeypatch, (0.1, 0.2, 0.3))
+    assert figures["busy"] is False and "warning" not in text
