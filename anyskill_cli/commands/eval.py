@@ -17,7 +17,9 @@ from anyskill_cli.eval.study import StudyConfig
 
 DESCRIPTION = ("Evaluate policies and motion files, and run blinded human rating studies (paper sec. 4.2).\n\n"
                "  anyskill eval study make VIDEOS_OR_EVAL_DIRS... --out STUDY\n"
-               "  anyskill eval study aggregate RATINGS.csv... --key STUDY/key.json [--out DIR]\n\n"
+               "  anyskill eval study aggregate RATINGS.csv... --key STUDY/key.json [--out DIR]\n"
+               "  anyskill eval suite SUITE.toml [--check-inputs]   (show what a suite file evaluates)\n\n"
+               "An INPUT literally named study or suite is written ./study or ./suite.\n"
                "See eval/README.md for the study folder, the eval_info.json layout and suite files.")
 
 
@@ -60,6 +62,35 @@ def build_study_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def build_suite_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="anyskill eval suite", description="Parse and validate a suite file "
+                                     "(eval/README.md) and list its methods, texts and inputs.")
+    parser.add_argument("file", metavar="SUITE.toml")
+    parser.add_argument("--check-inputs", action="store_true", help="also require every input to exist")
+    parser.set_defaults(func=cmd_suite)
+    return parser
+
+
+def cmd_suite(args: argparse.Namespace) -> int:
+    from anyskill_cli.eval.suite import check_inputs, load_suite
+
+    suite = load_suite(args.file)
+    if args.check_inputs:
+        check_inputs(suite)
+    print(f"{suite.name}: {len(suite.methods)} methods x {len(suite.texts)} texts"
+          + (f" - {suite.description}" if suite.description else ""))
+    if suite.settings:
+        print("settings: " + ", ".join(f"{k} = {v!r}" for k, v in suite.settings.items()))
+    for m in suite.methods:
+        kind = m.kind or "inferred"
+        print(f"  {m.name} ({kind}, {len(m.entries)} inputs)")
+        for e in m.entries[:3]:
+            print(f"    {e.text.id}: {e.input}")
+        if len(m.entries) > 3:
+            print(f"    ... and {len(m.entries) - 3} more")
+    return 0
+
+
 def cmd_make(args: argparse.Namespace) -> int:
     from anyskill_cli.eval.study import run
 
@@ -93,11 +124,11 @@ def main(args: argparse.Namespace) -> int:
     """Dispatch `anyskill eval ARGS...`: help, the study actions, or the rollout evaluation."""
     argv = list(args.argv)
     if not argv or argv[0] in ("-h", "--help"):
-        print("usage: anyskill eval INPUT... --out DIR | anyskill eval study {make,aggregate} ...\n")
+        print("usage: anyskill eval INPUT... --out DIR | anyskill eval study {make,aggregate} ... | anyskill eval suite FILE\n")
         print(DESCRIPTION)
         return 0
-    if argv[0] == "study":
-        parser = build_study_parser()
+    if argv[0] in ("study", "suite"):
+        parser = build_study_parser() if argv[0] == "study" else build_suite_parser()
         sub_args = parser.parse_args(argv[1:])
         if not getattr(sub_args, "func", None):
             parser.print_help()
