@@ -97,3 +97,15 @@ def test_ci_runs_the_readme_test_command_and_requires_mocap():
     assert command in ci
     assert "ANYSKILL_REQUIRE_MOCAP=1" in ci
     assert "/work" not in (REPO / "tests" / "conftest.py").read_text()  # no machine path
+
+
+def test_llm_test_server_prints_no_traceback(tmp_path):
+    """The LLM timeout test's server answers after its client gave up; that must stay silent."""
+    wait = tmp_path / "test_wait.py"
+    wait.write_text("import time\n\ndef test_wait():\n    time.sleep(1.0)  # time for a late handler to write\n")
+    clean = {k: v for k, v in os.environ.items() if k != "PYTEST_ADDOPTS"}
+    res = subprocess.run([sys.executable, "-m", "pytest", "-s", "-q", "-p", "no:cacheprovider",
+                          "tests/test_prompts_llm.py::test_timeout_is_retried_then_reported", str(wait)],
+                         cwd=REPO, env=clean, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "Traceback" not in res.stdout + res.stderr and "BrokenPipeError" not in res.stdout + res.stderr
