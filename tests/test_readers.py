@@ -5,6 +5,7 @@ from anyskill_cli.errors import InputFileError
 from anyskill_cli.motion.asf_amc import find_asf, read_amc, read_asf
 from anyskill_cli.motion.bvh import read_bvh
 from anyskill_cli.motion.conventions import detect
+from anyskill_cli.motion.retarget import detect_calibration
 
 from conftest import needs_mocap, MOCAP
 
@@ -92,7 +93,10 @@ def test_amc_and_bvh_of_the_same_trial_agree_on_the_legs():
     amc = MOCAP / "cmu_amc" / "07" / "07_05-walk.amc"
     a = read_amc(amc, find_asf(amc))
     b = read_bvh(MOCAP / "cmu_bvh" / "07_05.bvh")
-    assert b.drop_leading_rest_frame()  # the BVH conversion prepends a T-pose frame
+    jm = detect(b.names, b.end_sites, "07_05.bvh")
+    assert detect_calibration(b, jm) == (1, 0)  # the BVH conversion prepends a T-pose frame
+    assert detect_calibration(a, detect(a.names, a.end_sites, "07_05-walk.amc")) == (0, 0)
+    b = b.trimmed(1, 0)
     pa, _ = a.global_transforms()
     pb, _ = b.global_transforms()
     for ja, jb in (("lfemur", "LeftUpLeg"), ("ltibia", "LeftLeg"), ("rfoot", "RightFoot")):

@@ -27,29 +27,63 @@ def _nearest_to_range(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarr
     return best
 
 
+# Weight of the squared hinge-angle step (rad^2) against the pose cost of a candidate solution.
+# A 3 rad flip between the two Euler branches then costs about what 40 degrees of segment error
+# for one frame does, so a branch is left only when the other is better for several frames.
+CONTINUITY_WEIGHT = 0.2
+
+
+def continuous_path(cands: np.ndarray, cost: np.ndarray, weight: float = CONTINUITY_WEIGHT) -> np.ndarray:
+    """Per-frame candidate index (T,) minimising sum(cost) + weight * sum |a_t - a_{t-1}|^2.
+
+    cands (K, T, n) candidate angle vectors, cost (K, T) their pose costs; solved exactly by
+    dynamic programming over the K candidates (Viterbi), so one frame's marginally better branch
+    does not make the joint jump there and back.
+    """
+    K, T = cost.shape
+    if K == 1 or T == 1:
+        return np.zeros(T, int) if K == 1 else np.array([int(cost[:, 0].argmin())])
+    step = weight * ((cands[:, None, 1:] - cands[None, :, :-1]) ** 2).sum(-1)  # (K now, K prev, T-1)
+    step = np.moveaxis(step, -1, 0).tolist()
+    cost_t = cost.T.tolist()
+    acc = cost_t[0]
+    back = []
+    for t in range(1, T):
+        row, prev_best = [], []
+        for k in range(K):
+            vals = [acc[j] + step[t - 1][k][j] for j in range(K)]
+            j = min(range(K), key=vals.__getitem__)
+            prev_best.append(j)
+            row.append(vals[j] + cost_t[t][k])
+        back.append(prev_best)
+        acc = row
+    idx = np.empty(T, int)
+    idx[-1] = min(range(K), key=acc.__getitem__)
+    for t in range(T - 1, 0, -1):
+        idx[t - 1] = back[t - 1][idx[t]]
+    return idx
+
+
+def euler_candidates(local: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The two Euler solutions (2, T, 3) of R = Rx Ry Rz = `local`, each shifted nearest the range."""
+    s1, s2 = matrix_to_euler_xyz(local)
+    return np.stack([_nearest_to_range(s1, lo, hi), _nearest_to_range(s2, lo, hi)])
+
+
 def euler_in_range(local: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, int]:
     """Hinge angles (T, 3) for R = Rx Ry Rz closest to `local` (T, 3, 3) inside [lo, hi].
 
-    Of the two Euler solutions, each frame takes the one needing less clamping; where both fit,
-    the one nearer the previous frame (continuity through gimbal lock). Returns the clamped angles
-    and how many values the limits changed by more than CLAMP_TOL.
+    Of the two Euler solutions, the sequence is chosen that needs the least clamping (radians)
+    while moving continuously (`continuous_path`), which also settles gimbal lock. Returns the
+    clamped angles and how many values the limits changed by more than CLAMP_TOL.
     """
-    s1, s2 = matrix_to_euler_xyz(local)
-    s1 = _nearest_to_range(s1, lo, hi)
-    s2 = _nearest_to_range(s2, lo, hi)
-    v1 = _violation(s1, lo, hi).sum(-1)
-    v2 = _violation(s2, lo, hi).sum(-1)
-    pick2 = v2 < v1 - 1e-9
-    both = (v1 < 1e-9) & (v2 < 1e-9)
-    out = np.where(pick2[:, None], s2, s1)
-    if np.any(both):
-        for t in np.flatnonzero(both):
-            prev = out[t - 1] if t > 0 else np.zeros(3)
-            d1 = np.abs(s1[t] - prev).sum()
-            d2 = np.abs(s2[t] - prev).sum()
-            out[t] = s2[t] if d2 < d1 else s1[t]
-    clamped = np.clip(out, lo, hi)
-    return clamped, int((np.abs(clamped - out) > CLAMP_TOL).sum())
+    cands = euler_candidates(local, lo, hi)
+    viol = _violation(cands, lo, hi).sum(-1)
+    clamped = np.clip(cands, lo, hi)
+    idx = continuous_path(clamped, viol)
+    out = cands[idx, np.arange(len(idx))]
+    best = clamped[idx, np.arange(len(idx))]
+    return best, int((np.abs(best - out) > CLAMP_TOL).sum())
 
 
 # Body-frame direction of each 3-DoF body's segment (towards its child); None: match the full rotation.
@@ -60,41 +94,139 @@ SEGMENT_AXIS = {
 }
 
 
+def _axis_mats(ang: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
+    """Rotations (n, 3, 3) about one coordinate axis and their derivatives by the angle."""
+    c, s = np.cos(ang), np.sin(ang)
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]
+    m = np.zeros(ang.shape + (3, 3))
+    d = np.zeros(ang.shape + (3, 3))
+    m[..., axis, axis] = 1.0
+    m[..., i, i] = m[..., j, j] = c
+    m[..., i, j], m[..., j, i] = -s, s
+    d[..., i, i] = d[..., j, j] = -s
+    d[..., i, j], d[..., j, i] = -c, c
+    return m, d
+
+
 def _xyz(ang: np.ndarray) -> np.ndarray:
-    return axis_rotation("x", ang[..., 0]) @ axis_rotation("y", ang[..., 1]) @ axis_rotation("z", ang[..., 2])
+    x, y, z = (_axis_mats(ang[..., k], k)[0] for k in range(3))
+    return x @ y @ z
+
+
+def _xyz_grad(ang: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
+    """R = Rx Ry Rz (n, 3, 3) and its three partial derivatives."""
+    (x, dx), (y, dy), (z, dz) = (_axis_mats(ang[..., k], k) for k in range(3))
+    yz = y @ z
+    return x @ yz, [dx @ yz, x @ dy @ z, x @ y @ dz]
+
+
+def pose_cost(local: np.ndarray, ang: np.ndarray, axis=None) -> np.ndarray:
+    """|R(a) v - R_des v|^2 + 0.05 |R(a) - R_des|_F^2 per frame (T,): the segment axis v (body
+    frame, (3,) or (T, 3), or None for the full rotation) first, the twist a little."""
+    r = _xyz(ang)
+    c = 0.05 * ((r - local) ** 2).sum((-1, -2))
+    if axis is not None:
+        v = np.broadcast_to(np.asarray(axis, dtype=np.float64), (len(local), 3))
+        c = c + ((np.einsum("tij,tj->ti", r - local, v)) ** 2).sum(-1)
+    return c
 
 
 def refine_clamped(local: np.ndarray, ang: np.ndarray, lo: np.ndarray, hi: np.ndarray, axis=None, iters: int = 40) -> np.ndarray:
     """Improve clamped angles: inside the box, point the segment axis along the desired one.
 
     Independent per-angle clamping of Euler angles can land far from the best reachable pose;
-    this runs projected gradient descent on |R(a) v - R_des v|^2 + 0.05 |R(a) - R_des|^2, with v
-    the segment axis in the body frame, (3,) or per frame (n, 3), or None for the full rotation.
+    this runs projected gradient descent (analytic gradient) on `pose_cost` from `ang`.
     """
     v = None if axis is None else np.broadcast_to(np.asarray(axis, dtype=np.float64), (len(local), 3))
-    target = None if v is None else np.einsum("tij,tj->ti", local, v)
-
-    def cost(a: np.ndarray) -> np.ndarray:
-        r = _xyz(a)
-        c = 0.05 * ((r - local) ** 2).sum((-1, -2))
-        if v is not None:
-            c = c + ((np.einsum("tij,tj->ti", r, v) - target) ** 2).sum(-1)
-        return c
-
     a = ang.copy()
-    step = 0.3
+    step = np.full(len(a), 0.3)
+    base = pose_cost(local, a, v)
     for _ in range(iters):
-        base = cost(a)
-        grad = np.zeros_like(a)
-        for k in range(3):
-            e = np.zeros(3)
-            e[k] = 1e-4
-            grad[:, k] = (cost(a + e) - base) / 1e-4
-        cand = np.clip(a - step * grad, lo, hi)
-        better = cost(cand) < base
+        r, dr = _xyz_grad(a)
+        e = r - local
+        grad = np.stack([0.1 * (e * d).sum((-1, -2)) for d in dr], -1)
+        if v is not None:
+            ev = np.einsum("tij,tj->ti", e, v)
+            grad += np.stack([2 * (ev * np.einsum("tij,tj->ti", d, v)).sum(-1) for d in dr], -1)
+        cand = np.clip(a - step[:, None] * grad, lo, hi)
+        c = pose_cost(local, cand, v)
+        better = c < base
         a = np.where(better[:, None], cand, a)
-        step = step * (1.1 if better.mean() > 0.5 else 0.6)
+        base = np.where(better, c, base)
+        step = np.where(better, step * 1.2, step * 0.5)  # per-frame step size control
+        if step.max() < 1e-4:  # every frame has converged
+            break
     return a
+
+
+def _rows(axis, frames: np.ndarray):
+    """The segment axis for a subset of frames: a shared (3,) axis or None stays as it is."""
+    return axis if axis is None or np.ndim(axis) == 1 else np.asarray(axis)[frames]
+
+
+STEP_JUMP = 0.35  # rad per frame (10 rad/s at 30 fps): a step this large is checked for a flip
+CONTINUE_FRAMES = 8  # how far a solution is carried on from before (after) a large step
+
+
+def _continuation(local: np.ndarray, out: np.ndarray, starts: np.ndarray, direction: int, lo, hi, axis) -> np.ndarray:
+    """`out` with the frames after (direction 1) or before (-1) each large step re-solved one by
+    one from the previous frame's solution, so the pose stays in the basin the motion was in.
+
+    All steps advance in lockstep (one refinement call per frame offset, not per frame).
+    """
+    T = len(out)
+    path = out.copy()
+    prev = out[starts - direction]
+    live = np.ones(len(starts), bool)
+    for k in range(CONTINUE_FRAMES):
+        t = starts + direction * k
+        live &= (t >= 0) & (t < T)
+        if not live.any():
+            break
+        tt = t[live]
+        a = refine_clamped(local[tt], prev[live], lo, hi, _rows(axis, tt), iters=15)
+        path[tt] = a
+        prev[live] = a
+        live[live] = np.abs(a - out[tt]).max(-1) > 0.05  # stop once it meets the chosen path again
+    return path
+
+
+def solve_ball(local: np.ndarray, lo: np.ndarray, hi: np.ndarray, axis=None) -> tuple[np.ndarray, int]:
+    """Angles (T, 3) of a 3-DoF joint reaching `local` (T, 3, 3) as well as its range allows.
+
+    Both Euler branches are clamped and, where a limit is hit, refined (`refine_clamped`); the
+    branch sequence is then chosen for low pose cost with temporal continuity (`continuous_path`).
+    Where the limits still make the chosen pose jump between frames, the frames after and before
+    the jump are re-solved one by one from the neighbouring solution (`_continuation`) and the
+    choice is made again, so the joint neither flips nor leaves the segment far from where it
+    should point.
+    """
+    cands = euler_candidates(local, lo, hi)
+    raw = cands.copy()
+    cands = np.clip(cands, lo, hi)
+    at = np.any((cands <= lo + 1e-9) | (cands >= hi - 1e-9), axis=-1)  # (2, T)
+    # Refine both branches where neither reaches the pose (one call: the cost is per call).
+    need = at & at.all(0)
+    if need.any():
+        k, t = np.nonzero(need)
+        cands[k, t] = refine_clamped(local[t], cands[k, t], lo, hi, _rows(axis, t))
+    cost = np.stack([pose_cost(local, c, axis) for c in cands])
+    idx = continuous_path(cands, cost)
+    T = len(local)
+    out = cands[idx, np.arange(T)]
+    late = at[idx, np.arange(T)] & ~need[idx, np.arange(T)]  # chosen for continuity, not yet refined
+    if late.any():
+        out[late] = refine_clamped(local[late], out[late], lo, hi, _rows(axis, np.flatnonzero(late)))
+    if T > 2 and at.any():
+        big = np.flatnonzero(np.abs(np.diff(out, axis=0)).max(-1) > STEP_JUMP) + 1  # out[t-1] -> out[t]
+        if len(big):
+            extra = [_continuation(local, out, big, 1, lo, hi, axis), _continuation(local, out, big - 1, -1, lo, hi, axis)]
+            cands = np.concatenate([cands, np.stack(extra)])
+            cost = np.concatenate([cost, np.stack([pose_cost(local, c, axis) for c in extra])])
+            idx = continuous_path(cands, cost)
+            out = cands[idx, np.arange(T)]
+    near = raw[np.abs(raw - out).sum(-1).argmin(0), np.arange(T)]  # the unclamped branch it came from
+    return out, int((np.abs(out - near) > CLAMP_TOL).sum())
 
 
 def solve_local(frames_desired: np.ndarray, hinge_dirs: dict[int, np.ndarray]) -> tuple[np.ndarray, np.ndarray, int]:
@@ -115,11 +247,7 @@ def solve_local(frames_desired: np.ndarray, hinge_dirs: dict[int, np.ndarray]) -
         lo, hi = spec.DOF_LOWER[start : start + n], spec.DOF_UPPER[start : start + n]
         if n == 3:
             local = np.swapaxes(actual[:, parent], -1, -2) @ frames_desired[:, body]
-            ang, c = euler_in_range(local, lo, hi)
-            at_limit = np.any((ang <= lo + 1e-9) | (ang >= hi - 1e-9), axis=-1)
-            if np.any(at_limit):
-                axis = SEGMENT_AXIS.get(spec.BODY_NAMES[body])
-                ang[at_limit] = refine_clamped(local[at_limit], ang[at_limit], lo, hi, axis)
+            ang, c = solve_ball(local, lo, hi, SEGMENT_AXIS.get(spec.BODY_NAMES[body]))
             dof[:, start : start + 3] = ang
             rot = _xyz(ang)
         else:

@@ -8,6 +8,9 @@ All metrics are plain functions of arrays so they can be tested on hand-built mo
   segment of the source, both in their own heading frame (mean and p95 over frames x segments).
 - keypoint_error_m: hands, feet and head relative to the root, against the source with its limb
   lengths scaled to the humanoid's (mean over frames x keypoints).
+- body / joint speed: the largest frame-to-frame speed of any body (m/s) and any hinge (rad/s),
+  beside the source's on the same frames; a discontinuity is a frame step where the result's body
+  speed exceeds the source's by more than DISCONTINUITY_RATIO x source + DISCONTINUITY_MARGIN.
 """
 
 from __future__ import annotations
@@ -28,6 +31,13 @@ SEGMENTS = [
     for a, b in (("upper_arm", "lower_arm"), ("lower_arm", "hand"), ("thigh", "shin"), ("shin", "foot"))
 ]
 KEYPOINTS = ("head", "left_hand", "right_hand", "left_foot", "right_foot")
+# Source role whose joint each body's origin follows (the pelvis origin is the mid-hip point).
+BODY_ROLES = tuple("mid_hip" if n == "pelvis" else n for n in spec.BODY_NAMES)
+# A step counts as a discontinuity when the result moves this much faster than the source there:
+# retargeting rescales limbs (up to about 1.3x) and foot locking slows feet, so a result at 1.5x
+# the source plus 1.5 m/s is not a rescaled copy of the source's motion any more.
+DISCONTINUITY_RATIO = 1.5
+DISCONTINUITY_MARGIN = 1.5  # m/s
 
 
 def _heading_inv(frames: np.ndarray) -> np.ndarray:
@@ -48,6 +58,39 @@ def foot_skate(feet: np.ndarray, contacts: np.ndarray, fps: float) -> float:
         return 0.0
     speed = horizontal_speed(feet, fps)
     return float(speed[contacts].mean())
+
+
+def step_speeds(points: np.ndarray, fps: float) -> np.ndarray:
+    """Largest frame-to-frame speed (T-1,) over the points (T, n, 3), in units per second."""
+    if len(points) < 2:
+        return np.zeros(0)
+    return np.linalg.norm(np.diff(points, axis=0), axis=-1).max(-1) * fps
+
+
+def dof_step_speeds(dof: np.ndarray, fps: float) -> np.ndarray:
+    """Largest frame-to-frame hinge speed (T-1,) in rad/s over the DoFs (T, n)."""
+    if len(dof) < 2:
+        return np.zeros(0)
+    return np.abs(np.diff(dof, axis=0)).max(-1) * fps
+
+
+def rotation_step_speeds(rot: np.ndarray, fps: float) -> np.ndarray:
+    """Largest frame-to-frame rotation speed (T-1,) in rad/s over the rotations (T, n, 3, 3)."""
+    if len(rot) < 2:
+        return np.zeros(0)
+    rel = np.einsum("tjki,tjkl->tjil", rot[:-1], rot[1:])
+    cos = (np.trace(rel, axis1=-2, axis2=-1) - 1) / 2
+    return np.arccos(np.clip(cos, -1, 1)).max(-1) * fps
+
+
+def discontinuities(result_speed: np.ndarray, source_speed: np.ndarray) -> np.ndarray:
+    """Indices of the steps where the result moves much faster than the source (see module doc)."""
+    return np.flatnonzero(result_speed > DISCONTINUITY_RATIO * source_speed + DISCONTINUITY_MARGIN)
+
+
+def source_body_points(points: dict[str, np.ndarray]) -> np.ndarray:
+    """The source joints (T, 15, 3) that the 15 bodies' origins follow."""
+    return np.stack([points[r] for r in BODY_ROLES], 1)
 
 
 def source_frames(points: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:

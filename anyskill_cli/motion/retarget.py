@@ -30,7 +30,7 @@ from anyskill_cli.geometry.rotations import (
     normalize,
 )
 from anyskill_cli.humanoid import kinematics, spec
-from anyskill_cli.motion import contact
+from anyskill_cli.motion import calibration, contact
 from anyskill_cli.motion.conventions import JointMap
 from anyskill_cli.motion.joints import solve_local
 from anyskill_cli.motion.source import SourceMotion
@@ -48,6 +48,7 @@ class RetargetOptions:
     contact_speed: float = 0.35  # m/s horizontal ankle speed below which a low foot is planted
     lock_blend_frames: int = 5  # frames over which foot-lock corrections fade in and out
     velocity_sigma: float = 2.0  # Gaussian smoothing of finite-difference velocities (frames)
+    source_fps: float | None = None  # the source's true frame rate when its header is wrong
 
 
 @dataclass
@@ -66,6 +67,34 @@ class Retargeted:
     scale: float
     up_axis: str
     notes: list[str] = field(default_factory=list)
+
+
+def _leg_length(P: np.ndarray, jm: JointMap) -> float:
+    j = jm.joints
+    legs = [
+        np.linalg.norm(P[:, j[f"{s}_thigh"]] - P[:, j[f"{s}_shin"]], axis=-1)
+        + np.linalg.norm(P[:, j[f"{s}_shin"]] - P[:, j[f"{s}_foot"]], axis=-1)
+        for s in ("left", "right")
+    ]
+    return float(np.median(np.concatenate(legs)))
+
+
+def detect_calibration(src: SourceMotion, jm: JointMap) -> tuple[int, int]:
+    """Leading and trailing calibration frames (`calibration.py`), from the clip's two ends only."""
+    n = int(round(2 * calibration.WINDOW_S * src.fps))
+    T = src.num_frames
+    if T < 2 * n + 8:
+        P, _ = src.global_transforms()
+        ends = [P, P]
+    else:
+        ends = [src.trimmed(0, T - n).global_transforms()[0], src.trimmed(T - n, 0).global_transforms()[0]]
+    leg = _leg_length(ends[0], jm)
+    if leg <= 1e-6:
+        return 0, 0
+    roles = sorted(set(jm.joints.values()))
+    start, _ = calibration.calibration_frames(ends[0][:, roles] * (TARGET_LEG / leg), src.fps)
+    _, end = calibration.calibration_frames(ends[1][:, roles] * (TARGET_LEG / leg), src.fps)
+    return start, end
 
 
 def _up_axis(P: np.ndarray, jm: JointMap) -> tuple[np.ndarray, str]:
@@ -133,8 +162,15 @@ def retarget(src: SourceMotion, jm: JointMap, opts: RetargetOptions | None = Non
     """Retarget `src` (any fps; resampled here) with joint map `jm`."""
     opts = opts or RetargetOptions()
     notes = list(src.notes)
-    if src.drop_leading_rest_frame():
-        notes.append("dropped a leading calibration (T-pose) frame")
+    if opts.source_fps is not None:
+        if abs(opts.source_fps - src.fps) > 1e-6:
+            notes.append(f"frame rate {opts.source_fps:g} fps overrides the file's {src.fps:g}")
+        src = SourceMotion(src.path, src.format, src.names, src.parents, src.offsets, src.rotations,
+                           src.translations, float(opts.source_fps), src.end_sites, src.unit_hint, src.notes)
+    calib = detect_calibration(src, jm)
+    if sum(calib):
+        src = src.trimmed(*calib)
+        notes.append(f"dropped calibration frames: {calib[0]} at the start, {calib[1]} at the end (source frames)")
     src = src.resampled(opts.fps)
     if src.num_frames < 2:
         raise InputFileError(src.path, "clip shorter than two frames at the target frame rate")
@@ -142,12 +178,7 @@ def retarget(src: SourceMotion, jm: JointMap, opts: RetargetOptions | None = Non
     j = jm.joints
     up, up_name = _up_axis(P, jm)
     A = minimal_rotation(up, np.array([0.0, 0.0, 1.0]))
-    legs = [
-        np.linalg.norm(P[:, j[f"{s}_thigh"]] - P[:, j[f"{s}_shin"]], axis=-1)
-        + np.linalg.norm(P[:, j[f"{s}_shin"]] - P[:, j[f"{s}_foot"]], axis=-1)
-        for s in ("left", "right")
-    ]
-    src_leg = float(np.median(np.concatenate(legs)))
+    src_leg = _leg_length(P, jm)
     if src_leg <= 1e-6:
         raise InputFileError(src.path, "the skeleton's legs have zero length; check the joint map")
     s = TARGET_LEG / src_leg

@@ -61,22 +61,13 @@ class SourceMotion:
             pos[j] = self.offsets[j] if p < 0 else pos[p] + self.offsets[j]
         return pos
 
-    def drop_leading_rest_frame(self) -> bool:
-        """Remove a leading calibration pose (a T-pose some converters add as frame 1).
-
-        Detected as a jump: the largest joint rotation change from frame 0 to 1 exceeds 30 degrees
-        and ten times the clip's median frame-to-frame change. Returns whether a frame was dropped.
-        """
-        if self.num_frames < 4:
-            return False
-        rel = np.einsum("tjki,tjkl->tjil", self.rotations[:-1], self.rotations[1:])
-        angle = np.arccos(np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1) / 2, -1, 1)).max(-1)
-        if angle[0] > np.deg2rad(30) and angle[0] > 10 * max(np.median(angle[1:]), 1e-3):
-            self.rotations = self.rotations[1:]
-            self.translations = self.translations[1:]
-            self.notes.append("dropped a leading calibration (T-pose) frame")
-            return True
-        return False
+    def trimmed(self, start: int, end: int) -> "SourceMotion":
+        """The motion without its first `start` and last `end` frames."""
+        stop = self.num_frames - end
+        return SourceMotion(
+            self.path, self.format, self.names, self.parents, self.offsets, self.rotations[start:stop],
+            self.translations[start:stop], self.fps, self.end_sites, self.unit_hint, list(self.notes),
+        )
 
     def resampled(self, fps: float) -> "SourceMotion":
         """The motion resampled to `fps`: slerp for rotations, linear for translations."""
