@@ -293,3 +293,22 @@ def test_text_cannot_break_out_of_the_page(tmp_path):
     study.run(study.StudyConfig(inputs=[str(v)], out=str(tmp_path / "s"), text="wave </script><b>hi", raters=1))
     page = (tmp_path / "s" / "share" / "index.html").read_text()
     assert "</script><b>" not in page and "wave <\\/script><b>hi" in page
+
+
+@pytest.mark.parametrize("suffix,codec", [(".mp4", "libx264"), (".webm", "libvpx-vp9")])
+def test_container_metadata_is_stripped(tmp_path, suffix, codec):
+    import imageio_ffmpeg
+
+    src = tmp_path / f"src{suffix}"
+    writer = imageio_ffmpeg.write_frames(str(src), (48, 32), fps=10, codec=codec, macro_block_size=1,
+                                         output_params=["-metadata", "title=SecretMethodName", "-metadata", "comment=SecretMethodName"])
+    writer.send(None)
+    for i in range(4):
+        writer.send(np.full((32, 48, 3), 60 * i, np.uint8))
+    writer.close()
+    assert b"SecretMethodName" in src.read_bytes()
+    dst = tmp_path / f"dst{suffix}"
+    study.blind_copy(src, dst)
+    data = dst.read_bytes()
+    assert b"SecretMethodName" not in data and b"Lavc" not in data
+    assert imageio_ffmpeg.count_frames_and_secs(str(dst))[0] == 4
