@@ -312,3 +312,13 @@ def test_container_metadata_is_stripped(tmp_path, suffix, codec):
     data = dst.read_bytes()
     assert b"SecretMethodName" not in data and b"Lavc" not in data
     assert imageio_ffmpeg.count_frames_and_secs(str(dst))[0] == 4
+
+
+def test_eval_command_dispatch(capsys):
+    assert main(["eval"]) == 0 and "anyskill eval study make" in capsys.readouterr().out
+    assert main(["eval", "--help"]) == 0 and "suite" in capsys.readouterr().out
+    assert main(["eval", "study"]) == 0 and "make" in capsys.readouterr().out
+    assert main(["eval", "runs/hlc", "--out", "x"]) == 2
+    assert "not available yet" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # argparse: a missing required flag
+        main(["eval", "study", "make", "a.mp4"])
