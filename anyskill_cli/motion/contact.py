@@ -32,19 +32,23 @@ def _clean(mask: np.ndarray, min_run: int, max_gap: int) -> np.ndarray:
     return out
 
 
-def ground(root_pos: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray, fps: float) -> np.ndarray:
+def ground(root_pos: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray, fps: float, supported: np.ndarray | None = None) -> np.ndarray:
     """Per-frame vertical offset so the supporting body rests on the floor.
 
-    A frame is supported when its lowest body (a foot, or a hand or knee when crawling) is nearly
-    still for at least four frames; the offset there puts that body's geometry on the floor, and is
-    interpolated across flight phases so jumps keep their height. Returns the new root positions.
+    `supported` (T,) bool marks the frames that stand on something (from the source's heights,
+    `support.py`); without it, a frame is supported when its lowest body (a foot, or a hand or knee
+    when crawling) is nearly still for at least four frames. The offset puts the lowest body's
+    geometry on the floor in supported frames and is interpolated across the others (flight, or a
+    support above the floor kept at its height) so jumps keep their height. Returns the new root
+    positions.
     """
     low = kinematics.lowest_points(body_pos, body_rot)  # (T, 15)
     lowest_body = low.argmin(-1)
     T = len(low)
-    vel = np.gradient(body_pos, 1.0 / fps, axis=0) if T > 1 else np.zeros_like(body_pos)
-    speed = np.linalg.norm(vel[np.arange(T), lowest_body], axis=-1)
-    supported = _clean(speed < 0.3, min_run=4, max_gap=0)
+    if supported is None:
+        vel = np.gradient(body_pos, 1.0 / fps, axis=0) if T > 1 else np.zeros_like(body_pos)
+        speed = np.linalg.norm(vel[np.arange(T), lowest_body], axis=-1)
+        supported = _clean(speed < 0.3, min_run=4, max_gap=0)
     if supported.sum() == 0:
         supported = low.min(-1) <= np.percentile(low.min(-1), 10)
     offset_at = -low.min(-1)

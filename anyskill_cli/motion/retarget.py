@@ -30,7 +30,7 @@ from anyskill_cli.geometry.rotations import (
     normalize,
 )
 from anyskill_cli.humanoid import kinematics, spec
-from anyskill_cli.motion import calibration, contact
+from anyskill_cli.motion import calibration, contact, quality, support, timing
 from anyskill_cli.motion.conventions import JointMap
 from anyskill_cli.motion.joints import solve_local
 from anyskill_cli.motion.source import SourceMotion
@@ -49,6 +49,7 @@ class RetargetOptions:
     lock_blend_frames: int = 5  # frames over which foot-lock corrections fade in and out
     velocity_sigma: float = 2.0  # Gaussian smoothing of finite-difference velocities (frames)
     source_fps: float | None = None  # the source's true frame rate when its header is wrong
+    raised_support: str = "floor"  # frames on a support above the floor: floor | keep | drop (support.py)
 
 
 @dataclass
@@ -67,6 +68,8 @@ class Retargeted:
     scale: float
     up_axis: str
     notes: list[str] = field(default_factory=list)
+    info: dict = field(default_factory=dict)  # calibration frames, support and flight (report.json)
+    source_turn_speed: np.ndarray | None = None  # (T-1,) fastest source joint rotation, rad/s
 
 
 def _leg_length(P: np.ndarray, jm: JointMap) -> float:
@@ -185,6 +188,20 @@ def retarget(src: SourceMotion, jm: JointMap, opts: RetargetOptions | None = Non
     P = s * np.einsum("ij,tkj->tki", A, P)
     R = np.einsum("ij,tkjl->tkil", A, R)
 
+    # Support from the source's heights: flight, and supports above the floor (`support.py`).
+    sup_points = _support_points(src, jm, P, R, s)
+    sup = support.analyse(sup_points, opts.fps)
+    dropped = 0
+    if opts.raised_support == "drop" and sup.raised.any():
+        a, b = support.longest_unraised(sup.raised)
+        if b - a < 2:
+            raise InputFileError(src.path, "every frame stands on a support above the floor; use --raised-support floor or keep")
+        dropped = src.num_frames - (b - a)
+        src, P, R, sup_points = src.trimmed(a, src.num_frames - b), P[a:b], R[a:b], sup_points[a:b]
+        sup = support.Support(sup.floor, sup.height[a:b], sup.flight[a:b], sup.raised[a:b])
+        notes.append(f"dropped {dropped} frames standing on a support above the floor (kept frames {a}-{b - 1})")
+    supported = ~sup.flight & (~sup.raised if opts.raised_support == "keep" else True)
+
     def pt(role: str) -> np.ndarray:
         return P[:, j[role]]
 
@@ -237,7 +254,7 @@ def retarget(src: SourceMotion, jm: JointMap, opts: RetargetOptions | None = Non
     body_pos, body_rot = kinematics.forward(root_pos, root_rot, dof)
 
     # Grounding, contacts and foot locking.
-    root_pos = contact.ground(root_pos, body_pos, body_rot, opts.fps)
+    root_pos = contact.ground(root_pos, body_pos, body_rot, opts.fps, supported)
     body_pos, body_rot = kinematics.forward(root_pos, root_rot, dof)
     contacts = contact.detect_contacts(body_pos, body_rot, opts.fps, opts.contact_height, opts.contact_speed)
     dof, ik_clamps = contact.lock_feet(root_pos, root_rot, dof, contacts, opts.lock_blend_frames)
@@ -245,7 +262,25 @@ def retarget(src: SourceMotion, jm: JointMap, opts: RetargetOptions | None = Non
     body_pos, body_rot = kinematics.forward(root_pos, root_rot, dof)
     root_pos = contact.lift_out_of_floor(root_pos, body_pos, body_rot)
     body_pos, body_rot = kinematics.forward(root_pos, root_rot, dof)
-    return Retargeted(opts.fps, root_pos, root_rot, dof, body_pos, body_rot, contacts, clamps, points, s, up_name, notes)
+    mapped = sorted({v for k, v in j.items() if k != "pelvis"})
+    src_turn = quality.rotation_step_speeds(src.rotations[:, mapped], opts.fps)
+    timing_info = timing.check(opts.fps, mid_hip[:, 2], sup, mid_hip[:, :2], sup_points)
+    notes += timing_info["flags"]
+    info = {"calibration_frames": list(calib), "raised_support_mode": opts.raised_support,
+            "raised_dropped_frames": dropped, **sup.summary(), "timing": timing_info}
+    return Retargeted(opts.fps, root_pos, root_rot, dof, body_pos, body_rot, contacts, clamps, points, s, up_name,
+                      notes, info, src_turn)
+
+
+def _support_points(src: SourceMotion, jm: JointMap, P: np.ndarray, R: np.ndarray, s: float) -> np.ndarray:
+    """The mapped source joints plus the toes (T, n, 3): what the performer can stand on."""
+    pts = [P[:, sorted(set(jm.joints.values()))]]
+    for kind, j in jm.toes.values():
+        if kind == "joint":
+            pts.append(P[:, [j]])
+        else:
+            pts.append((P[:, j] + s * np.einsum("tij,j->ti", R[:, j], src.end_sites[j]))[:, None])
+    return np.concatenate(pts, 1)
 
 
 def _foot_frames(
