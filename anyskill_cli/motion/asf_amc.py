@@ -250,17 +250,36 @@ def _amc_frames(path: Path, lines: list[str], index: dict[str, int], widths: dic
     return out
 
 
-def find_asf(amc: Path) -> Path:
-    """The ASF skeleton for an AMC file: same stem, else the subject prefix, else the only ASF there."""
+def _common_prefix(a: str, b: str) -> int:
+    n = 0
+    while n < min(len(a), len(b)) and a[n] == b[n]:
+        n += 1
+    return n
+
+
+def find_asf(amc: Path, asf: str | Path | None = None) -> Path:
+    """The ASF skeleton for an AMC file.
+
+    `asf` (from `--asf FILE` or a [sources] entry of the overrides file) wins; a relative path is
+    looked up beside the AMC first. Otherwise, among the ASFs in the AMC's folder: the same stem,
+    then the CMU renamings ("07_05-walk.amc" -> "07-walk.asf", "01_01.amc" -> "01.asf"), then the
+    one sharing the longest name prefix ("charleston1.amc" -> "charleston.asf" beside
+    "zombie.asf"), then the only ASF there.
+    """
+    if asf is not None:
+        given = Path(asf)
+        for c in ([amc.parent / given] if not given.is_absolute() else []) + [given]:
+            if c.is_file():
+                return c
+        raise InputFileError(amc, f"the skeleton {asf} given for it does not exist; check --asf or the [sources] entry")
     folder = amc.parent
     candidates = sorted(folder.glob("*.asf"))
     if not candidates:
-        raise InputFileError(amc, "no .asf skeleton next to this AMC file; put the subject's ASF in the same folder")
+        raise InputFileError(amc, "no .asf skeleton next to this AMC file; put the subject's ASF in the same folder or pass --asf FILE")
     stem = amc.stem.lower()
     for c in candidates:
         if c.stem.lower() == stem:
             return c
-    # "07_05-walk.amc" -> "07-walk.asf"; "01_01.amc" -> "01.asf"
     subject = stem.split("_", 1)[0]
     suffix = stem.split("-", 1)[1] if "-" in stem else None
     for c in candidates:
@@ -272,4 +291,12 @@ def find_asf(amc: Path) -> Path:
             return c
     if len(candidates) == 1:
         return candidates[0]
-    raise InputFileError(amc, f"cannot tell which of {', '.join(c.name for c in candidates)} is its skeleton; name the ASF like the AMC")
+    shared = [_common_prefix(stem, c.stem.lower()) for c in candidates]
+    best = max(shared)
+    if best >= 2 and shared.count(best) == 1:
+        return candidates[shared.index(best)]
+    raise InputFileError(
+        amc,
+        f"cannot tell which of {', '.join(c.name for c in candidates)} is its skeleton; pass --asf FILE, or add "
+        f'[sources."{amc.name}"] asf = "{candidates[0].name}" to the --categories file',
+    )

@@ -19,6 +19,7 @@ import numpy as np
 
 from anyskill_cli.geometry.rotations import axis_rotation, frame_from_axes, heading_angle, normalize
 from anyskill_cli.humanoid import kinematics, spec
+from anyskill_cli.motion import support
 
 B = {name: i for i, name in enumerate(spec.BODY_NAMES)}
 # (result start body, result end body, source start role, source end role)
@@ -164,5 +165,30 @@ def clip_report(ret, source_name: str, convention: str) -> dict:
         "segment_angle_histogram_deg": np.histogram(seg, bins=np.arange(0, 181))[0].tolist(),
         "keypoint_error_m": {"mean": round(float(key.mean()), 4), "p95": round(float(np.percentile(key, 95)), 4)},
         "limit_clamps": int(ret.limit_clamps),
+        **continuity_report(ret),
+        **{k: v for k, v in ret.info.items()},
+        "flight_frames": {"result": support.flight_frames(ret.body_pos), "source": support.flight_frames(source_body_points(ret.source_points))},
         "notes": ret.notes,
     }
+
+
+def continuity_report(ret) -> dict:
+    """Largest body and joint speeds beside the source's on the same frames, and discontinuities."""
+    out_speed = step_speeds(ret.body_pos, ret.fps)
+    src_speed = step_speeds(source_body_points(ret.source_points), ret.fps)
+    jumps = discontinuities(out_speed, src_speed)
+    rec = {
+        "body_speed_max_mps": {"result": _r(out_speed), "source": _r(src_speed),
+                               "source_at_result_max": _r(src_speed[out_speed.argmax()]) if len(out_speed) else 0.0},
+        "joint_speed_max_rad_s": {"result": _r(dof_step_speeds(ret.dof_pos, ret.fps))},
+        "discontinuities": {"frames": int(len(jumps)), "first": [int(t) for t in jumps[:10]],
+                            "rule": f"result body speed > {DISCONTINUITY_RATIO} x source + {DISCONTINUITY_MARGIN} m/s"},
+    }
+    if ret.source_turn_speed is not None:
+        rec["joint_speed_max_rad_s"]["source"] = _r(ret.source_turn_speed)
+    return rec
+
+
+def _r(x) -> float:
+    x = np.asarray(x, dtype=np.float64)
+    return round(float(x.max()), 3) if x.size else 0.0

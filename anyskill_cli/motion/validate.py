@@ -58,6 +58,12 @@ def check_clip(name: str, clip: Clip) -> list[str]:
     pen = -kinematics.lowest_points(pos, rot).min()
     if pen > PENETRATION_TOLERANCE_M:
         problems.append(f"{name}: geometry {pen * 100:.1f} cm below the floor")
+    # Discontinuities are measured against the source when the clip is made (quality.py): a
+    # frame step where the result moves much faster than the source did is not the source's.
+    jumps = clip.meta.get("record", {}).get("report", {}).get("discontinuities", {}) if isinstance(clip.meta, dict) else {}
+    if jumps.get("frames", 0) > 0:
+        problems.append(f"{name}: {jumps['frames']} discontinuities the source does not have (frames {jumps.get('first', [])}); "
+                        "look at them with `anyskill motions render`, or drop the clip")
     return problems
 
 

@@ -26,7 +26,7 @@ from anyskill_cli.errors import AnyskillError, InputFileError
 from anyskill_cli.progress import Progress
 
 MOTION_SUFFIXES = (".bvh", ".amc")
-RETARGET_VERSION = 2  # bump when the method changes so cached clips are redone
+RETARGET_VERSION = 3  # bump when the method changes so cached clips are redone
 
 
 @dataclass
@@ -40,6 +40,9 @@ class RetargetConfig:
     jobs: int = field(2, "worker processes")
     contact_height: float = field(0.04, "a foot within this height (m) of the floor may be planted")
     contact_speed: float = field(0.35, "and moving slower than this (m/s)")
+    source_fps: float | None = field(None, "the sources' true frame rate when their headers are wrong (per file: [sources] fps in the --categories file)")
+    asf: str | None = field(None, "ASF skeleton for every AMC input, for folders where names cannot tell (per file: [sources] asf)")
+    raised_support: str = field("floor", "frames standing on something above the floor: floor (put it on the floor) | keep (at its height) | drop (keep the longest stretch without)")
 
     def validate(self) -> None:
         if not self.inputs:
@@ -48,6 +51,14 @@ class RetargetConfig:
             raise AnyskillError(f"--fps {self.fps}: must be positive")
         if not 0 <= self.temper <= 2:
             raise AnyskillError(f"--temper {self.temper}: use a value between 0 and 2")
+        if self.source_fps is not None and self.source_fps <= 0:
+            raise AnyskillError(f"--source-fps {self.source_fps}: must be positive")
+        from anyskill_cli.motion.support import MODES
+
+        if self.raised_support not in MODES:
+            raise AnyskillError(f"--raised-support {self.raised_support}: use one of {', '.join(MODES)}")
+        if self.asf is not None and not Path(self.asf).is_file():
+            raise AnyskillError(f"--asf {self.asf}: no such file; give the ASF skeleton of the AMC inputs")
 
 
 @dataclass
@@ -84,33 +95,41 @@ def collect_inputs(inputs: list[str]) -> list[tuple[Path, str]]:
     return out
 
 
-def _digest(path: Path, cfg: RetargetConfig, joint_map: dict | None) -> str:
+def _source_options(cfg: RetargetConfig, per_file: dict) -> dict:
+    """fps / asf / raised_support for one file: its overrides-file entry, else the flags."""
+    return {"fps": per_file.get("fps", cfg.source_fps), "asf": per_file.get("asf", cfg.asf),
+            "raised_support": per_file.get("raised_support", cfg.raised_support)}
+
+
+def _digest(path: Path, cfg: RetargetConfig, joint_map: dict | None, per_file: dict | None = None) -> str:
     h = hashlib.sha1(path.read_bytes())
-    h.update(json.dumps([RETARGET_VERSION, cfg.fps, cfg.contact_height, cfg.contact_speed, joint_map], sort_keys=True).encode())
+    h.update(json.dumps([RETARGET_VERSION, cfg.fps, cfg.contact_height, cfg.contact_speed, joint_map, _source_options(cfg, per_file or {})],
+                        sort_keys=True).encode())
     return h.hexdigest()
 
 
-def read_source(path: Path):
+def read_source(path: Path, asf: str | None = None):
     from anyskill_cli.motion.asf_amc import find_asf, read_amc
     from anyskill_cli.motion.bvh import read_bvh
 
     if path.suffix.lower() == ".amc":
-        return read_amc(path, find_asf(path))
+        return read_amc(path, find_asf(path, asf))
     return read_bvh(path)
 
 
-def _one(args: tuple[Path, str, str, dict, dict | None]) -> dict:
+def _one(args: tuple[Path, str, str, dict, dict | None, dict]) -> dict:
     """Retarget one file and write its clip (runs in a worker process)."""
     from anyskill_cli.motion import categories, clipfile
     from anyskill_cli.motion.conventions import detect
     from anyskill_cli.motion.quality import clip_report
     from anyskill_cli.motion.retarget import RetargetOptions, retarget
 
-    path, name, out, cfgd, joint_map = args
+    path, name, out, cfgd, joint_map, per_file = args
     cfg = RetargetConfig(**cfgd)
+    so = _source_options(cfg, per_file)
     clip_path = Path(out) / "clips" / f"{name}.npz"
     try:
-        digest = _digest(path, cfg, joint_map)
+        digest = _digest(path, cfg, joint_map, per_file)
         if clip_path.is_file():
             try:
                 old = clipfile.load_clip(clip_path)
@@ -118,13 +137,16 @@ def _one(args: tuple[Path, str, str, dict, dict | None]) -> dict:
                     return {"name": name, "status": "cached", **old.meta["record"]}
             except InputFileError:
                 pass
-        src = read_source(path)
+        src = read_source(path, so["asf"])
         jm = detect(src.names, src.end_sites, str(path), joint_map)
         src_frames = src.num_frames
-        ret = retarget(src, jm, RetargetOptions(fps=cfg.fps, contact_height=cfg.contact_height, contact_speed=cfg.contact_speed))
+        header_fps = src.fps
+        ret = retarget(src, jm, RetargetOptions(fps=cfg.fps, contact_height=cfg.contact_height, contact_speed=cfg.contact_speed,
+                                                source_fps=so["fps"], raised_support=so["raised_support"]))
         report = clip_report(ret, str(path), jm.convention)
         report["source_format"] = src.format
-        report["source_fps"] = round(src.fps, 4)
+        report["source_fps"] = round(so["fps"] or header_fps, 4)
+        report["source_header_fps"] = round(header_fps, 4)
         report["source_frames"] = src_frames
         clip = clipfile.from_kinematics(ret.fps, ret.root_pos, ret.dof_pos, ret.body_pos, ret.body_rot, ret.contacts, {})
         feats = categories.features(ret.fps, ret.root_pos, ret.body_pos, ret.body_rot, clip.dof_vel)
@@ -176,6 +198,9 @@ def _overrides(path: str | None) -> dict[str, dict]:
         return {}
     p = Path(path)
     table = read_toml(p, "--categories").get("clips", {})
+    from anyskill_cli.motion.overrides import read_sources
+
+    read_sources(p)  # the per-source keys ([sources], fps/asf/raised_support) fail here, before any work
     from anyskill_cli.motion.categories import PRIMARY, SECONDARY
 
     for name, o in table.items():
@@ -225,7 +250,10 @@ def _run(cfg: RetargetConfig, files: list[tuple[Path, str]], joint_map: dict | N
          out: Path, progress: bool) -> RetargetResult:
     from anyskill_cli.motion.categories import PRIMARY, SECONDARY, MotionFeatures, classify, group_shares, sampling_weights
 
-    jobs = [(f, n, str(out), asdict(cfg), joint_map) for f, n in files]
+    from anyskill_cli.motion.overrides import options_for, read_sources
+
+    sources, clip_sources = read_sources(cfg.categories)
+    jobs = [(f, n, str(out), asdict(cfg), joint_map, options_for(f, n, sources, clip_sources)) for f, n in files]
     results: list[dict] = []
     with Progress(len(jobs), "retarget", unit="clips", enabled=None if progress else False) as bar:
         if cfg.jobs > 1 and len(jobs) > 1:
