@@ -148,7 +148,7 @@ def _arm_state(m: dict[str, np.ndarray], side: str, i: int) -> str | None:
     if (-0.28 < h[2] < 0.0 and abs(h[0]) < 0.15 and m[f"{side}_elbow_bend"][i] > 55
             and m[f"{side}_elbow_out"][i] > 0.05 and abs(h[1]) < 0.26):
         return "hip"
-    if rise < -0.42 and abs(fwd) < 0.2 and out < 0.18:
+    if rise < -0.40 and abs(fwd) < 0.25 and out < 0.22:
         return "down"
     return None
 

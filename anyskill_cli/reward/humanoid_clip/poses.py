@@ -98,27 +98,28 @@ def settle(dof: np.ndarray, root: np.ndarray, legs: str, lift: float = 0.0) -> n
 
 
 def _foot_lows(dof: np.ndarray, root: np.ndarray) -> np.ndarray:
+    """(..., 2) lowest points of the right and left foot, for dof (..., 28) under root rotation (3, 3)."""
     pos, rot = kinematics.forward(np.zeros(3), root, dof)
-    return kinematics.lowest_points(pos, rot)[list(spec.FOOT_IDS)]
+    return kinematics.lowest_points(pos, rot)[..., list(spec.FOOT_IDS)]
 
 
 def _plant_both(dof: np.ndarray, root: np.ndarray) -> None:
-    """Bend the knee of the longer leg (bisection) until both soles are at one height."""
+    """Bend the knee of the longer leg until both soles are at one height (a coarse then a fine
+    grid of knee angles, each evaluated in one batched kinematics call)."""
     lows = _foot_lows(dof, root)
     if abs(lows[0] - lows[1]) < 0.005:
         return
-    side = ("right", "left")[int(np.argmin(lows))]
-    k = D[f"{side}_knee_y"]
+    side = int(np.argmin(lows))
+    k = D[("right_knee_y", "left_knee_y")[side]]
     lo, hi = dof[k], min(dof[k] + np.deg2rad(90), spec.DOF_UPPER[k])
-    me, other = (0, 1) if side == "right" else (1, 0)
-    for _ in range(10):
-        dof[k] = 0.5 * (lo + hi)
-        _flatten_feet(dof, root, True)
-        low = _foot_lows(dof, root)
-        if low[me] < low[other]:
-            lo = dof[k]  # still the lower foot: bend more
-        else:
-            hi = dof[k]
+    for width in (None, np.deg2rad(2.5)):
+        grid = np.linspace(lo, hi, 37) if width is None else np.clip(dof[k] + np.linspace(-width, width, 26), lo, hi)
+        cand = np.repeat(dof[None], len(grid), axis=0)
+        cand[:, k] = grid
+        _flatten_feet(cand, root, True)
+        low = _foot_lows(cand, root)
+        best = int(np.argmin(np.abs(low[:, 0] - low[:, 1])))
+        dof[:] = cand[best]
 
 
 def _balance_tilt(pos: np.ndarray, rot: np.ndarray) -> np.ndarray | None:
@@ -159,22 +160,24 @@ def _set_legs(dof: np.ndarray, v: np.ndarray) -> float:
 
 
 def _flatten_feet(dof: np.ndarray, root: np.ndarray, planted: bool) -> None:
-    """Ankle angles that bring each sole parallel to the floor (within the ankle's range)."""
+    """Set the ankles of dof (..., 28) in place so each sole is parallel to the floor (as far as
+    the ankle's range allows; past it the foot stays on its toes or heel)."""
     if not planted:
         return
+    from anyskill_cli.geometry.rotations import matrix_to_euler_xyz
+
     _, rot = kinematics.forward(np.zeros(3), root, dof)
     for side, foot in (("right", spec.FOOT_IDS[0]), ("left", spec.FOOT_IDS[1])):
-        shin = rot[spec.PARENTS[foot]]
-        # Foot rotation wanted: yaw-only (sole flat); local = shin^T @ wanted, as x-y-z Euler angles.
-        fwd = shin[:, 0].copy()
-        fwd[2] = 0.0
-        yaw = np.arctan2(fwd[1], fwd[0])
-        local = shin.T @ _rot("z", np.degrees(yaw))
-        from anyskill_cli.geometry.rotations import matrix_to_euler_xyz
-
-        angles, _ = matrix_to_euler_xyz(local[None])
+        shin = rot[..., spec.PARENTS[foot], :, :]
+        # The foot rotation wanted is yaw-only (sole flat); local = shin^T @ wanted, as x-y-z Euler angles.
+        yaw = np.arctan2(shin[..., 1, 0], shin[..., 0, 0])
+        c, s_ = np.cos(yaw), np.sin(yaw)
+        want = np.zeros(yaw.shape + (3, 3))
+        want[..., 0, 0], want[..., 0, 1], want[..., 1, 0], want[..., 1, 1], want[..., 2, 2] = c, -s_, s_, c, 1.0
+        local = np.swapaxes(shin, -1, -2) @ want
+        angles, _ = matrix_to_euler_xyz(local)
         idx = [D[f"{side}_ankle_x"], D[f"{side}_ankle_y"], D[f"{side}_ankle_z"]]
-        dof[idx] = np.clip(angles[0], spec.DOF_LOWER[idx], spec.DOF_UPPER[idx])  # past the range: on the toes
+        dof[..., idx] = np.clip(angles, spec.DOF_LOWER[idx], spec.DOF_UPPER[idx])
 
 
 def place(dof: np.ndarray, root_rot: np.ndarray, lift: float = 0.0) -> np.ndarray:
@@ -341,7 +344,10 @@ def _draw(rng: np.random.Generator, legs: str, noise: float, uniform_share: floa
     v = np.array(LEG_MODES[legs], float)
     if legs in ("knee_up", "kick", "lunge", "kneel_one") and rng.random() < 0.5:
         v = np.concatenate([v[:1], v[5:], v[1:5]]) * np.array([1, -1, 1, -1, 1, -1, 1, -1, 1])  # mirror
-    pitch = _set_legs(dof, v + np.concatenate([[0], rng.normal(0, noise / 1.5, 8)]))
+    jitter = rng.normal(0, noise / 1.5, 8)
+    if legs == "together":  # the rule allows 13 cm between the ankles: keep the hips nearly closed
+        jitter[[0, 4]] *= 0.15
+    pitch = _set_legs(dof, v + np.concatenate([[0], jitter]))
     # A share of body parts drawn uniformly within the joint ranges keeps odd poses in the data.
     for names in (("right_shoulder", "right_elbow"), ("left_shoulder", "left_elbow"), ("abdomen",)):
         if rng.random() < uniform_share:

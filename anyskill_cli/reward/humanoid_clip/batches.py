@@ -1,0 +1,113 @@
+"""Training examples from a dataset: decoded images, caption choices, and which caption is true
+of which image (the positives of the contrastive loss).
+
+A caption names some caption families of its frame (and perhaps the clip's category); it is
+true of another frame when that frame has the same label in every family the caption names.
+`mentions` recovers what a caption names from the captioner's wordings, so the stored data need
+not carry it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from anyskill_cli.reward.humanoid_clip import captioner
+
+GROUPS = captioner.FAMILIES + ("category",)
+NOT_NAMED = -2  # in a caption's code: this family is not mentioned
+NO_LABEL = -1  # in a frame's code: this family has no label
+
+_VOCAB = {f: list(captioner.LABELS[f]) for f in captioner.FAMILIES}
+_VOCAB["category"] = list(captioner.CATEGORY_PHRASES)
+
+
+def frame_code(labels: dict, category: str | None) -> np.ndarray:
+    """(5,) label numbers of a frame (NO_LABEL where a family has none)."""
+    out = [(_VOCAB[f].index(labels[f]) if labels.get(f) else NO_LABEL) for f in captioner.FAMILIES]
+    out.append(_VOCAB["category"].index(category) if category else NO_LABEL)
+    return np.array(out, dtype=np.int64)
+
+
+def mentions(caption: str, labels: dict, category: str | None) -> np.ndarray:
+    """(5,) what a caption of this frame names: its label number per family, or NOT_NAMED."""
+    code = np.full(len(GROUPS), NOT_NAMED, dtype=np.int64)
+    for k, f in enumerate(captioner.FAMILIES):
+        lab = labels.get(f)
+        if lab and any(w in caption for words in captioner.PHRASES[f][lab] for w in words):
+            code[k] = _VOCAB[f].index(lab)
+    if category and any(w in caption.split(", ")[0].split(" ") for w in captioner.CATEGORY_PHRASES[category]):
+        code[-1] = _VOCAB["category"].index(category)
+    return code
+
+
+def category_of(source: str, captions: list[str]) -> str | None:
+    """The clip category a frame's captions use (None for procedural frames)."""
+    if source == "procedural":
+        return None
+    for cat, (desc, cmd) in captioner.CATEGORY_PHRASES.items():
+        for c in captions:
+            words = c.replace(",", "").split(" ")
+            if desc in words or cmd in words:
+                return cat
+    return None
+
+
+def positives(frame_codes: np.ndarray, caption_codes: np.ndarray) -> np.ndarray:
+    """(B, B) bool: entry (i, j) says caption j is true of frame i."""
+    named = caption_codes[None, :, :] != NOT_NAMED
+    same = frame_codes[:, None, :] == caption_codes[None, :, :]
+    return np.all(~named | same, axis=-1)
+
+
+@dataclass
+class Examples:
+    """Decoded frames in memory, with their captions' rows in a text table."""
+
+    images: np.ndarray  # (N, S, S, 3) uint8
+    frame_codes: np.ndarray  # (N, 5)
+    caption_rows: list[list[int]]  # per frame, rows into `texts`
+    caption_codes: list[np.ndarray]  # per frame, (k, 5)
+    texts: list[str]
+    labels: list[dict]
+
+    @classmethod
+    def from_frames(cls, frames, captions_used: int) -> "Examples":
+        images, fcodes, rows, ccodes, labels = [], [], [], [], []
+        index: dict[str, int] = {}
+        for f in frames:
+            cat = category_of(f.source, f.captions)
+            images.append(f.image())
+            fcodes.append(frame_code(f.labels, cat))
+            caps = f.captions[:captions_used]
+            rows.append([index.setdefault(c, len(index)) for c in caps])
+            ccodes.append(np.stack([mentions(c, f.labels, cat) for c in caps]))
+            labels.append(f.labels)
+        return cls(np.stack(images), np.stack(fcodes), rows, ccodes, list(index), labels)
+
+    def __len__(self) -> int:
+        return len(self.images)
+
+    def batch(self, rng: np.random.Generator, size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(frame indices (B,), text rows (B,), positives (B, B)) for one training step."""
+        idx = rng.choice(len(self), size=min(size, len(self)), replace=False)
+        pick = [int(rng.integers(len(self.caption_rows[i]))) for i in idx]
+        rows = np.array([self.caption_rows[i][k] for i, k in zip(idx, pick)])
+        ccodes = np.stack([self.caption_codes[i][k] for i, k in zip(idx, pick)])
+        return idx, rows, positives(self.frame_codes[idx], ccodes)
+
+
+def augment(images: np.ndarray, rng: np.random.Generator, shift: int = 6) -> np.ndarray:
+    """Random horizontal flips (captions name no side) and shifts of up to `shift` pixels
+    (edge pixels repeated), per image."""
+    n, h, w, _ = images.shape
+    padded = np.pad(images, ((0, 0), (shift, shift), (shift, shift), (0, 0)), mode="edge")
+    out = np.empty_like(images)
+    dy = rng.integers(0, 2 * shift + 1, n)
+    dx = rng.integers(0, 2 * shift + 1, n)
+    flip = rng.random(n) < 0.5
+    for i in range(n):
+        crop = padded[i, dy[i]:dy[i] + h, dx[i]:dx[i] + w]
+        out[i] = crop[:, ::-1] if flip[i] else crop
+    return out

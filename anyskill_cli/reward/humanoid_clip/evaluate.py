@@ -1,0 +1,164 @@
+"""`anyskill reward-model eval` and `score`: retrieval per caption family, and clip-text similarity.
+
+Retrieval (per family, over the frames that have a label in it; queries are the captioner's
+held-out wordings, "a person <phrase>", never seen in training):
+    image->text recall@k   the frame's own label is among the k labels whose texts score highest;
+                           chance k / (number of labels present)
+    text->image recall@k   a label's text retrieves, among its k highest-scoring frames, at least one
+                           frame with that label (averaged over labels); chance from the label's
+                           share of frames: 1 - C(N - n, k) / C(N, k)
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from math import comb
+from pathlib import Path
+
+import numpy as np
+
+from anyskill_cli.errors import AnyskillError
+from anyskill_cli.reward.humanoid_clip import captioner
+
+KS = (1, 5)
+
+
+def _features(scorer, images: np.ndarray) -> np.ndarray:
+    return np.concatenate([np.asarray(scorer.encode_images(images[k:k + 256])) for k in range(0, len(images), 256)])
+
+
+def family_recall(scorer, frames, image_features: np.ndarray | None = None, style: str = "describe") -> dict:
+    """Retrieval metrics per family for dataset frames (anything with .labels and .image())."""
+    feats = image_features if image_features is not None else _features(scorer, np.stack([f.image() for f in frames]))
+    out: dict = {"frames": len(frames), "style": style, "families": {}}
+    for fam in captioner.FAMILIES:
+        labs = np.array([f.labels.get(fam) or "" for f in frames])
+        present = [lab for lab in captioner.LABELS[fam] if (labs == lab).any()]
+        keep = labs != ""
+        if len(present) < 2:
+            continue
+        texts = [captioner.family_text(fam, lab, heldout=True, style=style) for lab in present]
+        t = np.asarray(scorer.encode_texts(texts))
+        sim = feats[keep] @ t.T  # (n, L)
+        truth = np.array([present.index(x) for x in labs[keep]])
+        res: dict = {"frames": int(keep.sum()), "labels": {lab: int((labs == lab).sum()) for lab in present}}
+        order = np.argsort(-sim, axis=1)
+        n, n_lab = sim.shape
+        for k in KS:
+            res[f"i2t_r{k}"] = float(np.mean([truth[i] in order[i, :k] for i in range(n)]))
+            res[f"i2t_r{k}_chance"] = min(1.0, k / n_lab)
+            hits, chance = [], []
+            for j in range(n_lab):
+                top = np.argsort(-sim[:, j])[:k]
+                hits.append(float((truth[top] == j).any()))
+                m = int((truth == j).sum())
+                chance.append(1.0 - comb(n - m, min(k, n)) / comb(n, min(k, n)))
+            res[f"t2i_r{k}"] = float(np.mean(hits))
+            res[f"t2i_r{k}_chance"] = float(np.mean(chance))
+        # Accuracy per label (image->text top-1), to show which labels carry the average.
+        res["per_label_r1"] = {lab: float(np.mean(order[truth == j, 0] == j)) for j, lab in enumerate(present)}
+        out["families"][fam] = res
+    return out
+
+
+def format_recall(res: dict) -> str:
+    lines = [f"{'family':7s} {'frames':>6s} {'labels':>6s} | {'i2t R@1':>8s} {'chance':>6s} {'i2t R@5':>8s} {'chance':>6s} | "
+             f"{'t2i R@1':>8s} {'chance':>6s} {'t2i R@5':>8s} {'chance':>6s}"]
+    for fam, r in res["families"].items():
+        lines.append(f"{fam:7s} {r['frames']:6d} {len(r['labels']):6d} | {r['i2t_r1']:8.2f} {r['i2t_r1_chance']:6.2f} "
+                     f"{r['i2t_r5']:8.2f} {r['i2t_r5_chance']:6.2f} | {r['t2i_r1']:8.2f} {r['t2i_r1_chance']:6.2f} "
+                     f"{r['t2i_r5']:8.2f} {r['t2i_r5_chance']:6.2f}")
+    return "\n".join(lines)
+
+
+@dataclass
+class RenderedFrames:
+    """Frames rendered from a motion library for evaluation (same interface as dataset frames)."""
+
+    labels: dict
+    img: np.ndarray
+    source: str
+
+    def image(self) -> np.ndarray:
+        return self.img
+
+
+def render_library(library: str | Path, frames: int, size: int, seed: int = 0, progress: bool = True) -> list[RenderedFrames]:
+    """`frames` frames drawn uniformly from a motion library, rendered with make-data's random
+    cameras, lights and floors, and labelled by the captioner."""
+    from anyskill_cli.progress import Progress
+    from anyskill_cli.render.batch import BatchRenderer
+    from anyskill_cli.reward.humanoid_clip.geometry import qpos_bodies
+    from anyskill_cli.reward.humanoid_clip.make_data import load_source, random_camera, randomise_scene
+
+    src = load_source(library)
+    rng = np.random.default_rng([seed, 99])
+    rows = rng.choice(len(src.qpos), size=min(frames, len(src.qpos)), replace=False)
+    out = []
+    with BatchRenderer(size, size) as r, Progress(len(rows), "render", unit="frame", enabled=None if progress else False) as bar:
+        for i in rows:
+            q = src.qpos[i].copy()
+            q[:2] = 0.0
+            pos, rot = qpos_bodies(q)
+            labels = captioner.label_poses(pos, rot)[0].as_dict()
+            randomise_scene(r.model, rng)
+            img = r.render(q[None], random_camera(rng, pos[0, 0]))[0]
+            out.append(RenderedFrames(labels, img, src.refs[i]))
+            bar.update(1)
+    return out
+
+
+def clip_similarity(scorer, clip_paths: list[str], texts: list[str], stride: int = 3) -> dict:
+    """Mean cosine similarity of each clip's rendered frames (every `stride`-th, the paper's HLC
+    camera: 3 m in front of the start, 1 m high, aimed at the pelvis) to each text."""
+    from anyskill_cli.motion.clipfile import load_clip
+    from anyskill_cli.render.batch import BatchRenderer
+    from anyskill_cli.render.camera import Camera
+    from anyskill_cli.render.playback import clip_qpos
+
+    t = np.asarray(scorer.encode_texts(texts))
+    table: dict = {}
+    with BatchRenderer(scorer.image_size, scorer.image_size) as r:
+        for p in clip_paths:
+            clip = load_clip(p)
+            q = clip_qpos(clip)[::stride]
+            cam = Camera.hlc(start_xy=(float(q[0, 0]), float(q[0, 1])))
+            imgs = r.render(q, cam)
+            sim = _features(scorer, imgs) @ t.T
+            table[str(p)] = {txt: float(v) for txt, v in zip(texts, sim.mean(axis=0))}
+    return table
+
+
+def format_scores(table: dict, texts: list[str]) -> str:
+    w = max(12, *(len(Path(p).stem) for p in table))
+    cols = [t[:28] for t in texts]
+    lines = [f"{'clip':{w}s} " + " ".join(f"{c:>28s}" for c in cols) + "   best"]
+    for p, row in table.items():
+        vals = [row[t] for t in texts]
+        best = texts[int(np.argmax(vals))]
+        lines.append(f"{Path(p).stem:{w}s} " + " ".join(f"{v:28.3f}" for v in vals) + f"   {best[:40]}")
+    return "\n".join(lines)
+
+
+def expand_clips(paths: list[str]) -> list[str]:
+    """Clip files from the arguments: .npz files, or motion library folders (their clips/*.npz)."""
+    out: list[str] = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            found = sorted((p / "clips").glob("*.npz")) if (p / "clips").is_dir() else sorted(p.glob("*.npz"))
+            if not found:
+                raise AnyskillError(f"{p}: no motion clips (*.npz) here; pass clip files or a library from `anyskill retarget`")
+            out += [str(f) for f in found]
+        elif p.suffix == ".npz":
+            out.append(str(p))
+        else:
+            raise AnyskillError(f"{p}: not a motion clip; pass .npz clips from `anyskill retarget` (or their library folder)")
+    return out
+
+
+def write_json(path: Path, obj: dict) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(obj, indent=1) + "\n")
+    tmp.replace(path)
