@@ -25,6 +25,7 @@ COMMANDS = [
     "prompts",
     "eval",
     "bench",
+    "reward_model",
 ]
 
 
