@@ -1,0 +1,53 @@
+"""play-llc as a user meets it: the files it writes are the ones --help names, and its slow part shows progress."""
+
+from __future__ import annotations
+
+import argparse
+import io
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+from anyskill_cli import cli
+
+from conftest import REPO
+
+
+class FakeTerminal(io.StringIO):
+    """stderr as a terminal, so the progress bars draw."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory, bundled_library) -> Path:
+    pytest.importorskip("torch")
+    run = tmp_path_factory.mktemp("play") / "run"
+    assert cli.main(["train-llc", "--motions", str(bundled_library), "--config", str(REPO / "pipelines" / "llc_tiny.toml"),
+                     "--out", str(run), "--set", "max_updates=1", "--quiet"]) == 0
+    return run
+
+
+def test_play_llc_writes_what_help_names_and_shows_video_progress(tiny_run, bundled_library, tmp_path, capsys, monkeypatch):
+    commands = next(a for a in cli.build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    help_text = " ".join(commands.choices["play-llc"].description.split())
+    out = tmp_path / "play"
+    terminal = FakeTerminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    code = cli.main(["play-llc", str(tiny_run), "--motions", str(bundled_library), "--out", str(out), "--steps", "6",
+                     "--envs-per-clip", "1", "--max-videos", "2", "--width", "64", "--height", "48"])
+    if code != 0 and "OpenGL" in terminal.getvalue():
+        pytest.skip("no offscreen OpenGL on this machine")
+    assert code == 0, terminal.getvalue()
+    written = sorted(p.name for p in out.iterdir())
+    videos = [n for n in written if n.endswith(".mp4")]
+    assert len(videos) == 2 and all(re.fullmatch(r"\d\d_[A-Za-z0-9._-]+\.mp4", v) for v in videos), written
+    assert "OUT/NN_<clip>.mp4" in help_text
+    for name in ("sheet.png", "eval_info.json"):
+        assert name in written and f"OUT/{name}" in help_text
+    bars = terminal.getvalue()
+    assert "play-llc [" in bars  # the rollout
+    assert re.search(r"videos \[#+\] 100\.0%", bars), bars  # the rendering, which is most of the time
