@@ -47,8 +47,9 @@ def _stage_commands() -> list[tuple[tuple[str, ...], argparse.ArgumentParser, ty
     for path, parser in _leaf_parsers(cli.build_parser()):
         module = importlib.import_module("anyskill_cli.commands." + path[0].replace("-", "_"))
         spec = getattr(module, "CONFIG", None)
-        if isinstance(spec, dict):
-            spec = spec.get(path[1]) if len(path) > 1 else None
+        for name in path[1:]:  # {action: config}, or {action: {sub-action: config}}
+            spec = spec.get(name) if isinstance(spec, dict) else spec
+        spec = None if isinstance(spec, dict) else spec
         if spec is not None:
             out.append((path, parser, config_class(spec)))
     return out

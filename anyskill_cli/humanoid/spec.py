@@ -1,4 +1,4 @@
-"""The 15-body, 28-DoF humanoid as data (DESIGN.md section 2).
+"""The 15-body, 28-DoF humanoid as data (docs/method.md section 2).
 
 Body order here is the body index everywhere (observations, motion files). Each 3-DoF joint is
 three hinges x -> y -> z on one body (intrinsic Euler angles, the MuJoCo hinge chain); elbows and
@@ -124,7 +124,7 @@ FOOT_BOX_HALF = np.array(BODIES[FOOT_IDS[0]].geoms[0].size)
 
 
 def action_scale_offset() -> tuple[np.ndarray, np.ndarray]:
-    """PD target = offset + scale * a for a in [-1, 1] (DESIGN.md section 4).
+    """PD target = offset + scale * a for a in [-1, 1] (docs/method.md section 4).
 
     3-DoF joints: offset 0, scale = min(pi, 1.2 * largest |limit| of the joint).
     1-DoF joints: centred on the range midpoint with half-width 0.7 * (upper - lower).

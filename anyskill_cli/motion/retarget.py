@@ -1,6 +1,6 @@
 """Retarget a source motion onto the 15-body humanoid (pure functions, no file I/O).
 
-Method (improving on the poselib recipe, DESIGN.md section 3):
+Method (improving on the poselib recipe, docs/method.md section 3):
 1. Axes and scale from the data: up is the mean feet-to-head direction; scale is the ratio of the
    humanoid's leg length (hip-knee-ankle) to the source's, not a unit constant.
 2. Target body frames are built from source joint *positions* (so limb and spine directions are
