@@ -102,3 +102,11 @@ def test_clip_files_honour_the_umask(tmp_path, mask, mode):
         os.umask(old)
     assert stat.S_IMODE((tmp_path / "lib" / "clips" / "wave.npz").stat().st_mode) == mode
     assert np.isfinite(load_clip(tmp_path / "lib" / "clips" / "wave.npz").dof_pos).all()
+
+
+def test_motions_info_names_a_damaged_report(tmp_path, bundled_library, capsys):
+    lib = tmp_path / "lib"
+    shutil.copytree(bundled_library, lib)
+    truncate_half(lib / "report.json")
+    assert cli.main(["motions", "info", str(lib)]) == 2
+    assert "report.json" in one_line(capsys.readouterr().err)

@@ -41,9 +41,14 @@ def add_parser(sub) -> argparse.ArgumentParser:
 def info(args: argparse.Namespace) -> int:
     from anyskill_cli.motion.library import MotionLibrary
 
+    from anyskill_cli.errors import InputFileError
+
     lib = MotionLibrary.load(args.library)
     report_path = Path(args.library) / "report.json"
-    report = json.loads(report_path.read_text()).get("clips", {}) if report_path.is_file() else {}
+    try:
+        report = json.loads(report_path.read_text()).get("clips", {}) if report_path.is_file() else {}
+    except (ValueError, AttributeError) as exc:  # truncated or hand-edited: the quality columns need it whole
+        raise InputFileError(report_path, f"not a retarget report ({exc}); re-run `anyskill retarget` to rewrite it") from None
     print(f"{'clip':40s} {'frames':>6s} {'sec':>6s} {'primary':8s} {'secondary':9s} {'weight':>7s} {'seg err':>7s} {'skate':>6s} {'clamps':>6s}")
     for name, e, w, d in zip(lib.names, lib.entries, lib.weights, lib.durations):
         q = report.get(name, {})
