@@ -1,8 +1,9 @@
 """`anyskill eval ...`: evaluation, and the human rating study (`anyskill eval study make|aggregate`).
 
-The main mode `anyskill eval INPUT... --out DIR` takes free positional inputs, which argparse cannot
-mix with sub-actions, so the `eval` parser passes its arguments through untouched and `main`
-dispatches: `study ...` goes to the study parser, anything else to the rollout evaluation.
+Actions: `study make|aggregate`, `suite FILE`, and `run INPUT...`, the rollout evaluation, which is
+also the default: `anyskill eval INPUT... --out DIR` is `anyskill eval run INPUT... --out DIR`
+(an INPUT literally named study, suite or run is written ./study). The default works through
+`_DefaultAction`, so the whole command stays one argparse tree whose flags the tests can walk.
 Nothing heavy is imported here; the cores load in the actions.
 """
 
@@ -10,34 +11,93 @@ from __future__ import annotations
 
 import argparse
 
-from anyskill_cli.config import add_dataclass_flags, flags_to_overrides, load_config, parse_set
+from anyskill_cli.config import add_dataclass_flags, config_class, flags_to_overrides, load_config, parse_set
 from anyskill_cli.errors import AnyskillError
-from anyskill_cli.eval.aggregate import AggregateConfig
-from anyskill_cli.eval.study import StudyConfig
+
+# Stage configs per action, whose every field the action's flags reach (tests/test_cli_config_flags.py).
+CONFIG = {"study": {"make": "anyskill_cli.eval.study:StudyConfig",
+                    "aggregate": "anyskill_cli.eval.aggregate:AggregateConfig"}}
+DEFAULT_ACTION = "run"
 
 DESCRIPTION = ("Evaluate policies and motion files, and run blinded human rating studies (paper sec. 4.2).\n\n"
+               "  anyskill eval INPUT... --out DIR              (the same as `anyskill eval run ...`)\n"
                "  anyskill eval study make VIDEOS_OR_EVAL_DIRS... --out STUDY\n"
                "  anyskill eval study aggregate RATINGS.csv... --key STUDY/key.json [--out DIR]\n"
                "  anyskill eval suite SUITE.toml [--check-inputs]   (show what a suite file evaluates)\n\n"
-               "An INPUT literally named study or suite is written ./study or ./suite.\n"
+               "An INPUT named like an action (run, study, suite) is written ./study and so on.\n"
                "See eval/README.md for the study folder, the eval_info.json layout and suite files.")
 
 
+class _AnyName(dict):
+    """Sub-action table that accepts any first word, so argparse hands unknown ones to the action."""
+
+    def __contains__(self, name: object) -> bool:
+        return True
+
+
+class _DefaultAction(argparse._SubParsersAction):
+    """Sub-actions where a first word that names none of them starts the default action instead."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._name_parser_map = self.choices = _AnyName()
+
+    def add_parser(self, name: str, **kwargs) -> argparse.ArgumentParser:
+        # argparse refuses a name already "in" the table, which _AnyName claims of every name
+        self._name_parser_map = self.choices = dict(self._name_parser_map)
+        try:
+            return super().add_parser(name, **kwargs)
+        finally:
+            self._name_parser_map = self.choices = _AnyName(self._name_parser_map)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        if values and not dict.__contains__(self._name_parser_map, values[0]):
+            values = [DEFAULT_ACTION, *values]
+        super().__call__(parser, namespace, values, option_string)
+
+
+def _help(parser: argparse.ArgumentParser) -> int:
+    parser.print_help()
+    return 0
+
+
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    """Register `eval`; its arguments are parsed by `main` (prefix '+' so no '-' flag is taken here)."""
+    """Register `eval` and its actions."""
     parser = subparsers.add_parser("eval", help="evaluation and the human rating study (eval study make|aggregate)",
-                                   add_help=False, prefix_chars="+")
-    parser.add_argument("argv", nargs=argparse.REMAINDER)
-    parser.set_defaults(func=main)
+                                   description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.set_defaults(func=lambda args: _help(parser))
+    sub = parser.add_subparsers(dest="eval_command", metavar="ACTION", action=_DefaultAction)
+    add_rollout_parser(sub)
+    add_study_parser(sub)
+    add_suite_parser(sub)
     return parser
 
 
-def build_study_parser() -> argparse.ArgumentParser:
+def add_rollout_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """`anyskill eval [run] INPUT... --out DIR`: roll out and score policies and motion files."""
+    run = sub.add_parser("run", help="(the default) roll out and score INPUT...: CLIP_S, physics metrics, videos",
+                         description="Roll out HLC/LLC runs or replay motion files and score them.")
+    run.add_argument("inputs", metavar="INPUT", nargs="+", help="HLC or LLC run folders, or motion files")
+    run.add_argument("--out", required=True, metavar="DIR", help="evaluation folder to write")
+    run.set_defaults(func=cmd_run)
+    return run
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    raise AnyskillError("eval INPUT...: the rollout evaluation is not available yet; "
+                        "`anyskill eval study make|aggregate` and `anyskill eval suite` are (see `anyskill eval --help`)")
+
+
+def add_study_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """`anyskill eval study make|aggregate` and their flags (generated from the configs)."""
-    parser = argparse.ArgumentParser(prog="anyskill eval study", description="Blinded human rating study: "
-                                     "make the offline rating page, then aggregate the raters' CSVs.")
-    sub = parser.add_subparsers(dest="study_command", metavar="ACTION")
-    make = sub.add_parser(
+    study_cfg = config_class(CONFIG["study"]["make"])
+    agg_cfg = config_class(CONFIG["study"]["aggregate"])
+    parser = sub.add_parser("study", help="blinded human rating study: make the offline page, aggregate the CSVs",
+                            description="Blinded human rating study: make the offline rating page, then aggregate "
+                                        "the raters' CSVs (eval/README.md).")
+    parser.set_defaults(func=lambda args: _help(parser))
+    actions = parser.add_subparsers(dest="study_command", metavar="ACTION")
+    make = actions.add_parser(
         "make", help="blinded videos, rater orders, attention checks, the offline rating page and a key file",
         description="Build a study folder: share/ (the rating page and blinded videos, for raters) and key.json "
                     "(ids -> methods, kept apart). Inputs: evaluation folders with an eval_info.json, eval_info.json "
@@ -46,10 +106,10 @@ def build_study_parser() -> argparse.ArgumentParser:
     make.add_argument("--out", required=True, metavar="STUDY", help="study folder to create")
     make.add_argument("--config", metavar="TOML", help="TOML file with study settings")
     make.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one setting")
-    add_dataclass_flags(make, StudyConfig, skip=("inputs", "out"))
+    add_dataclass_flags(make, study_cfg, skip=("inputs", "out"))
     make.set_defaults(func=cmd_make)
 
-    agg = sub.add_parser(
+    agg = actions.add_parser(
         "aggregate", help="per method and criterion mean, bootstrap interval, agreement, flagged raters",
         description="Aggregate the CSVs downloaded from the rating page into the paper's Table 1 layout "
                     "(Markdown, CSV and JSON with --out).")
@@ -57,14 +117,15 @@ def build_study_parser() -> argparse.ArgumentParser:
     agg.add_argument("--key", required=True, metavar="KEY", help="the study's key.json (or its study folder)")
     agg.add_argument("--config", metavar="TOML", help="TOML file with aggregate settings")
     agg.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one setting")
-    add_dataclass_flags(agg, AggregateConfig, skip=("ratings", "key"))
+    add_dataclass_flags(agg, agg_cfg, skip=("ratings", "key"))
     agg.set_defaults(func=cmd_aggregate)
     return parser
 
 
-def build_suite_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="anyskill eval suite", description="Parse and validate a suite file "
-                                     "(eval/README.md) and list its methods, texts and inputs.")
+def add_suite_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    parser = sub.add_parser("suite", help="parse and validate a suite file and list what it evaluates",
+                            description="Parse and validate a suite file (eval/README.md) and list its methods, "
+                                        "texts and inputs.")
     parser.add_argument("file", metavar="SUITE.toml")
     parser.add_argument("--check-inputs", action="store_true", help="also require every input to exist")
     parser.set_defaults(func=cmd_suite)
@@ -92,7 +153,7 @@ def cmd_suite(args: argparse.Namespace) -> int:
 
 
 def cmd_make(args: argparse.Namespace) -> int:
-    from anyskill_cli.eval.study import run
+    from anyskill_cli.eval.study import StudyConfig, run
 
     overrides = {**parse_set(args.set), **flags_to_overrides(args, StudyConfig), "inputs": args.inputs, "out": args.out}
     result = run(load_config(StudyConfig, args.config, overrides))
@@ -101,7 +162,7 @@ def cmd_make(args: argparse.Namespace) -> int:
 
 
 def cmd_aggregate(args: argparse.Namespace) -> int:
-    from anyskill_cli.eval.aggregate import run
+    from anyskill_cli.eval.aggregate import AggregateConfig, run
 
     overrides = {**parse_set(args.set), **flags_to_overrides(args, AggregateConfig), "ratings": args.ratings,
                  "key": args.key}
@@ -112,26 +173,3 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     if args.out:
         print(f"wrote {args.out}/table.md, table.csv, aggregate.json")
     return 0
-
-
-def run_rollout_eval(argv: list[str]) -> int:
-    """`anyskill eval INPUT... --out DIR` (rollouts, CLIP_S, physics metrics, videos)."""
-    raise AnyskillError("eval INPUT...: the rollout evaluation is not available yet; "
-                        "`anyskill eval study make|aggregate` is (see `anyskill eval --help`)")
-
-
-def main(args: argparse.Namespace) -> int:
-    """Dispatch `anyskill eval ARGS...`: help, the study actions, or the rollout evaluation."""
-    argv = list(args.argv)
-    if not argv or argv[0] in ("-h", "--help"):
-        print("usage: anyskill eval INPUT... --out DIR | anyskill eval study {make,aggregate} ... | anyskill eval suite FILE\n")
-        print(DESCRIPTION)
-        return 0
-    if argv[0] in ("study", "suite"):
-        parser = build_study_parser() if argv[0] == "study" else build_suite_parser()
-        sub_args = parser.parse_args(argv[1:])
-        if not getattr(sub_args, "func", None):
-            parser.print_help()
-            return 0
-        return int(sub_args.func(sub_args) or 0)
-    return run_rollout_eval(argv)

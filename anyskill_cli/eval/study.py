@@ -249,9 +249,11 @@ def render_page(data: dict) -> str:
 
 
 def _readme(study: str, n_raters: int) -> str:
+    codes = rater_codes(n_raters)
     return (f"# Rating study {study}\n\n"
-            f"- `share/` is what raters get (zip it): they open `share/index.html`, pick their code (R01 to "
-            f"R{n_raters:02d}), rate every clip and send back the CSV the page downloads.\n"
+            f"- `share/` is what raters get (zip it). Give each rater one code ({codes[0]} to {codes[-1]}): each code "
+            "has its own clip order. They open `share/index.html`, pick their code, rate every clip and send back "
+            "the CSV the page downloads.\n"
             "- `key.json` maps the blinded ids to methods: never send it.\n"
             "- Aggregate: `anyskill eval study aggregate ratings-*.csv --key key.json --out results`.\n")
 
