@@ -18,8 +18,15 @@ def test_classification_of_hand_built_features():
     assert classify(feats(mean_speed=1.2, travel=5.0, peak_foot_speed=2.5)) == ("walk", "none")
     assert classify(feats(vertical_range=0.4, flight_frames=12)) == ("complex", "jump")
     assert classify(feats(low_fraction=0.6, vertical_range=0.3))[1] == "crawl"
-    assert classify(feats(peak_hand_speed=6.0))[1] == "attack"
-    assert classify(feats(joint_activity=1.1, turning=900, mean_speed=0.5, travel=3.0))[1] == "dance"
+    assert classify(feats(joint_activity=1.1, turning=900, turning_rate=90, mean_speed=0.5, travel=3.0)) == ("complex", "dance")
+    # the same activity while climbing (on a support above the floor) is not a dance
+    assert classify(feats(joint_activity=1.1, turning_rate=90, mean_speed=0.5, raised_fraction=0.5))[1] == "none"
+    # a burst of limb speed far above the clip's median is a strike; a sustained fast limb is not
+    assert classify(feats(limb_speed=0.6, limb_burst=6.0))[1] == "attack"
+    assert classify(feats(limb_speed=2.0, limb_burst=2.0))[1] == "none"
+    # hanging airborne for seconds is not a jump; spinning in the air is judged as something else
+    assert classify(feats(vertical_range=0.4, flight_frames=200))[1] == "none"
+    assert classify(feats(vertical_range=0.4, flight_frames=12, turning_rate=200))[1] != "jump"
 
 
 def test_weights_favour_rare_groups():

@@ -26,6 +26,15 @@ def add_parser(sub) -> argparse.ArgumentParser:
                      "line; a damaged clip is reported and the others are still checked. Exit code 2 if any.")
     v.add_argument("library", metavar="DIR", help="motion library directory")
     v.set_defaults(func=validate)
+    c = s.add_parser("categories-check", help="confusion of the categoriser against a labelled clip index",
+                     description="Classify every clip of DIR (a library retargeted from a labelled folder, such as "
+                     "../shared/mocap) from its report.json features and compare with the categories of the index "
+                     "table (--index, default the README.md of that folder): primary and secondary confusion "
+                     "matrices and the agreement. The index-to-group mapping is anyskill_cli/motion/category_check.py.")
+    c.add_argument("library", metavar="DIR", help="motion library directory")
+    c.add_argument("--index", help="Markdown clip index with file, motion and category columns "
+                   "(default: README.md of the folder the clips came from)")
+    c.set_defaults(func=categories_check)
     r = s.add_parser("render", help="render a clip to a browser-playable MP4 (headless MuJoCo, tracking camera)",
                      description="Play a clip back kinematically in MuJoCo's offscreen renderer and write an H.264 "
                      "MP4 (yuv420p, plays in browsers); --sheet adds a contact sheet of six frames.")
@@ -90,4 +99,29 @@ def render(args: argparse.Namespace) -> int:
 
         print(f"wrote {render_strip(clip, args.sheet)}")
     print(f"wrote {out} ({clip.num_frames} frames, {clip.duration:.1f} s)")
+    return 0
+
+
+def categories_check(args: argparse.Namespace) -> int:
+    from anyskill_cli.errors import AnyskillError
+    from anyskill_cli.motion import category_check as cc
+    from anyskill_cli.motion.categories import PRIMARY, SECONDARY
+
+    report_path = Path(args.library) / "report.json"
+    if not report_path.is_file():
+        raise AnyskillError(f"{args.library}: no report.json; retarget the labelled folder with `anyskill retarget DIR --out LIB` first")
+    report = json.loads(report_path.read_text())
+    index = args.index
+    if index is None:
+        sources = [Path(c["source"]) for c in report.get("clips", {}).values()]
+        roots = [q for p in sources for q in p.parents if (q / "README.md").is_file()]
+        if not roots:
+            raise AnyskillError(f"{args.library}: no README.md above the clips' sources; pass --index FILE")
+        index = str(max(set(roots), key=lambda q: (sum(q in p.parents for p in sources), -len(q.parts))) / "README.md")
+    res = cc.check(report, cc.read_index(index))
+    print(f"index {index}: {len(res.clips)} clips of {args.library}")
+    print(cc.format_matrix(res.primary, PRIMARY, "primary"))
+    print(cc.format_matrix(res.secondary, SECONDARY, "secondary"))
+    a = res.agreement()
+    print(f"agreement: primary {a['primary']:.2f}, secondary {a['secondary']:.2f}, both {a['both']:.2f}")
     return 0

@@ -33,12 +33,17 @@ class MotionFeatures:
     peak_foot_speed: float  # m/s, feet relative to the root (p95)
     joint_activity: float  # rad/s, mean |DoF velocity|
     turning: float  # total |yaw change| of the root, degrees
+    turning_rate: float = 0.0  # deg/s, turning over the clip's duration
+    limb_speed: float = 0.0  # m/s, median speed of the fastest hand or foot relative to the root
+    limb_burst: float = 0.0  # p95 / median of that speed: strikes are bursts, dance is sustained
+    raised_fraction: float = 0.0  # share of frames on a support above the floor (support.py)
 
     def as_dict(self) -> dict:
         return {k: round(float(v), 4) for k, v in self.__dict__.items()}
 
 
-def features(fps: float, root_pos: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray, dof_vel: np.ndarray) -> MotionFeatures:
+def features(fps: float, root_pos: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray, dof_vel: np.ndarray,
+             raised_fraction: float = 0.0) -> MotionFeatures:
     dt = 1.0 / fps
     vel = np.gradient(root_pos[:, :2], dt, axis=0)
     speed = np.linalg.norm(vel, axis=-1)
@@ -54,6 +59,9 @@ def features(fps: float, root_pos: np.ndarray, body_pos: np.ndarray, body_rot: n
     hands = rel_speed[:, [spec.BODY_NAMES.index("right_hand"), spec.BODY_NAMES.index("left_hand")]]
     feet = rel_speed[:, list(spec.FOOT_IDS)]
     yaw = np.unwrap(np.arctan2(body_rot[:, 0, 1, 0], body_rot[:, 0, 0, 0]))
+    limbs = np.concatenate([hands, feet], 1).max(-1)
+    limb_median = float(np.median(limbs))
+    turning = float(np.degrees(np.abs(np.diff(yaw)).sum())) if len(yaw) > 1 else 0.0
     return MotionFeatures(
         mean_speed=float(speed.mean()),
         travel=float(speed.sum() * dt),
@@ -63,23 +71,32 @@ def features(fps: float, root_pos: np.ndarray, body_pos: np.ndarray, body_rot: n
         peak_hand_speed=float(np.percentile(hands, 95)),
         peak_foot_speed=float(np.percentile(feet, 95)),
         joint_activity=float(np.abs(dof_vel).mean()),
-        turning=float(np.degrees(np.abs(np.diff(yaw)).sum())) if len(yaw) > 1 else 0.0,
+        turning=turning,
+        turning_rate=turning / max((len(yaw) - 1) * dt, dt),
+        limb_speed=limb_median,
+        limb_burst=float(np.percentile(limbs, 95)) / max(limb_median, 0.05),
+        raised_fraction=float(raised_fraction),
     )
 
 
 def classify(f: MotionFeatures) -> tuple[str, str]:
-    """(primary, secondary) from motion features; thresholds are documented in the README."""
+    """(primary, secondary) from motion features; thresholds are documented in the README.
+
+    Measured against the labelled clips of ../shared/mocap (`anyskill motions categories-check`):
+    a jump is high, airborne for a while (not hanging) and not spinning; a strike is a burst of
+    limb speed far above the clip's median; a dance is sustained joint activity while turning,
+    not travelling fast and not climbing. Primary: any of those is complex, as is climbing."""
     if f.low_fraction > 0.3:
         secondary = "crawl"
-    elif f.flight_frames >= 6 and f.vertical_range > 0.15:
+    elif 8 <= f.flight_frames <= 60 and f.vertical_range >= 0.3 and f.turning_rate < 45:
         secondary = "jump"
-    elif f.peak_hand_speed > 3.5 or f.peak_foot_speed > 4.0:
+    elif f.limb_burst >= 4.4 and f.limb_speed >= 0.2:
         secondary = "attack"
-    elif f.joint_activity > 0.8 and f.turning > 300 and f.mean_speed < 1.2:
+    elif f.joint_activity >= 0.6 and f.turning_rate >= 40 and f.mean_speed < 1.2 and f.raised_fraction < 0.2:
         secondary = "dance"
     else:
         secondary = "none"
-    if f.vertical_range > 0.25 or f.low_fraction > 0.1 or f.flight_frames >= 8:
+    if secondary != "none" or f.raised_fraction > 0.2 or f.vertical_range > 0.25 or f.low_fraction > 0.1:
         primary = "complex"
     elif f.mean_speed >= 0.3 and f.travel >= 1.0:
         primary = "walk"

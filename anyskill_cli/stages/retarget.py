@@ -149,7 +149,8 @@ def _one(args: tuple[Path, str, str, dict, dict | None, dict]) -> dict:
         report["source_header_fps"] = round(header_fps, 4)
         report["source_frames"] = src_frames
         clip = clipfile.from_kinematics(ret.fps, ret.root_pos, ret.dof_pos, ret.body_pos, ret.body_rot, ret.contacts, {})
-        feats = categories.features(ret.fps, ret.root_pos, ret.body_pos, ret.body_rot, clip.dof_vel)
+        feats = categories.features(ret.fps, ret.root_pos, ret.body_pos, ret.body_rot, clip.dof_vel,
+                                    ret.info.get("raised_frames", 0) / max(clip.num_frames, 1))
         record = {
             "file": f"clips/{name}.npz", "source": str(path), "frames": clip.num_frames,
             "duration": round(clip.duration, 4), "features": feats.as_dict(), "report": report,
