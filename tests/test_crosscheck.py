@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from anyskill_cli.envs.crosscheck import CrosscheckConfig, run
+from anyskill_cli.stages.crosscheck import CrosscheckConfig, run
 from anyskill_cli.errors import AnyskillError
 
 

@@ -105,7 +105,7 @@ def test_hand_speed_of_a_real_wave_matches_body_positions(small_library):
 
     from anyskill_cli.geometry.rotations import quat_to_matrix
     from anyskill_cli.humanoid.spec import KEY_BODY_IDS
-    from anyskill_cli.llc.play import hand_speed
+    from anyskill_cli.llc.evaluation import hand_speed
     from anyskill_cli.motion.library import MotionLibrary
 
     lib = MotionLibrary.load(small_library)

@@ -14,7 +14,8 @@ import torch
 
 from anyskill_cli.config import load_config
 from anyskill_cli.errors import AnyskillError
-from anyskill_cli.llc import checkpoint
+from anyskill_cli.llc.policy import FrozenLLC
+from anyskill_cli.runs import checkpoint
 from anyskill_cli.llc.buffers import DemoTable
 from anyskill_cli.llc.config import TrainLLCConfig
 from anyskill_cli.stages.train_llc import run
@@ -133,7 +134,7 @@ def test_checkpoint_is_tensors_plus_json_and_rebuilds_a_policy(tmp_path):
     assert meta["arch"]["actor"]["hidden"] == [24] and meta["config"]["latent_dim"] == 8
     for name in ("config.json", "command.txt", "version.json", "metrics.jsonl", "learning_curves.png"):
         assert (tmp_path / "run" / name).is_file(), name
-    policy = checkpoint.load_policy(tmp_path / "run")
+    policy = FrozenLLC.load(tmp_path / "run")
     z = policy.encode(np.zeros((3, 60, 125), np.float32))
     assert z.shape == (3, 8) and torch.allclose(z.norm(dim=-1), torch.ones(3), atol=1e-5)
     a = policy.act(np.zeros((3, 223), np.float32), z)
@@ -147,10 +148,10 @@ def test_bad_checkpoints_fail_with_a_clear_message(tmp_path):
     meta = tmp_path / "run" / "checkpoints" / "latest.json"
     meta.write_text(json.dumps(dict(json.loads(meta.read_text()), schema="anyskill.llc_checkpoint/0")))
     with pytest.raises(AnyskillError, match="schema"):
-        checkpoint.load_policy(tmp_path / "run")
+        FrozenLLC.load(tmp_path / "run")
     meta.write_text('{"schema": "anyskill.llc_chec')  # a truncated description
     with pytest.raises(AnyskillError, match="not valid JSON"):
-        checkpoint.load_policy(tmp_path / "run")
+        FrozenLLC.load(tmp_path / "run")
 
 
 def test_rollout_acts_with_the_current_encoders_latents(tmp_path):

@@ -135,7 +135,7 @@ def test_max_minutes_stops_cleanly_and_motion_mean_starts_from_the_mean_pose(sma
     import numpy as np
 
     from anyskill_cli.humanoid import spec
-    from anyskill_cli.llc.checkpoint import load_policy
+    from anyskill_cli.llc.policy import FrozenLLC
     from anyskill_cli.motion.library import MotionLibrary
 
     run_dir = tmp_path / "run"
@@ -152,7 +152,7 @@ def test_max_minutes_stops_cleanly_and_motion_mean_starts_from_the_mean_pose(sma
     pose = sum(w * lib.state(np.full(64, k), np.linspace(0, lib.durations[k], 64)).dof_pos.mean(0)
                for k, w in enumerate(lib.weights)) / lib.weights.sum()
     scale, offset = spec.action_scale_offset()
-    bias = load_policy(run_dir).actor.net[-1].bias.detach().numpy()
+    bias = FrozenLLC.load(run_dir).actor.net[-1].bias.detach().numpy()
     inside = np.abs((pose - offset) / scale) < 1.0
     assert inside.sum() >= 20
     np.testing.assert_allclose((offset + scale * bias)[inside], pose[inside], atol=0.1)  # one update moves it a little

@@ -53,8 +53,8 @@ def bench_config(name: str, motions: str, updates: int, overrides: dict) -> dict
 
     from anyskill_cli.config import load_config
     from anyskill_cli.llc.config import TrainLLCConfig
+    from anyskill_cli.llc.setup import build_demo_table, make_llc_env
     from anyskill_cli.llc.trainer import Trainer
-    from anyskill_cli.stages.train_llc import build_demo_table, make_llc_env
     from anyskill_cli.motion.library import MotionLibrary
 
     cfg = load_config(TrainLLCConfig, ROOT / "pipelines" / f"llc_{name}.toml", dict(overrides, motions=motions))

@@ -11,6 +11,7 @@ BENCHES = {
     "retarget": "retarget the whole mocap set; source frames per second per core",
     "sim": "raw physics vs full environment step, threads, PyBullet beside MuJoCo",
     "llc": "end-to-end train-llc throughput and time shares",
+    "render": "batched offscreen rendering, frames per second at 224 x 224",
 }
 
 

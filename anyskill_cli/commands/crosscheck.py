@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 
 # The stage config this command reaches (its own flags plus --set; tests/test_cli_config_flags.py checks every field).
-CONFIG = "anyskill_cli.envs.crosscheck:CrosscheckConfig"
+CONFIG = "anyskill_cli.stages.crosscheck:CrosscheckConfig"
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -34,7 +34,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     from anyskill_cli.config import load_config, parse_set
-    from anyskill_cli.envs.crosscheck import CrosscheckConfig, run
+    from anyskill_cli.stages.crosscheck import CrosscheckConfig, run
 
     overrides = {k: getattr(args, k) for k in ("motions", "out", "clips", "seconds", "checkpoint") if getattr(args, k) is not None}
     overrides.update(parse_set(args.set))

@@ -6,12 +6,12 @@ from __future__ import annotations
 import argparse
 
 # The stage config whose every field this command's flags reach (tests/test_cli_config_flags.py checks it).
-CONFIG = "anyskill_cli.llc.play:PlayLLCConfig"
+CONFIG = "anyskill_cli.stages.play_llc:PlayLLCConfig"
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
     from anyskill_cli.config import add_dataclass_flags
-    from anyskill_cli.llc.play import PlayLLCConfig
+    from anyskill_cli.stages.play_llc import PlayLLCConfig
 
     p = sub.add_parser(
         "play-llc",
@@ -32,8 +32,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     from anyskill_cli.config import flags_to_overrides, load_config
-    from anyskill_cli.llc.judge import judge_snapshots
-    from anyskill_cli.llc.play import PlayLLCConfig, run
+    from anyskill_cli.stages.judge_llc import judge_snapshots
+    from anyskill_cli.stages.play_llc import PlayLLCConfig, run
 
     overrides = flags_to_overrides(args, PlayLLCConfig)
     overrides["run"] = args.run

@@ -24,6 +24,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="RUN_DIR", help="run directory (default runs/train_llc/<time>)")
     p.add_argument("--resume", metavar="RUN_DIR", help="continue a run from its latest checkpoint (its saved config, "
                    "then --set overrides)")
+    p.add_argument("--overwrite", action="store_true", help="replace the run already in --out (default: refuse)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=main)
     return p
@@ -31,11 +32,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def build_config(args: argparse.Namespace):
     """The resolved TrainLLCConfig: defaults < --config < --set (or, with --resume, saved config < --set)."""
-    import json
-
-    from anyskill_cli.config import load_config, parse_set
-    from anyskill_cli.errors import AnyskillError
-    from anyskill_cli.llc.config import TrainLLCConfig
+    from anyskill_cli.config import parse_set
+    from anyskill_cli.stages.train_llc import build_config as resolve
 
     overrides: dict = dict(parse_set(args.set))
     for key in ("motions", "out"):
@@ -43,19 +41,9 @@ def build_config(args: argparse.Namespace):
             overrides[key] = getattr(args, key)
     if args.quiet:
         overrides["progress"] = False
-    if args.resume:
-        from anyskill_cli.llc.checkpoint import resolve
-
-        meta = resolve(args.resume).with_suffix(".json")
-        if not meta.is_file():
-            raise AnyskillError(f"--resume {args.resume}: {meta} is missing; pass a train-llc run directory")
-        saved = json.loads(meta.read_text())["config"]
-        if args.config:
-            raise AnyskillError("--resume uses the run's saved config; change settings with --set instead of --config")
-        return load_config(TrainLLCConfig, None, {**saved, **overrides, "resume": args.resume})
-    if "motions" not in overrides:
-        raise AnyskillError("--motions DIR is required (a motion library made by `anyskill retarget CLIPS --out DIR`)")
-    return load_config(TrainLLCConfig, args.config, overrides)
+    if args.overwrite:
+        overrides["overwrite"] = True
+    return resolve(args.config, overrides, args.resume or "")
 
 
 def main(args: argparse.Namespace) -> int:

@@ -2,7 +2,7 @@
 resets, terminations, timeouts and recovery windows. A backend (MuJoCo, PyBullet) only moves
 physics: it sets states, steps N characters with PD targets, and reports their body states.
 
-Termination (DESIGN.md section 4): a non-foot body whose geometry touches the floor (lowest point
+Termination (docs/method.md section 4): a non-foot body whose geometry touches the floor (lowest point
 within `contact_tolerance`) while its origin is below `termination_height` (`head_termination_height`
 for the head), after `termination_grace_steps` control steps. It is computed from the kinematic
 state, so both engines (and reference motions) are judged by the same rule.
@@ -137,7 +137,7 @@ class HumanoidVecEnv:
             start = fell & ~in_recovery & ~self._had_recovery & lucky
             self.recovery[start] = self.cfg.recovery_steps
             self._had_recovery |= start
-        terminated = fell & ~in_recovery & ~start
+        terminated = fell & ~in_recovery & ~start if self.cfg.terminate else np.zeros(self.num_envs, dtype=bool)
         unstable = getattr(self.backend, "unstable", None)
         if unstable is not None:
             terminated |= unstable
@@ -148,6 +148,7 @@ class HumanoidVecEnv:
             "timeout": timeout,
             "episode_length": self.progress.copy(),
             "recovering": self.recovery > 0,
+            "fallen": fell,  # the termination rule on this step's state, whether or not it ended the episode
         }
         # Envs that are done start their next episode now, and the frames of the N stepped
         # characters and of the k restarted ones come from one batched call: at these sizes a
@@ -296,6 +297,11 @@ class HumanoidVecEnv:
             self.fall_states = (np.array(state["fall_qpos"]), np.array(state["fall_qvel"]))
 
     # --- helpers for tests and tools -------------------------------------------------------------
+    def qpos(self) -> np.ndarray:
+        """(N, 35) generalised positions (root position, root quaternion w,x,y,z, 28 hinges), a copy:
+        what renderers and motion files take."""
+        return np.array(self.backend.qpos_qvel()[0], dtype=np.float64)
+
     @property
     def body_states(self) -> O.BodyState:
         """World kinematic state of all N characters after the last step or reset."""

@@ -19,7 +19,7 @@ class EnvConfig:
     physics_dt: float = field(1.0 / 120.0, "physics time step in seconds (120 Hz)")
     substeps: int = field(4, "physics steps per control step (4 at 120 Hz = 30 Hz control)")
     episode_length: int = field(300, "control steps before an episode times out")
-    # Resets (DESIGN.md section 4: reference-state init with probability 0.5, else standing).
+    # Resets (docs/method.md section 4: reference-state init with probability 0.5, else standing).
     init_ref_prob: float = field(0.5, "probability that a reset starts from a random reference motion state")
     init_fall_prob: float = field(0.1, "probability that a reset starts from a stored fall state (the rest: standing pose)")
     random_heading: bool = field(True, "rotate standing and fall resets to a random heading")
@@ -30,6 +30,8 @@ class EnvConfig:
     head_termination_height: float = field(0.15, "termination height of the head (CALM uses 0.3)")
     contact_tolerance: float = field(0.01, "a body whose geometry is within this distance (m) of the floor touches it")
     termination_grace_steps: int = field(2, "no termination during the first control steps of an episode")
+    terminate: bool = field(True, "end episodes on a fall; False (evaluation rollouts): report falls in "
+                                  "info['fallen'] and keep going")
     recovery_steps: int = field(60, "length of a recovery window: a fallen env is not reset and must get up")
     recovery_episode_prob: float = field(0.2, "probability that a fall starts a recovery window instead of ending the episode")
     # Solver settings (chosen with `anyskill crosscheck`; see envs/mujoco_env.py and pybullet_env.py).

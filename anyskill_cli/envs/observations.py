@@ -1,4 +1,4 @@
-"""Observation functions (DESIGN.md section 4): small pure functions over batched numpy arrays.
+"""Observation functions (docs/method.md section 4): small pure functions over batched numpy arrays.
 
 Shapes use n = batch. Everything here works the same on simulator states and on reference motion
 (`MotionState`), which is what makes policy windows and demo windows comparable.

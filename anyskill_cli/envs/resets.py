@@ -1,6 +1,6 @@
 """Initial states for resets, as simulator coordinates (qpos (n, 35), qvel (n, 34); see observations).
 
-Three kinds (DESIGN.md section 4): the default standing pose, reference-state initialisation from a
+Three kinds (docs/method.md section 4): the default standing pose, reference-state initialisation from a
 random clip and time of a motion library, and fall states (collected by the env from random drops,
 whose starting states come from `drop_states`).
 """

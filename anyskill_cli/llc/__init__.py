@@ -1,4 +1,4 @@
-"""The low-level controller (CALM-style adversarial latent imitation, DESIGN.md section 4).
+"""The low-level controller (CALM-style adversarial latent imitation, docs/method.md section 4).
 
 Modules: `networks` (encoder, actor, critic, conditional discriminator), `losses` (pure tensor
 functions), `normalizer`, `buffers` (demo table, demo/replay buffers, rollout storage),

@@ -1,4 +1,4 @@
-"""Demo motion table, demo and replay buffers, and rollout storage.
+"""Demo motion table, and the demo and replay buffers of the discriminator.
 
 The demo table holds every clip's motion frames resampled at the control rate, so a window of
 K frames ending at frame j is a gather of frames j-K+1..j (clamped at the clip's first frame):
@@ -7,8 +7,6 @@ entries are (clip, end of the 60-frame window, end of a 10-frame window inside i
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import torch
 
@@ -147,28 +145,3 @@ class ReplayBuffer:
         self.windows[:n] = d["windows"]
         self.src_clip[:n], self.src_end[:n] = d["src_clip"], d["src_end"]
         self.pos, self.size = int(d["pos"]), n
-
-
-@dataclass
-class Rollout:
-    """One update's transitions, (T, N, ...) tensors. Raw (unnormalised) observations."""
-
-    obs: torch.Tensor  # (T, N, O) observation the action was taken from
-    latents: torch.Tensor  # (T, N, Z) latent held at that step
-    src_clip: torch.Tensor  # (T, N) long  demo window the latent was encoded from
-    src_end: torch.Tensor  # (T, N) long
-    actions: torch.Tensor  # (T, N, 28)
-    stochastic: torch.Tensor  # (T, N) bool  sampled (True) or mean action (False)
-    amp10: torch.Tensor  # (T, N, 10, A) motion window after the step (pre-reset where done)
-    next_obs: torch.Tensor  # (T, N, O) observation after the step (final_obs where done)
-    task_reward: torch.Tensor  # (T, N)
-    done: torch.Tensor  # (T, N) bool
-    terminated: torch.Tensor  # (T, N) bool
-    timeout: torch.Tensor  # (T, N) bool
-
-    @classmethod
-    def empty(cls, t: int, n: int, obs_dim: int, latent_dim: int, num_actions: int, frames: int, amp_dim: int) -> "Rollout":
-        z = torch.zeros
-        return cls(z(t, n, obs_dim), z(t, n, latent_dim), z(t, n, dtype=torch.long), z(t, n, dtype=torch.long),
-                   z(t, n, num_actions), z(t, n, dtype=torch.bool), z(t, n, frames, amp_dim), z(t, n, obs_dim),
-                   z(t, n), z(t, n, dtype=torch.bool), z(t, n, dtype=torch.bool), z(t, n, dtype=torch.bool))

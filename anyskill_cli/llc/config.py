@@ -1,6 +1,6 @@
 """`TrainLLCConfig`: every setting of `anyskill train-llc`, with its help text.
 
-Defaults are the published values (DESIGN.md section 4); `pipelines/llc_paper.toml` spells them
+Defaults are the published values (docs/method.md section 4); `pipelines/llc_paper.toml` spells them
 out, `pipelines/llc_cpu.toml` shrinks them for a 2-core CPU, `pipelines/llc_tiny.toml` for tests.
 Keys prefixed `env_` are passed to the environment's EnvConfig with the prefix removed.
 """
@@ -24,6 +24,7 @@ class TrainLLCConfig:
     motions: str = field("", "motion library directory (made by `anyskill retarget ... --out DIR`)")
     out: str = field("", "run directory (default runs/train_llc/<time>)")
     resume: str = field("", "run directory or checkpoint to continue from, bit for bit")
+    overwrite: bool = field(False, "replace the run already in --out (without it, an --out holding a run is refused)")
     seed: int = field(0, "random seed (networks, actions, latents, buffers, environment)")
     max_updates: int = field(14500, "number of PPO updates to run (the published run is about 14,500)")
     max_minutes: float = field(0.0, "stop (with a checkpoint, resumable) after this many minutes of this session; 0: no limit")

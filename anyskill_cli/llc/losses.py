@@ -1,8 +1,8 @@
-"""Loss terms of the low-level controller as pure functions on tensors (DESIGN.md section 4).
+"""The low-level controller's own loss terms (discriminator, encoder) as pure tensor functions
+(docs/method.md section 4); PPO's are in `anyskill_cli.rl.ppo`.
 
-Shapes: B = batch, T = rollout steps, N = environments, Z = latent size.
-Every function returns tensors; the trainer weights them with config coefficients and logs
-each one by name.
+Shapes: B = batch, Z = latent size. Every function returns tensors; the trainer weights them with
+config coefficients and logs each one by name.
 """
 
 from __future__ import annotations
@@ -84,92 +84,3 @@ def uniformity_loss(e: torch.Tensor, t: float = 2.0) -> torch.Tensor:
     sq = torch.cdist(e, e).pow(2)
     off = ~torch.eye(b, dtype=torch.bool)
     return torch.logsumexp(-t * sq[off], dim=0) - math.log(b * (b - 1))
-
-
-# ---------------------------------------------------------------- PPO
-
-def ppo_actor_loss(logp: torch.Tensor, old_logp: torch.Tensor, adv: torch.Tensor, clip: float,
-                   mask: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
-    """Clipped surrogate, averaged over samples where `mask` is true (the stochastic ones).
-
-    Returns (loss, clip fraction). All inputs (B,).
-    """
-    ratio = torch.exp(logp - old_logp)
-    surr = torch.minimum(ratio * adv, torch.clamp(ratio, 1.0 - clip, 1.0 + clip) * adv)
-    clipped = ((ratio - 1.0).abs() > clip).to(adv.dtype)
-    if mask is None:
-        return -surr.mean(), clipped.mean()
-    m = mask.to(adv.dtype)
-    denom = m.sum().clamp(min=1.0)
-    return -(surr * m).sum() / denom, (clipped * m).sum() / denom
-
-
-def value_loss(values: torch.Tensor, old_values: torch.Tensor, targets: torch.Tensor,
-               clip: float | None) -> torch.Tensor:
-    """Squared error to the return targets, optionally clipped around the old values (PPO style)."""
-    err = (values - targets).pow(2)
-    if clip is None:
-        return err.mean()
-    v_clip = old_values + torch.clamp(values - old_values, -clip, clip)
-    return torch.maximum(err, (v_clip - targets).pow(2)).mean()
-
-
-def bound_loss(mean: torch.Tensor, bound: float = 1.0) -> torch.Tensor:
-    """Penalty on action means outside [-bound, bound]: sum over dims of the squared excess, mean over B."""
-    hi = torch.clamp(mean - bound, min=0.0).pow(2)
-    lo = torch.clamp(mean + bound, max=0.0).pow(2)
-    return (hi + lo).sum(-1).mean()
-
-
-def gae(rewards: torch.Tensor, values: torch.Tensor, next_values: torch.Tensor, terminated: torch.Tensor,
-        done: torch.Tensor, gamma: float, lam: float) -> tuple[torch.Tensor, torch.Tensor]:
-    """Generalised advantage estimation with bootstrapped timeouts and absorbing terminations.
-
-    rewards, values, next_values, terminated, done: (T, N). `next_values[t]` is V of the state
-    after step t: the next step's value, or for an env whose episode ended at t, V(final_obs)
-    (the trainer fills it for timeouts). `terminated[t]` (fell) zeroes the bootstrap;
-    `done[t]` (terminated or timeout) cuts the advantage recursion at the episode boundary.
-    Returns (advantages, returns), both (T, N).
-    """
-    term = terminated.to(values.dtype)
-    not_done = 1.0 - done.to(values.dtype)
-    deltas = rewards + gamma * next_values * (1.0 - term) - values
-    adv = torch.zeros_like(values)
-    running = torch.zeros_like(values[0])
-    for t in range(values.shape[0] - 1, -1, -1):
-        running = deltas[t] + gamma * lam * not_done[t] * running
-        adv[t] = running
-    return adv, adv + values
-
-
-def normalize_advantages(adv: torch.Tensor, eps: float = 1e-8) -> torch.Tensor:
-    return (adv - adv.mean()) / (adv.std() + eps)
-
-
-# ---------------------------------------------------------------- exploration
-
-def exploration_probs(num_envs: int, k: float = 10.0) -> torch.Tensor:
-    """P(env i acts stochastically) = 1 - exp(k (i / (N - 1) - 1)); (N,). The last env is deterministic."""
-    if num_envs == 1:
-        return torch.ones(1)
-    i = torch.arange(num_envs, dtype=torch.float64)
-    return (1.0 - torch.exp(k * (i / (num_envs - 1) - 1.0))).to(torch.float32)
-
-
-def exploration_mask(probs: torch.Tensor, generator: torch.Generator | None = None) -> torch.Tensor:
-    """One Bernoulli draw per env: True = sample an action, False = act with the mean. (N,) bool."""
-    return torch.rand(probs.shape, generator=generator) < probs
-
-
-def adaptive_lr(lr: float, kl: float, desired: float, low: float, high: float) -> float:
-    """KL-adaptive learning rate (as in rsl_rl): / 1.5 above 2x `desired`, x 1.5 below half, within [low, high]."""
-    if kl > 2.0 * desired:
-        return max(low, lr / 1.5)
-    if kl < 0.5 * desired:
-        return min(high, lr * 1.5)
-    return lr
-
-
-def gaussian_kl_fixed_std(mean_old: torch.Tensor, mean_new: torch.Tensor, std: torch.Tensor) -> torch.Tensor:
-    """Mean KL(old || new) of diagonal Gaussians sharing a fixed std: sum of (dmu / std)^2 / 2. (B, A) -> ()."""
-    return (((mean_new - mean_old) / std) ** 2).sum(-1).mean() * 0.5

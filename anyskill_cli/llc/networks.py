@@ -1,4 +1,4 @@
-"""Networks of the low-level controller (DESIGN.md section 4). All ReLU MLPs.
+"""Networks of the low-level controller (docs/method.md section 4). All ReLU MLPs.
 
 Shapes: B = batch, O = 223 observation, A = 125 motion ("AMP") frame, Z = 64 latent.
     Encoder       (B, 60, A) normalised frames -> (B, Z) unit vectors
@@ -15,6 +15,8 @@ from typing import Any
 
 import torch
 from torch import nn
+
+from anyskill_cli.rl.ppo import gaussian_log_prob
 
 
 def mlp(in_dim: int, hidden: list[int], out_dim: int | None) -> nn.Sequential:
@@ -95,8 +97,7 @@ class Actor(nn.Module):
 
     def log_prob(self, mean: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         """Diagonal Gaussian log-density summed over action dimensions: (B,)."""
-        std = self.log_std.exp()
-        return (-0.5 * ((actions - mean) / std) ** 2 - self.log_std - 0.5 * torch.log(torch.tensor(2 * torch.pi))).sum(-1)
+        return gaussian_log_prob(mean, actions, self.log_std)
 
 
 class Critic(nn.Module):

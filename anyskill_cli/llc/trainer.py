@@ -1,10 +1,10 @@
-"""The train-llc learner: CALM-style adversarial latent imitation with PPO (DESIGN.md section 4).
+"""The train-llc learner: CALM-style adversarial latent imitation with PPO (docs/method.md section 4).
 
 `Trainer(cfg, env, table)` holds the networks, optimiser, buffers and per-env latent state and
-runs `update()`: one rollout of `horizon` steps in `num_envs` envs, then `epochs` passes of
-minibatches, each minimising one combined loss
-    PPO actor + critic_coef * critic + bound_coef * bound            (encoder gets these gradients)
-  + disc_coef * (discriminator + logit L2 + gradient penalty + weight decay)
+runs `update()`: one rollout of `horizon` steps in `num_envs` envs, then `rl.ppo.ppo_update`'s
+epochs of minibatches, each minimising PPO's loss (the encoder gets its gradients) plus this
+learner's own terms (`_disc_terms`)
+    disc_coef * (discriminator + logit L2 + gradient penalty + weight decay)
   + enc_align_coef * alignment + enc_uniform_coef * uniformity.
 The discriminator's regularisers sit inside the disc_coef bracket, as in the published code
 (its `disc_loss` accumulates them before `disc_coef * disc_loss`): with disc_coef 5, the
@@ -15,9 +15,7 @@ learner sees only the vectorised env interface (`anyskill_cli.envs.interface`).
 
 from __future__ import annotations
 
-import math
 import time
-from collections import defaultdict
 from typing import Any
 
 import numpy as np
@@ -27,31 +25,35 @@ from anyskill_cli.envs.interface import DISC_FRAMES, ENC_FRAMES
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import losses as L
-from anyskill_cli.llc.buffers import DemoBuffer, DemoTable, ReplayBuffer, Rollout
+from anyskill_cli.llc.buffers import DemoBuffer, DemoTable, ReplayBuffer
 from anyskill_cli.llc.config import TrainLLCConfig
 from anyskill_cli.llc.networks import Actor, Critic, Discriminator, Encoder
-from anyskill_cli.llc.normalizer import RunningNorm
+from anyskill_cli.rl import ppo
+from anyskill_cli.rl.normalizer import RunningNorm
+from anyskill_cli.rl.storage import PPO_FIELDS, Rollout
+from anyskill_cli.rl.timer import Timer
+
+PANELS = (
+    "reward/disc", "episode/length", "episode/length_deterministic", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent",
+    "disc/acc_mismatch", "loss/disc", "loss/critic", "loss/actor", "loss/enc_alignment",
+    "loss/enc_uniformity", "ppo/clip_fraction", "ppo/actor_lr", "time/steps_per_s",
+)
 
 
-class Timer:
-    """Accumulates wall time per named section (for steps/s and time shares)."""
-
-    def __init__(self) -> None:
-        self.totals: dict[str, float] = defaultdict(float)
-
-    def section(self, name: str) -> "_Section":
-        return _Section(self, name)
-
-
-class _Section:
-    def __init__(self, timer: Timer, name: str):
-        self.timer, self.name = timer, name
-
-    def __enter__(self) -> None:
-        self.t0 = time.perf_counter()
-
-    def __exit__(self, *exc) -> None:
-        self.timer.totals[self.name] += time.perf_counter() - self.t0
+def rollout_fields(obs_dim: int, latent_dim: int, num_actions: int, frames: int, amp_dim: int) -> dict:
+    """What one LLC update stores per step (raw, unnormalised observations)."""
+    f, b, i = torch.float32, torch.bool, torch.long
+    return {
+        "obs": ((obs_dim,), f),  # observation the action was taken from
+        "latents": ((latent_dim,), f),  # latent held at that step
+        "src_clip": ((), i), "src_end": ((), i),  # the demo window the latent was encoded from
+        "actions": ((num_actions,), f),
+        "stochastic": ((), b),  # sampled (True) or mean action (False)
+        "amp10": ((frames, amp_dim), f),  # motion window after the step (pre-reset where done)
+        "next_obs": ((obs_dim,), f),  # observation after the step (final_obs where done)
+        "task_reward": ((), f),
+        **PPO_FIELDS,
+    }
 
 
 class Trainer:
@@ -87,7 +89,7 @@ class Trainer:
             a0 = spec.pose_action(np.zeros(env.num_actions)) if cfg.actor_init == "standing" else mean_pose_action(env)
             with torch.no_grad():
                 self.actor.net[-1].bias.copy_(torch.as_tensor(a0, dtype=torch.float32))
-        self.explore_p = L.exploration_probs(n, cfg.explore_k) if cfg.explore_k > 0 else torch.ones(n)
+        self.explore_p = ppo.exploration_probs(n, cfg.explore_k) if cfg.explore_k > 0 else torch.ones(n)
         self.counters = {"update": 0, "steps": 0, "episodes": 0, "falls": 0, "seconds": 0.0}
         # Per-env state carried across updates.
         self.obs = env.reset()
@@ -97,6 +99,8 @@ class Trainer:
         self.latent_left = torch.zeros(n, dtype=torch.long)  # 0: draw a new latent before the next step
         self.ep_steps = torch.zeros(n, dtype=torch.long)
         self.timer = Timer()
+        self.steps_per_update = cfg.horizon * n
+        self.ppo = ppo.PPOSettings.from_config(cfg)
 
     def networks(self) -> dict[str, torch.nn.Module]:
         return {"encoder": self.encoder, "actor": self.actor, "critic": self.critic, "discriminator": self.disc}
@@ -131,7 +135,7 @@ class Trainer:
     def rollout(self) -> tuple[Rollout, dict[str, float]]:
         cfg, env = self.cfg, self.env
         t_max, n = cfg.horizon, env.num_envs
-        ro = Rollout.empty(t_max, n, env.obs_dim, cfg.latent_dim, env.num_actions, DISC_FRAMES, env.amp_dim)
+        ro = Rollout.empty(t_max, n, rollout_fields(env.obs_dim, cfg.latent_dim, env.num_actions, DISC_FRAMES, env.amp_dim))
         std = self.actor.log_std.exp()
         lengths: list[int] = []
         det_lengths: list[int] = []  # episodes of the envs that act with the mean most of the time
@@ -148,7 +152,7 @@ class Trainer:
                 self._resample_latents(self.latent_left <= 0)
                 obs = torch.from_numpy(np.asarray(self.obs["obs"], dtype=np.float32))
                 mean = self.actor(self.obs_norm(obs), self.z)
-                stoch = L.exploration_mask(self.explore_p, self.gen)
+                stoch = ppo.exploration_mask(self.explore_p, self.gen)
                 noise = torch.randn(mean.shape, generator=self.gen) * std
                 act = torch.where(stoch[:, None], mean + noise, mean)
             with self.timer.section("simulation"):
@@ -236,7 +240,7 @@ class Trainer:
         values = self.value_norm.denormalize(self.critic(obs_n, z))
         next_values = self.value_norm.denormalize(self.critic(next_n, z))
         shape = (t_max, n)
-        adv, returns = L.gae(rewards.view(shape), values.view(shape), next_values.view(shape),
+        adv, returns = ppo.gae(rewards.view(shape), values.view(shape), next_values.view(shape),
                              ro.terminated, ro.done, cfg.gamma, cfg.gae_lambda)
         adv, returns = adv.reshape(-1), returns.reshape(-1)
         self.value_norm.update(returns)
@@ -254,7 +258,7 @@ class Trainer:
             "obs_n": obs_n, "actions": flat(ro.actions), "stochastic": flat(ro.stochastic),
             "src_clip": src_clip, "src_end": src_end, "z": z, "amp10": amp10,
             "old_logp": old_logp, "old_mean": old_mean, "old_values": self.value_norm(values),
-            "targets": self.value_norm(returns), "adv": L.normalize_advantages(adv),
+            "targets": self.value_norm(returns), "adv": ppo.normalize_advantages(adv),
         }
 
     def _agent_negatives(self, batch: dict[str, torch.Tensor], idx: torch.Tensor, z_idx: torch.Tensor,
@@ -318,57 +322,25 @@ class Trainer:
         return total, terms
 
     def _optimise(self, batch: dict[str, torch.Tensor]) -> dict[str, float]:
-        cfg = self.cfg
-        size = batch["obs_n"].shape[0]
-        mb = min(cfg.minibatch, size)
-        sums: dict[str, float] = defaultdict(float)
-        count = 0
-        params = [p for g in self.opt.param_groups for p in g["params"]]
-        for _ in range(cfg.epochs):
-            perm = torch.randperm(size, generator=self.gen)
-            for k in range(max(1, size // mb)):
-                idx = perm[k * mb:(k + 1) * mb]
-                with self.timer.section("update/ppo_forward"):
-                    z = self.encode_sources(batch["src_clip"][idx], batch["src_end"][idx])
-                    obs_n = batch["obs_n"][idx]
-                    mean = self.actor(obs_n, z)
-                    logp = self.actor.log_prob(mean, batch["actions"][idx])
-                    a_loss, clip_frac = L.ppo_actor_loss(logp, batch["old_logp"][idx], batch["adv"][idx],
-                                                         cfg.clip, batch["stochastic"][idx])
-                    v = self.critic(obs_n, z)
-                    c_loss = L.value_loss(v, batch["old_values"][idx], batch["targets"][idx],
-                                          cfg.clip if cfg.value_clip else None)
-                    b_loss = L.bound_loss(mean)
-                with self.timer.section("update/disc_encoder_forward"):
-                    d_total, terms = self._disc_terms(batch, idx, z)
-                loss = a_loss + cfg.critic_coef * c_loss + cfg.bound_coef * b_loss + d_total
-                with self.timer.section("update/backward_step"):
-                    self.opt.zero_grad(set_to_none=True)
-                    loss.backward()
-                    gnorm = torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm if cfg.max_grad_norm > 0 else math.inf)
-                    self.opt.step()
-                with torch.no_grad():
-                    kl = (batch["old_logp"][idx] - logp).mean()
-                    gkl = L.gaussian_kl_fixed_std(batch["old_mean"][idx], mean, self.actor.log_std.exp())
-                if cfg.actor_desired_kl > 0 and count > 0:  # the first minibatch sees the rollout's own policy
-                    group = self.opt.param_groups[0]
-                    group["lr"] = L.adaptive_lr(group["lr"], float(gkl), cfg.actor_desired_kl, *cfg.actor_lr_bounds)
-                for name, val in terms.items():
-                    sums[name] += float(val.detach())
-                for name, val in (("loss/actor", a_loss), ("loss/critic", c_loss), ("loss/bound", b_loss),
-                                  ("loss/total", loss), ("ppo/clip_fraction", clip_frac), ("ppo/approx_kl", kl),
-                                  ("ppo/grad_norm", gnorm), ("ppo/kl", gkl)):
-                    sums[name] += float(val.detach())
-                count += 1
-        out = {k: v / count for k, v in sums.items()}
-        out["ppo/actor_lr"] = float(self.opt.param_groups[0]["lr"])
-        return out
+        """PPO's epochs of minibatches with the discriminator and encoder terms added to each loss."""
+
+        def forward(idx: torch.Tensor) -> ppo.PolicyOutput:
+            z = self.encode_sources(batch["src_clip"][idx], batch["src_end"][idx])
+            obs_n = batch["obs_n"][idx]
+            mean = self.actor(obs_n, z)
+            return ppo.PolicyOutput(mean, self.actor.log_prob(mean, batch["actions"][idx]), self.critic(obs_n, z), z)
+
+        def extra(idx: torch.Tensor, out: ppo.PolicyOutput) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
+            return self._disc_terms(batch, idx, out.context)
+
+        return ppo.ppo_update(self.opt, batch, self.ppo, self.gen, forward, self.actor.log_std.exp(), extra,
+                              self.timer, "update/disc_encoder_forward")
 
     # ------------------------------------------------------------ state
 
     def state_dict(self) -> dict[str, Any]:
         """Everything needed to continue bit for bit (tensors and plain types only)."""
-        from anyskill_cli.llc.checkpoint import to_saveable
+        from anyskill_cli.runs.checkpoint import to_saveable
 
         state = {
             "networks": {k: m.state_dict() for k, m in self.networks().items()},
@@ -387,7 +359,7 @@ class Trainer:
 
     def load_state_dict(self, state: dict[str, Any]) -> bool:
         """Restore a `state_dict`; returns False when the env state could not be restored (env reset)."""
-        from anyskill_cli.llc.checkpoint import to_numpy
+        from anyskill_cli.runs.checkpoint import to_numpy
 
         for k, m in self.networks().items():
             m.load_state_dict(state["networks"][k])

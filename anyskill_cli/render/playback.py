@@ -30,6 +30,10 @@ class HumanoidRenderer:
         self.camera.azimuth = azimuth
         self._look = None
 
+    def reset_camera(self) -> None:
+        """Forget the smoothed aim (the next frame centres on its pelvis)."""
+        self._look = None
+
     def render_qpos(self, qpos: np.ndarray, smooth: float = 0.15) -> np.ndarray:
         self.data.qpos[:] = qpos
         self.mujoco.mj_kinematics(self.model, self.data)
@@ -78,7 +82,7 @@ def render_sheet(rows: list[np.ndarray], fps: float, out: str | Path, frames: in
             idx = np.linspace(0, len(qpos) - 1, frames).round().astype(int)
             tiles = []
             for j, i in enumerate(idx):
-                r._look = None
+                r.reset_camera()
                 img = r.render_qpos(qpos[i]).copy()
                 cv2.putText(img, f"{i / fps:.1f}s", (6, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (20, 20, 20), 1)
                 if labels and j == 0:

@@ -4,8 +4,10 @@
                                             RNG states, counters, env state when the env has one
     <run>/checkpoints/policy_000500.pt|json snapshot: networks and normalisers only
 The .pt file is `torch.save` of nested dicts of tensors and plain types (no pickled code) and
-loads with `torch.load(weights_only=True)`. `load_policy` rebuilds the actor, encoder and
-normalisers from the JSON alone, without any training code.
+loads with `torch.load(weights_only=True)`: a file holding pickled code is refused. Each kind of
+checkpoint (`KINDS`: llc, hlc, projection, reward_model) has its own schema name, so a checkpoint
+of one kind handed where another is expected gets one line saying which it is and what to pass.
+Networks are rebuilt from the JSON alone (`llc.policy.FrozenLLC`, `hlc.policy`), without training code.
 """
 
 from __future__ import annotations
@@ -21,7 +23,18 @@ import torch
 
 from anyskill_cli.errors import AnyskillError
 
-SCHEMA = "anyskill.llc_checkpoint/1"
+# kind -> (schema name, the command that makes it)
+KINDS: dict[str, tuple[str, str]] = {
+    "llc": ("anyskill.llc_checkpoint/1", "anyskill train-llc"),
+    "hlc": ("anyskill.hlc_checkpoint/1", "anyskill train-hlc"),
+    "projection": ("anyskill.projection_checkpoint/1", "anyskill finetune-projection"),
+    "reward_model": ("anyskill.reward_model_checkpoint/1", "anyskill reward-model train"),
+}
+SCHEMA = KINDS["llc"][0]
+
+
+def _kind_of(schema: Any) -> str | None:
+    return next((k for k, (s, _) in KINDS.items() if s == schema), None)
 
 
 def to_saveable(x: Any) -> Any:
@@ -54,34 +67,39 @@ def _atomic(path: Path, write) -> None:
     os.replace(tmp, path)
 
 
-def save(path: str | Path, tensors: dict[str, Any], meta: dict[str, Any]) -> Path:
+def save(path: str | Path, tensors: dict[str, Any], meta: dict[str, Any], kind: str = "llc") -> Path:
     """Write `path` (.pt) and its JSON sibling atomically; returns the .pt path."""
+    schema = KINDS[kind][0]
     p = Path(path).with_suffix(".pt")
     p.parent.mkdir(parents=True, exist_ok=True)
-    payload = dict(tensors, schema=SCHEMA)
+    payload = dict(tensors, schema=schema)
     _atomic(p, lambda t: torch.save(payload, t))
-    _atomic(p.with_suffix(".json"), lambda t: t.write_text(json.dumps(dict(meta, schema=SCHEMA), indent=2)))
+    _atomic(p.with_suffix(".json"), lambda t: t.write_text(json.dumps(dict(meta, schema=schema), indent=2)))
     return p
 
 
-def resolve(path: str | Path) -> Path:
+def resolve(path: str | Path, kind: str = "llc") -> Path:
     """A run directory, its checkpoints/ folder or a .pt/.json file -> the checkpoint's .pt path."""
+    maker = KINDS[kind][1]
     p = Path(path)
     if p.is_dir():
         for cand in (p / "checkpoints" / "latest.pt", p / "latest.pt"):
             if cand.is_file():
                 return cand
-        raise AnyskillError(f"{p}: no checkpoint found (expected checkpoints/latest.pt); pass a train-llc run directory")
+        raise AnyskillError(f"{p}: no checkpoint found (expected checkpoints/latest.pt); pass a run directory "
+                            f"made by `{maker}`")
     if p.suffix == ".json":
         p = p.with_suffix(".pt")
     if not p.is_file():
-        raise AnyskillError(f"{p}: checkpoint not found; pass a train-llc run directory or a .pt file")
+        raise AnyskillError(f"{p}: checkpoint not found; pass a run directory made by `{maker}` or its .pt file")
     return p
 
 
-def load(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Read (tensors, meta) and check the schema; tensors load with weights_only=True."""
-    p = resolve(path)
+def load(path: str | Path, kind: str = "llc") -> tuple[dict[str, Any], dict[str, Any]]:
+    """Read (tensors, meta) of a checkpoint of `kind` and check its schema; tensors load with
+    weights_only=True. One line for each failure: missing, damaged, of another kind, older schema."""
+    p = resolve(path, kind)
+    want, maker = KINDS[kind]
     meta_path = p.with_suffix(".json")
     if not meta_path.is_file():
         raise AnyskillError(f"{p}: its description {meta_path.name} is missing; checkpoints come in .pt + .json pairs")
@@ -91,57 +109,20 @@ def load(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
         raise AnyskillError(f"{meta_path}: not valid JSON ({exc}); the checkpoint description is damaged, "
                             "use another checkpoint of the run") from None
     schema = meta.get("schema") if isinstance(meta, dict) else None
-    if schema != SCHEMA:
-        raise AnyskillError(f"{meta_path}: checkpoint schema {schema!r} is not {SCHEMA!r}; "
-                            "retrain with this version of `anyskill train-llc`")
+    if schema != want:
+        other = _kind_of(schema)
+        if other is not None:
+            raise AnyskillError(f"{p}: this is a {other} checkpoint (made by `{KINDS[other][1]}`); "
+                                f"pass one made by `{maker}`")
+        raise AnyskillError(f"{meta_path}: checkpoint schema {schema!r} is not {want!r}; "
+                            f"retrain with this version of `{maker}`")
     try:
         tensors = torch.load(p, map_location="cpu", weights_only=True)
-    except Exception as exc:  # a truncated or foreign file
-        raise AnyskillError(f"{p}: cannot read this checkpoint ({type(exc).__name__}: {exc})") from None
+    except Exception as exc:  # a truncated or foreign file, or one holding pickled code
+        first = (str(exc).strip().splitlines() or [""])[0][:160]
+        if "weights_only" in str(exc).lower() or "weights only" in str(exc).lower():
+            raise AnyskillError(f"{p}: refused: the file holds pickled Python objects, and anyskill loads only "
+                                "tensors and plain data from checkpoints; use a checkpoint written by anyskill") from None
+        raise AnyskillError(f"{p}: cannot read this checkpoint ({type(exc).__name__}: {first}); the file is damaged "
+                            "or not a checkpoint, use another checkpoint of the run") from None
     return tensors, meta
-
-
-@dataclass
-class Policy:
-    """A trained low-level controller for inference: z = encode(window), a = act(obs, z)."""
-
-    actor: torch.nn.Module
-    encoder: torch.nn.Module
-    obs_norm: torch.nn.Module
-    amp_norm: torch.nn.Module
-    meta: dict[str, Any]
-
-    @torch.no_grad()
-    def encode(self, windows: np.ndarray | torch.Tensor) -> torch.Tensor:
-        """(B, 60, 125) raw motion windows -> (B, Z) unit latents."""
-        w = torch.as_tensor(np.asarray(windows), dtype=torch.float32)
-        return self.encoder(self.amp_norm(w))
-
-    @torch.no_grad()
-    def act(self, obs: np.ndarray | torch.Tensor, z: torch.Tensor, stochastic: bool = False) -> np.ndarray:
-        """(N, 223) observations and (N, Z) latents -> (N, 28) actions (mean unless stochastic)."""
-        o = self.obs_norm(torch.as_tensor(np.asarray(obs), dtype=torch.float32))
-        mean = self.actor(o, z)
-        if stochastic:
-            mean = mean + torch.randn_like(mean) * self.actor.log_std.exp()
-        return mean.numpy()
-
-
-def load_policy(path: str | Path) -> Policy:
-    """Rebuild actor, encoder and normalisers from a checkpoint (run dir or file); eval mode."""
-    from anyskill_cli.llc.networks import build
-    from anyskill_cli.llc.normalizer import RunningNorm
-
-    tensors, meta = load(path)
-    arch = meta["arch"]
-    actor = build("actor", arch["actor"])
-    encoder = build("encoder", arch["encoder"])
-    actor.load_state_dict(tensors["networks"]["actor"])
-    encoder.load_state_dict(tensors["networks"]["encoder"])
-    obs_norm = RunningNorm(arch["actor"]["obs_dim"])
-    amp_norm = RunningNorm(arch["encoder"]["amp_dim"])
-    obs_norm.load_state_dict(tensors["normalizers"]["obs"])
-    amp_norm.load_state_dict(tensors["normalizers"]["amp"])
-    for m in (actor, encoder, obs_norm, amp_norm):
-        m.eval()
-    return Policy(actor, encoder, obs_norm, amp_norm, meta)

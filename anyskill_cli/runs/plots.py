@@ -1,4 +1,7 @@
-"""Learning-curve PNGs from a metrics JSONL (matplotlib when importable, else drawn with cv2)."""
+"""Learning-curve PNGs from a metrics JSONL (matplotlib when importable, else drawn with cv2).
+
+Each trainer names its own panels (metric keys); every run directory refreshes its PNG during training.
+"""
 
 from __future__ import annotations
 
@@ -8,11 +11,6 @@ from pathlib import Path
 
 import numpy as np
 
-PANELS = (
-    "reward/disc", "episode/length", "episode/length_deterministic", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent",
-    "disc/acc_mismatch", "loss/disc", "loss/critic", "loss/actor", "loss/enc_alignment",
-    "loss/enc_uniformity", "ppo/clip_fraction", "ppo/actor_lr", "time/steps_per_s",
-)
 
 
 def read_metrics(path: str | Path) -> list[dict]:
@@ -50,7 +48,7 @@ def smooth(y: np.ndarray, frac: float = 0.05) -> np.ndarray:
     return out
 
 
-def plot_learning_curves(metrics_path: str | Path, out_path: str | Path, keys: tuple[str, ...] = PANELS) -> Path:
+def plot_learning_curves(metrics_path: str | Path, out_path: str | Path, keys: tuple[str, ...]) -> Path:
     """Draw one panel per key (raw in light grey, smoothed in blue); returns the PNG path."""
     rows = read_metrics(metrics_path)
     out = Path(out_path)

@@ -1,4 +1,4 @@
-"""Judge a run's policy snapshots with one fixed discriminator (`anyskill play-llc RUN --snapshots`).
+"""The snapshot judge (`anyskill play-llc RUN --snapshots`): a run's policy snapshots scored by one discriminator.
 
 The judge is the discriminator of the checkpoint given (a run directory: its last checkpoint).
 The discriminator reward logged during training is scored by a discriminator that learns alongside
@@ -9,7 +9,7 @@ standing pose, deterministic actions, each clip's latent from the snapshot's own
 Every 10-frame window after the first 10 steps is scored by the same judge, the judging checkpoint's
 discriminator with that checkpoint's encoder latent of the clip, through the training reward
 r = -log(1 - sigmoid(D)) * disc_reward_scale. Per snapshot: the judge's mean reward (overall and per
-clip), the share of env-steps with the pelvis above `FALL_HEIGHT`, the share of envs that fell,
+clip), the share of env-steps on which the env's fall rule does not hold, the share of envs that fell,
 the latent retrieval accuracy of play-llc (the snapshot's own encoder), and the rollouts' hand
 speed as a share of each clip's own (mean over clips; 0 for a policy that only holds poses).
 """
@@ -57,25 +57,27 @@ def snapshot_paths(latest: Path) -> list[Path]:
 
 
 def judge_snapshots(cfg: Any) -> JudgeResult:
-    """`cfg` is a play.PlayLLCConfig (run, motions, out, steps, envs_per_clip, stride, seed)."""
+    """`cfg` is a stages.play_llc.PlayLLCConfig (run, motions, out, steps, envs_per_clip, stride, seed)."""
     import numpy as np
     import torch
 
     from anyskill_cli.envs.interface import DISC_FRAMES, ENC_FRAMES
-    from anyskill_cli.errors import AnyskillError
-    from anyskill_cli.llc import losses as L
-    from anyskill_cli.llc.checkpoint import load, load_policy, resolve
-    from anyskill_cli.llc.networks import build
-    from anyskill_cli.llc.normalizer import RunningNorm
     from anyskill_cli.envs.observations import AMP_HANDS
-    from anyskill_cli.llc.play import (FALL_HEIGHT, Retrieval, clip_encodings, clip_hand_speeds, clip_latents,
-                                       hand_speed, library_and_out, make_play_env, rollout)
-    from anyskill_cli.llc.plots import plot_learning_curves
-    from anyskill_cli.stages.train_llc import build_demo_table
+    from anyskill_cli.errors import AnyskillError
+    from anyskill_cli.eval.rollout import latent_policy, rollout
+    from anyskill_cli.llc import losses as L
+    from anyskill_cli.llc.evaluation import Retrieval, clip_encodings, clip_hand_speeds, clip_latents, hand_speed
+    from anyskill_cli.llc.networks import build
+    from anyskill_cli.llc.policy import FrozenLLC
+    from anyskill_cli.llc.setup import build_demo_table, make_play_env
     from anyskill_cli.progress import Progress
+    from anyskill_cli.rl.normalizer import RunningNorm
+    from anyskill_cli.runs.checkpoint import load, resolve
+    from anyskill_cli.runs.plots import plot_learning_curves
+    from anyskill_cli.stages.play_llc import library_and_out
 
-    latest = resolve(cfg.run)
-    tensors, meta = load(latest)
+    latest = resolve(cfg.run, "llc")
+    tensors, meta = load(latest, "llc")
     if "discriminator" not in tensors["networks"]:
         raise AnyskillError(f"{latest}: this checkpoint has no discriminator; pass the run directory, "
                             "whose checkpoints/latest.pt has one")
@@ -86,7 +88,7 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
     disc.load_state_dict(tensors["networks"]["discriminator"])
     judge_norm = RunningNorm(meta["arch"]["encoder"]["amp_dim"]).eval()
     judge_norm.load_state_dict(tensors["normalizers"]["amp"])
-    final = load_policy(latest)
+    final = FrozenLLC.load(latest)
     scale = float(saved.get("disc_reward_scale", 2.0))
 
     k_clips, per = lib.num_clips, max(1, cfg.envs_per_clip)
@@ -95,9 +97,8 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
     rows: list[dict[str, Any]] = []
     table = None
     with Progress(len(paths) * cfg.steps, "judge", "steps") as bar, torch.no_grad():
-        judge_z = None
         for path in paths:
-            policy = load_policy(path)
+            policy = FrozenLLC.load(path)
             env = make_play_env(saved, lib, k_clips * per, cfg.steps, cfg.seed)
             if table is None:
                 table = build_demo_table(lib, float(env.control_dt))
@@ -106,42 +107,38 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
             retrieval = Retrieval(clip_encodings(policy, table, cfg.stride))
             z = clip_latents(retrieval.encodings)[env_clip]
             reward_sum, reward_n = torch.zeros(k_clips), torch.zeros(k_clips)
-            upright = np.zeros(k_clips)
-            fell = np.zeros(k_clips * per, dtype=bool)
-            hands = []
+
+            def score(t: int, obs: dict, info: dict) -> None:
+                if t + 1 >= DISC_FRAMES:
+                    w = torch.as_tensor(np.asarray(obs["amp_hist10"]), dtype=torch.float32)
+                    r = L.disc_reward(disc(judge_norm(w), judge_z), scale)
+                    reward_sum.index_add_(0, env_clip, r)
+                    reward_n.index_add_(0, env_clip, torch.ones_like(r))
+                if (t + 1) % cfg.stride == 0 and t + 1 >= ENC_FRAMES:
+                    retrieval.add(policy.encode(obs["amp_hist60"]).cpu(), env_clip)
+
             try:
-                for t, obs in rollout(policy, env, z, cfg.steps):
-                    hands.append(np.asarray(obs["amp"])[:, AMP_HANDS].copy())
-                    up = np.asarray(obs["obs"])[:, 0] >= FALL_HEIGHT
-                    fell |= ~up
-                    np.add.at(upright, env_clip.numpy(), up)
-                    if t + 1 >= DISC_FRAMES:
-                        w = torch.as_tensor(np.asarray(obs["amp_hist10"]), dtype=torch.float32)
-                        r = L.disc_reward(disc(judge_norm(w), judge_z), scale)
-                        reward_sum.index_add_(0, env_clip, r)
-                        reward_n.index_add_(0, env_clip, torch.ones_like(r))
-                    if (t + 1) % cfg.stride == 0 and t + 1 >= ENC_FRAMES:
-                        retrieval.add(policy.encode(obs["amp_hist60"]), env_clip)
-                    bar.update(1)
+                traj = rollout(env, latent_policy(policy, z), cfg.steps, record_qpos=False, on_step=score, progress=bar)
             finally:
                 env.close()
             counters = policy.meta.get("counters", {})
             clip_reward = (reward_sum / reward_n.clamp(min=1)).tolist()
-            fell_clip = fell.reshape(k_clips, per).mean(1)
+            upright = traj.upright_share.reshape(k_clips, per).mean(1)
+            fell_clip = traj.fell.reshape(k_clips, per).mean(1)
             clip_retrieval = retrieval.per_clip(lib.names)
-            dt = float(env.control_dt)
-            hands_t = np.stack(hands)
-            speed_ratio = [hand_speed(hands_t[:, env_clip.numpy() == k], dt) / max(clip_speed[k], 1e-6)
+            dt = traj.dt
+            hands = traj.amp[..., AMP_HANDS]
+            speed_ratio = [hand_speed(hands[:, env_clip.numpy() == k], dt) / max(clip_speed[k], 1e-6)
                            for k in range(k_clips)]
             rows.append({
                 "update": int(counters.get("update", 0)), "steps": int(counters.get("steps", 0)),
                 "checkpoint": str(path),
                 "judge/reward": float(reward_sum.sum() / reward_n.sum().clamp(min=1)),
-                "judge/upright": float(upright.sum() / (k_clips * per * cfg.steps)),
-                "judge/fell": float(fell.mean()),
+                "judge/upright": float(traj.upright_share.mean()),
+                "judge/fell": float(traj.fell.mean()),
                 "judge/retrieval": retrieval.overall()["accuracy"],
                 "judge/hand_speed_ratio": float(np.mean(speed_ratio)),
-                "per_clip": {name: {"reward": clip_reward[k], "upright": float(upright[k] / (per * cfg.steps)),
+                "per_clip": {name: {"reward": clip_reward[k], "upright": float(upright[k]),
                                     "fell": float(fell_clip[k]),
                                     "retrieval": clip_retrieval[name]["accuracy"],
                                     "hand_speed_ratio": speed_ratio[k]}

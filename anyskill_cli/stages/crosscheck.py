@@ -3,7 +3,7 @@
 Each clip (the first --clips of the library) starts from its first reference state in every engine
 and runs for --seconds (or to its end), with the actions coming from one of two sources:
 (a) PD tracking (mode "pd"): the next reference frame's DoF positions as targets, through the
-    action mapping of DESIGN.md section 4.
+    action mapping of docs/method.md section 4.
 (b) `--checkpoint` (mode "policy"): a trained low-level controller acting deterministically under
     the clip's latent z_k (the normalised mean encoding of clip k's windows, as in play-llc), on
     observations from the env's own function. The env settings are the run's (from its saved
@@ -88,7 +88,7 @@ def _track(ecfg, lib, ids: np.ndarray, steps: int, act: ActionSource) -> dict[st
     `ecfg`, actions from `act`; time series (steps + 1, n, ...)."""
     from anyskill_cli.envs import make_env
     from anyskill_cli.envs import observations as O
-    from anyskill_cli.envs.base import termination_heights
+    from anyskill_cli.envs.base import fallen, termination_heights
 
     env = make_env(ecfg, lib)
     try:
@@ -104,8 +104,7 @@ def _track(ecfg, lib, ids: np.ndarray, steps: int, act: ActionSource) -> dict[st
             low = O.lowest_points(st.body_pos, st.body_rot)
             pos.append(st.body_pos.copy())
             foot.append(low[:, list(_foot_ids())] < FOOT_CONTACT_HEIGHT)
-            touching = low < ecfg.contact_tolerance
-            fell.append(np.any(touching & (st.body_pos[..., 2] < heights), axis=-1))
+            fell.append(fallen(st, heights, ecfg.contact_tolerance))
             tau.append(torque)
             return st
 
@@ -160,10 +159,10 @@ def _pd_setup(cfg: CrosscheckConfig) -> tuple[_Setup, np.ndarray]:
 def load_checkpoint_policy(path: str):
     """(policy, .pt path) for --checkpoint, checked against the env's observation and action sizes."""
     from anyskill_cli.envs.interface import AMP_DIM, ENC_FRAMES, NUM_ACTIONS, OBS_DIM
-    from anyskill_cli.llc.checkpoint import load_policy, resolve
+    from anyskill_cli.llc.policy import FrozenLLC, resolve_llc
 
     try:
-        ckpt = resolve(path)
+        ckpt = resolve_llc(path)
     except AnyskillError as exc:
         raise AnyskillError(f"--checkpoint: {exc}") from None
     # Sizes are checked from the description before any weights are loaded into networks.
@@ -180,7 +179,7 @@ def load_checkpoint_policy(path: str):
                 "pass a checkpoint trained by this version of `anyskill train-llc`"
             )
     try:
-        policy = load_policy(ckpt)
+        policy = FrozenLLC.load(ckpt)
     except AnyskillError as exc:
         raise AnyskillError(f"--checkpoint: {exc}") from None
     return policy, ckpt
@@ -188,8 +187,9 @@ def load_checkpoint_policy(path: str):
 
 def _policy_setup(cfg: CrosscheckConfig) -> tuple[_Setup, np.ndarray]:
     from anyskill_cli.llc.config import TrainLLCConfig
-    from anyskill_cli.llc.play import PlayLLCConfig, clip_encodings, clip_latents
-    from anyskill_cli.stages.train_llc import build_demo_table, llc_env_config
+    from anyskill_cli.llc.evaluation import clip_encodings, clip_latents
+    from anyskill_cli.llc.setup import build_demo_table, llc_env_config
+    from anyskill_cli.stages.play_llc import PlayLLCConfig
     from anyskill_cli.motion.library import MotionLibrary
 
     policy, ckpt = load_checkpoint_policy(cfg.checkpoint)

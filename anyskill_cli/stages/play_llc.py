@@ -1,0 +1,175 @@
+"""The play-llc stage: roll a trained low-level controller out under each clip's latent.
+
+For clip k: z_k = normalise(mean of E(every 2-s window of clip k)); `envs_per_clip` envs start
+from the standing pose and act deterministically with z_k held (`eval.rollout`). Every `stride`
+steps, once an env has 60 frames of its own motion, its window is encoded and matched to the
+nearest demo window encoding (`llc.evaluation.Retrieval`). Falls are the env's own rule, hand
+speed compares the rollouts' motion with the clip's. One video per clip shows the first of its envs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from anyskill_cli.config import field
+
+
+@dataclass
+class PlayLLCConfig:
+    run: str = field("", "train-llc run directory or checkpoint .pt ('default': the shipped controller)")
+    motions: str = field("", "motion library directory (default: the one the run was trained on)")
+    out: str = field("", "output directory (default RUN_DIR/play)")
+    steps: int = field(300, "control steps per rollout (10 s at 30 Hz)")
+    envs_per_clip: int = field(4, "rollouts per clip for the retrieval evaluation")
+    stride: int = field(10, "encode the rollout's 60-frame window every this many steps")
+    video: bool = field(True, "write one mp4 per clip")
+    max_videos: int = field(16, "at most this many videos")
+    width: int = field(480, "video width (even)")
+    height: int = field(360, "video height (even)")
+    seed: int = field(0, "env seed")
+    snapshots: bool = field(False, "instead: judge every policy snapshot of the run with one discriminator, the "
+                                   "given checkpoint's (a run directory: its last) (OUT/judge.jsonl, OUT/judge.png)")
+
+
+@dataclass
+class PlayLLCResult:
+    out: Path
+    info: dict[str, Any]
+    videos: list[Path]
+    sheet: Path | None = None
+
+    def summary(self) -> str:
+        r = self.info["retrieval"]
+        lines = [f"play-llc: latent retrieval accuracy {r['accuracy']:.3f} (chance {r['chance']:.3f}) over "
+                 f"{r['windows']} rollout windows, {self.info['clips']} clips"]
+        for name, c in self.info["per_clip"].items():
+            lines.append(f"  {name[:40]:40s} acc {c['accuracy']:.2f}  cos own {c['cos_own']:.2f} / other {c['cos_other']:.2f}"
+                         f"  fell {c['falls']}/{self.info['envs_per_clip']}"
+                         f"  hand speed {c['hand_speed']:.2f} m/s (clip {c['hand_speed_clip']:.2f})")
+        lines.append(f"  videos: {len(self.videos)} in {self.out}" if self.videos else "  videos: none")
+        if self.sheet:
+            lines.append(f"  sheet:  {self.sheet} (reference and policy frames per clip)")
+        lines.append(f"  report: {self.out / 'eval_info.json'}")
+        return "\n".join(lines)
+
+
+def safe_name(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", name)[:80]
+
+
+def library_and_out(cfg: PlayLLCConfig, saved: dict[str, Any], ckpt: Path) -> tuple[str, Any, Path]:
+    """The motion library (--motions, else the run's own) and the output folder (made; default RUN/play)."""
+    from anyskill_cli.errors import AnyskillError
+    from anyskill_cli.motion.library import MotionLibrary
+
+    motions = cfg.motions or saved.get("motions", "")
+    if not motions:
+        raise AnyskillError("--motions DIR is required (the run does not name its motion library)")
+    out = Path(cfg.out) if cfg.out else ckpt.parent.parent / "play"
+    lib = MotionLibrary.load(motions)
+    out.mkdir(parents=True, exist_ok=True)
+    return motions, lib, out
+
+
+def write_sheet(lib: Any, rollouts: Any, dt: float, path: Path, clips: int) -> Path:
+    """Contact sheet: per clip, a row of the reference motion and a row of the policy under its latent."""
+    import numpy as np
+
+    from anyskill_cli.envs.observations import qpos_qvel_from_state
+    from anyskill_cli.render.playback import render_sheet
+
+    rows, labels = [], []
+    for k in range(clips):
+        times = np.arange(0.0, float(lib.durations[k]) + 1e-9, dt)
+        rows.append(qpos_qvel_from_state(lib.state(np.full(len(times), k), times))[0])
+        rows.append(rollouts[:, k])
+        labels += [f"reference {lib.names[k]}", f"policy z({lib.names[k]})"]
+    return render_sheet(rows, 1.0 / dt, path, frames=8, size=200, labels=labels)
+
+
+def run(cfg: PlayLLCConfig) -> PlayLLCResult:
+    import numpy as np
+    import torch
+
+    from anyskill_cli.envs.interface import ENC_FRAMES
+    from anyskill_cli.envs.observations import AMP_HANDS
+    from anyskill_cli.eval.rollout import latent_policy, rollout
+    from anyskill_cli.llc.evaluation import Retrieval, clip_encodings, clip_hand_speeds, clip_latents, hand_speed
+    from anyskill_cli.llc.policy import FrozenLLC
+    from anyskill_cli.llc.setup import build_demo_table, make_play_env
+    from anyskill_cli.progress import Progress
+
+    if cfg.video:  # the GL backend must be chosen before MuJoCo is first imported
+        from anyskill_cli.render.gl import ensure_backend
+
+        ensure_backend()
+    policy = FrozenLLC.load(cfg.run)
+    ckpt = policy.path
+    saved = policy.config
+    motions, lib, out = library_and_out(cfg, saved, ckpt)
+    k_clips, per = lib.num_clips, max(1, cfg.envs_per_clip)
+    env = make_play_env(saved, lib, k_clips * per, cfg.steps, cfg.seed)
+    table = build_demo_table(lib, float(env.control_dt))
+    retrieval = Retrieval(clip_encodings(policy, table, cfg.stride))
+    env_clip = torch.arange(k_clips).repeat_interleave(per)
+    z = clip_latents(retrieval.encodings)[env_clip]
+
+    def encode(t: int, obs: dict, info: dict) -> None:
+        if (t + 1) % cfg.stride == 0 and t + 1 >= ENC_FRAMES:
+            retrieval.add(policy.encode(obs["amp_hist60"]).cpu(), env_clip)
+
+    try:
+        with Progress(cfg.steps, "play-llc", "steps") as bar:
+            traj = rollout(env, latent_policy(policy, z), cfg.steps, record_qpos=cfg.video, on_step=encode, progress=bar)
+    finally:
+        env.close()
+
+    videos: list[Path] = []
+    sheet: Path | None = None
+    dt = float(env.control_dt)
+    if cfg.video:
+        from anyskill_cli.render.playback import HumanoidRenderer
+        from anyskill_cli.render.video import VideoWriter
+
+        firsts = traj.qpos[:, ::per]  # (T, K, 35): the first env of each clip
+        n_videos = min(k_clips, cfg.max_videos)
+        renderer = HumanoidRenderer(cfg.width, cfg.height)
+        try:
+            # On a CPU the videos, not the rollout, take most of play-llc's time (software OpenGL:
+            # measured 465 of 497 s for 6 clips at 480x360 on a loaded 2-core machine, the rollout 6 s).
+            with Progress(n_videos * len(firsts), "videos", "frames") as bar:
+                for k in range(n_videos):
+                    path = out / f"{k:02d}_{safe_name(lib.names[k])}.mp4"
+                    renderer.reset_camera()
+                    with VideoWriter(path, fps=1.0 / dt) as video:
+                        for q in firsts[:, k]:
+                            video.write(renderer.render_qpos(q))
+                            bar.update(1, note=path.name)
+                    videos.append(path)
+        finally:
+            renderer.close()
+        sheet = write_sheet(lib, firsts, dt, out / "sheet.png", min(k_clips, cfg.max_videos))
+
+    per_clip = retrieval.per_clip(lib.names)
+    hands = traj.amp[..., AMP_HANDS]  # (T, N, 6)
+    clip_speed = clip_hand_speeds(table, dt)
+    fell = traj.fell
+    for k, name in enumerate(lib.names):
+        mine = env_clip.numpy() == k
+        per_clip[name]["falls"] = int(fell[mine].sum())
+        per_clip[name]["hand_speed"] = hand_speed(hands[:, mine], dt)
+        per_clip[name]["hand_speed_clip"] = clip_speed[k]
+    info = {
+        "checkpoint": str(ckpt), "motions": str(motions), "clips": k_clips, "steps": cfg.steps,
+        "envs_per_clip": per, "counters": policy.meta.get("counters", {}),
+        "retrieval": retrieval.overall(),
+        "per_clip": per_clip, "videos": [str(v) for v in videos],
+        "sheet": str(sheet) if sheet else None, "config": dataclasses.asdict(cfg),
+    }
+    (out / "eval_info.json").write_text(json.dumps(info, indent=2))
+    return PlayLLCResult(out, info, videos, sheet)
