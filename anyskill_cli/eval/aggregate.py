@@ -102,7 +102,8 @@ def read_ratings(paths: list[str], key: dict[str, Any]) -> list[Rating]:
         for line, row in enumerate(rows, start=2):
             where = f"{p}:{line}"
             if row.get("study") and row["study"] != key["study"]:
-                raise AnyskillError(f"{where}: study {row['study']!r} is not the key's {key['study']!r}; give the key of the study these ratings come from")
+                raise AnyskillError(f"{where}: study {row['study']!r} is not the key's {key['study']!r}; "
+                                    "give the key of the study these ratings come from")
             clip, rater = (row.get("clip") or "").strip(), (row.get("rater") or "").strip()
             if clip not in key["clips"]:
                 raise AnyskillError(f"{where}: clip id {clip!r} is not in the key; were these ratings made for another study?")

@@ -103,7 +103,8 @@ def _texts(path: Path, root: Path, table: Any) -> list[SuiteText]:
             ids = _str_list(path, "[texts] ids", table["ids"])
             missing = [i for i in ids if i not in by_id]
             if missing:
-                raise InputFileError(path, f"[texts] ids: {', '.join(missing)} not in {table['file']}; see `anyskill prompts list {root / table['file']}`")
+                raise InputFileError(path, f"[texts] ids: {', '.join(missing)} not in {table['file']}; "
+                                           f"see `anyskill prompts list {root / table['file']}`")
             items = [(i, by_id[i]) for i in ids]
         if "first" in table:
             first = table["first"]
