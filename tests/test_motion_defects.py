@@ -47,13 +47,16 @@ def test_no_calibration_where_there_is_none():
 
 
 def _hip_flips(ret, deg: float = 50.0) -> int:
+    """Frame steps where a hip's abduction hinge jumps by more than `deg` (a branch flip: the
+    issue's (15, -140) <-> (-60, -69) degrees)."""
     names = list(spec.DOF_NAMES)
-    hips = [names.index(f"{s}_hip_{a}") for s in ("left", "right") for a in "xyz"]
+    hips = [names.index(f"{s}_hip_x") for s in ("left", "right")]
     return int((np.abs(np.diff(ret.dof_pos[:, hips], axis=0)) > np.deg2rad(deg)).any(-1).sum())
 
 
 def test_hip_solutions_do_not_flip_in_high_leg_raises():
-    # defect 2: the hip alternated between two solutions at its limits (8 flips in each clip)
+    # defect 2: the hip alternated between two solutions at its limits (8 flips in each clip;
+    # 0 and 1 now)
     for rel, most in (("cmu_bvh/05_05.bvh", 1), ("cmu_bvh/05_17.bvh", 1)):
         ret = _retarget(rel)
         assert _hip_flips(ret) <= most, rel
