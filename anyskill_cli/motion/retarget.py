@@ -11,8 +11,13 @@ Method (improving on the poselib recipe, docs/method.md section 3):
    knees, feet planted flat).
 3. Elbows and knees are single hinges: the bend plane fixes the twist of the upper limb
    (swing/twist), blended with the calibrated twist as the limb straightens.
-4. Hinge angles are solved down the tree inside the joint ranges (`joints.solve_local`).
-5. Per-frame grounding, contact detection and foot locking (`contact.py`), then velocities.
+4. Hinge angles are solved down the tree inside the joint ranges, choosing among solutions with
+   temporal continuity (`joints.solve_local`).
+5. Per-frame grounding, contact detection and foot locking (`contact.py`), then velocities; what
+   supports the body (floor, flight, a support above the floor) comes from the source's heights
+   (`support.py`).
+Before all this, calibration frames at either end are dropped (`calibration.py`) and the frame
+rate may be overridden; afterwards the timing is checked against gravity (`timing.py`).
 """
 
 from __future__ import annotations
