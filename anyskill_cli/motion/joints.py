@@ -226,7 +226,47 @@ def solve_ball(local: np.ndarray, lo: np.ndarray, hi: np.ndarray, axis=None) -> 
             idx = continuous_path(cands, cost)
             out = cands[idx, np.arange(T)]
     near = raw[np.abs(raw - out).sum(-1).argmin(0), np.arange(T)]  # the unclamped branch it came from
-    return out, int((np.abs(out - near) > CLAMP_TOL).sum())
+    clamped = int((np.abs(out - near) > CLAMP_TOL).sum())
+    return _ease_jumps(out, local), clamped
+
+
+MAX_EASE_FRAMES = 8  # frames on each side of a jump over which it is spread, at most
+
+
+def _ease_jumps(ang: np.ndarray, local: np.ndarray) -> np.ndarray:
+    """Spread the steps that are still jumps over the frames around them.
+
+    A step counts when the angles move more than STEP_JUMP and more than twice what the desired
+    rotation does there (+0.2 rad): the limits, not the motion, made it (one branch became
+    reachable, or gimbal lock). Such a step is replaced by a linear blend across a window wide
+    enough that no frame steps more than STEP_JUMP; the box of ranges is convex, so the blend
+    stays inside it. The pose is off by part of the jump for those frames instead of the joint
+    snapping in one frame, which a controller cannot follow.
+    """
+    T = len(ang)
+    if T < 3:
+        return ang
+    step = np.abs(np.diff(ang, axis=0)).max(-1)
+    rel = np.einsum("tki,tkl->til", local[:-1], local[1:])
+    want = np.arccos(np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1) / 2, -1, 1))
+    jumps = np.flatnonzero((step > STEP_JUMP) & (step > 2 * want + 0.2))
+    if not len(jumps):
+        return ang
+    out = ang.copy()
+    windows = []
+    for j in jumps:  # step j is between frames j and j + 1
+        w = min(MAX_EASE_FRAMES, int(np.ceil(step[j] / STEP_JUMP / 2)))
+        a, b = max(j - w + 1, 0), min(j + w, T - 1)  # blend between anchor frames a and b
+        if windows and a <= windows[-1][1]:
+            windows[-1] = (windows[-1][0], max(b, windows[-1][1]))
+        else:
+            windows.append((a, b))
+    for a, b in windows:
+        if b - a < 2:
+            continue
+        w = np.linspace(0.0, 1.0, b - a + 1)[:, None]
+        out[a : b + 1] = (1 - w) * ang[a] + w * ang[b]
+    return out
 
 
 def solve_local(frames_desired: np.ndarray, hinge_dirs: dict[int, np.ndarray]) -> tuple[np.ndarray, np.ndarray, int]:
