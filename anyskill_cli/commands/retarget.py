@@ -44,6 +44,10 @@ def main(args: argparse.Namespace) -> int:
         groups = o["groups"][level]
         cells = "  ".join(f"{g} {v['clips']} ({v['before'] * 100:.0f}% -> {v['after'] * 100:.0f}%)" for g, v in groups.items())
         print(f"  {level:9s} clips (share by count -> by weight): {cells}")
+    d = o["discontinuities"]
+    print(f"  {len(d['clips'])} clips with discontinuities ({d['frames']} frame steps) | calibration frames dropped in "
+          f"{len(o['calibration_clips'])} | raised supports in {len(o['raised_support_clips'])} | frame-rate flags in "
+          f"{len(o['timing_flag_clips'])}{': ' + ', '.join(o['timing_flag_clips'][:3]) if o['timing_flag_clips'] else ''}")
     print(f"  index {res.out / 'library.toml'}, report {res.out / 'report.json'}")
     for f in res.failed:
         print(f"  skipped: {f['error']}")

@@ -318,4 +318,19 @@ def _overall(clips: list[dict]) -> dict:
         "keypoint_error_m": {"mean": round(wmean("keypoint_error_m", "mean"), 4)},
         "limit_clamps": int(sum(r["limit_clamps"] for r in reps)),
         "conventions": sorted({r["convention"] for r in reps}),
+        **_issues(clips),
+    }
+
+
+def _issues(clips: list[dict]) -> dict:
+    """Which clips have discontinuities, dropped calibration frames, raised supports, timing flags."""
+    def named(test) -> list[str]:
+        return sorted(c["name"] for c in clips if test(c["report"]))
+
+    return {
+        "discontinuities": {"frames": int(sum(c["report"].get("discontinuities", {}).get("frames", 0) for c in clips)),
+                            "clips": named(lambda r: r.get("discontinuities", {}).get("frames", 0) > 0)},
+        "calibration_clips": named(lambda r: sum(r.get("calibration_frames", [0, 0])) > 0),
+        "raised_support_clips": named(lambda r: r.get("raised_frames", 0) > 0),
+        "timing_flag_clips": named(lambda r: bool(r.get("timing", {}).get("flags"))),
     }
