@@ -68,3 +68,28 @@ def test_category_overrides(tmp_path):
     cats.write_text('[clips.walk]\nprimary = "run"\n')
     with pytest.raises(InputFileError, match="primary must be one of"):
         run(RetargetConfig(inputs=[str(BUNDLED)], out=str(tmp_path / "lib2"), categories=str(cats)), progress=False)
+
+
+@pytest.mark.parametrize("flags, message", [
+    (["--raised-support", "float"], "--raised-support float: use one of floor, keep, drop"),
+    (["--source-fps", "0"], "--source-fps 0.0: must be positive"),
+    (["--asf", "nowhere.asf"], "--asf nowhere.asf: no such file"),
+])
+def test_bad_source_flags_are_one_line_errors(tmp_path, capsys, flags, message):
+    from anyskill_cli import cli
+
+    code = cli.main(["retarget", str(BUNDLED / "walk.bvh"), "--out", str(tmp_path / "o"), "--quiet", *flags])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()
+
+
+def test_source_overrides_are_checked_before_any_work(tmp_path):
+    cats = tmp_path / "over.toml"
+    cats.write_text('[sources."*.bvh"]\nspeed = 2\n')
+    with pytest.raises(InputFileError, match="unknown key"):
+        run(RetargetConfig(inputs=[str(BUNDLED / "walk.bvh")], out=str(tmp_path / "o"), categories=str(cats)), progress=False)
+    cats.write_text('[clips.walk]\nraised_support = "up"\n')
+    with pytest.raises(InputFileError, match="raised_support must be one of"):
+        run(RetargetConfig(inputs=[str(BUNDLED / "walk.bvh")], out=str(tmp_path / "o"), categories=str(cats)), progress=False)
+    assert not (tmp_path / "o").exists()
