@@ -114,19 +114,19 @@ def load_config(cls: type[T], path: str | Path | None = None, overrides: dict[st
     """Build a `cls` from its defaults, an optional TOML file, then overrides; unknown keys are errors.
 
     `validate=False` skips the class's own `validate()` (the tests of flag plumbing use it)."""
-    types = _field_types(cls)
+    known = _field_types(cls)
     values: dict[str, Any] = {}
     if path is not None:
         p = Path(path)
         data = read_toml(p, "--config")
         for key, value in _flatten(data).items():
-            if key not in types:
-                raise AnyskillError(f"{p}: unknown key '{key}' (known: {', '.join(sorted(types))})")
-            values[key] = _coerce(key, value, types[key], str(p))
+            if key not in known:
+                raise AnyskillError(f"{p}: unknown key '{key}' (known: {', '.join(sorted(known))})")
+            values[key] = _coerce(key, value, known[key], str(p))
     for key, value in (overrides or {}).items():
-        if key not in types:
-            raise AnyskillError(f"--set {key}=...: unknown key '{key}' (known: {', '.join(sorted(types))})")
-        values[key] = _coerce(key, value, types[key], f"--set {key}")
+        if key not in known:
+            raise AnyskillError(f"--set {key}=...: unknown key '{key}' (known: {', '.join(sorted(known))})")
+        values[key] = _coerce(key, value, known[key], f"--set {key}")
     cfg = cls(**values)
     check = getattr(cfg, "validate", None)
     if validate and callable(check):
