@@ -199,7 +199,8 @@ def solve_ball(local: np.ndarray, lo: np.ndarray, hi: np.ndarray, axis=None) -> 
     Where the limits still make the chosen pose jump between frames, the frames after and before
     the jump are re-solved one by one from the neighbouring solution (`_continuation`) and the
     choice is made again, so the joint neither flips nor leaves the segment far from where it
-    should point.
+    should point. A jump the limits still force is spread over the frames around it
+    (`_ease_jumps`).
     """
     cands = euler_candidates(local, lo, hi)
     raw = cands.copy()

@@ -169,6 +169,8 @@ def _limb(
 def retarget(src: SourceMotion, jm: JointMap, opts: RetargetOptions | None = None) -> Retargeted:
     """Retarget `src` (any fps; resampled here) with joint map `jm`."""
     opts = opts or RetargetOptions()
+    if opts.raised_support not in support.MODES:
+        raise ValueError(f"raised_support {opts.raised_support!r}: use one of {', '.join(support.MODES)}")
     notes = list(src.notes)
     if opts.source_fps is not None:
         if abs(opts.source_fps - src.fps) > 1e-6:
