@@ -5,7 +5,6 @@ would meet them."""
 from __future__ import annotations
 
 import json
-import pickle
 from pathlib import Path
 
 import pytest
@@ -24,12 +23,13 @@ def _ckpt(tmp_path: Path, kind: str = "llc") -> Path:
                            {"arch": {}, "config": {}}, kind)
 
 
-def test_a_checkpoint_holding_pickled_code_is_refused(tmp_path):
-    class Payload:  # anything beyond tensors and plain data needs pickled code to load
-        pass
+class Payload:  # anything beyond tensors and plain data needs pickled code to load
+    pass
 
+
+def test_a_checkpoint_holding_pickled_code_is_refused(tmp_path):
     pt = _ckpt(tmp_path)
-    torch.save({"networks": Payload(), "schema": checkpoint.SCHEMA}, pt, pickle_protocol=pickle.HIGHEST_PROTOCOL)
+    torch.save({"networks": Payload(), "schema": checkpoint.SCHEMA}, pt)
     with pytest.raises(AnyskillError, match="pickled Python objects") as exc:
         checkpoint.load(pt, "llc")
     assert "\n" not in str(exc.value)
