@@ -22,6 +22,8 @@ COMMANDS = [
     "crosscheck",
     "train_llc",
     "play_llc",
+    "train_hlc",
+    "play_hlc",
     "prompts",
     "eval",
     "bench",
