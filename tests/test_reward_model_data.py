@@ -9,6 +9,10 @@ from anyskill_cli.errors import AnyskillError, InputFileError
 from anyskill_cli.reward.humanoid_clip import captioner, dataset
 from anyskill_cli.reward.humanoid_clip.make_data import MakeDataConfig, run
 
+from anyskill_cli.reward.humanoid_clip.model import load_before_gl
+
+load_before_gl()  # at collection, before any test of the session creates an EGL context
+
 
 def small(out, **kw) -> MakeDataConfig:
     base = dict(out=str(out), frames=6, shard_frames=3, clip_share=0.0, bundled=False, image_size=48, progress=False)

@@ -127,22 +127,26 @@ def evaluate(args: argparse.Namespace) -> int:
 
 
 def score(args: argparse.Namespace) -> int:
-    import json
     from pathlib import Path
 
-    from anyskill_cli.reward.base import check_texts
+    from anyskill_cli.errors import AnyskillError
     from anyskill_cli.reward.humanoid_clip.evaluate import clip_similarity, expand_clips, format_scores, write_json
 
     clips = expand_clips(args.clips)
+    if any(not t.strip() for t in args.text):
+        raise AnyskillError('--text: a description is empty; give one, e.g. --text "raise both arms above the head"')
     scorer = _scorer(args.model)
-    check_texts(scorer, args.text)
+    for t in args.text:
+        n = scorer.count_tokens(t)
+        if n > scorer.max_tokens:  # scored anyway, on what the tokenizer keeps
+            print(f"anyskill reward-model score: warning: --text {t[:30]!r}... has {n} tokens; {scorer.name} reads "
+                  f"only the first {scorer.max_tokens}", file=sys.stderr)
     table = clip_similarity(scorer, clips, args.text, stride=max(1, args.stride))
     print(f"{scorer.name} ({scorer.version}): mean cosine similarity of rendered frames to each text")
     print(format_scores(table, args.text))
     if args.json:
         write_json(Path(args.json), {"model": scorer.name, "version": scorer.version, "texts": args.text, "scores": table})
-    else:
-        json.dumps(table)
+        print(f"  {args.json}")
     return 0
 
 

@@ -92,6 +92,9 @@ def render_library(library: str | Path, frames: int, size: int, seed: int = 0, p
     from anyskill_cli.reward.humanoid_clip.geometry import qpos_bodies
     from anyskill_cli.reward.humanoid_clip.make_data import load_source, random_camera, randomise_scene
 
+    from anyskill_cli.reward.humanoid_clip.model import load_before_gl
+
+    load_before_gl()
     src = load_source(library)
     rng = np.random.default_rng([seed, 99])
     rows = rng.choice(len(src.qpos), size=min(frames, len(src.qpos)), replace=False)
@@ -117,6 +120,9 @@ def clip_similarity(scorer, clip_paths: list[str], texts: list[str], stride: int
     from anyskill_cli.render.camera import Camera
     from anyskill_cli.render.playback import clip_qpos
 
+    from anyskill_cli.reward.humanoid_clip.model import load_before_gl
+
+    load_before_gl()
     t = np.asarray(scorer.encode_texts(texts))
     table: dict = {}
     with BatchRenderer(scorer.image_size, scorer.image_size) as r:

@@ -189,6 +189,7 @@ def run(cfg: MakeDataConfig) -> MakeDataResult:
     from anyskill_cli.render.batch import BatchRenderer
 
     cfg.validate()
+    _load_before_gl()
     out = Path(cfg.out)
     content = _content(cfg)
     man_path = out / dataset.MANIFEST
@@ -241,6 +242,12 @@ def run(cfg: MakeDataConfig) -> MakeDataResult:
     man["complete"] = True
     dataset.write_manifest(out, man)
     return MakeDataResult(out, sum(s["frames"] for s in man["shards"]), len(todo), n_shards - len(todo), counts)
+
+
+def _load_before_gl() -> None:
+    from anyskill_cli.reward.humanoid_clip.model import load_before_gl
+
+    load_before_gl()
 
 
 def _shard_name(k: int) -> str:

@@ -31,6 +31,19 @@ PIXEL_MEAN = (0.50, 0.52, 0.55)
 PIXEL_STD = (0.25, 0.25, 0.27)
 
 
+def load_before_gl() -> None:
+    """Import triton (when installed) before any EGL context exists.
+
+    The text tower's import chain (transformers -> torch._dynamo) loads triton, whose bundled LLVM
+    clashes with Mesa's: importing it after an EGL context was created segfaults (measured here:
+    render one frame, then `import triton` -> SIGSEGV; the other order works). Every humanoid-clip
+    entry point that renders calls this first; it costs about a second once."""
+    try:
+        import triton  # noqa: F401
+    except ImportError:
+        pass
+
+
 def _conv(cin: int, cout: int, stride: int) -> nn.Sequential:
     return nn.Sequential(nn.Conv2d(cin, cout, 3, stride, 1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True))
 
