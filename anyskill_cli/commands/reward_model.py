@@ -43,6 +43,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     src = ev.add_mutually_exclusive_group(required=True)
     src.add_argument("--motions", metavar="LIB", help="motion library to render and caption")
     src.add_argument("--data", metavar="DATA", help="dataset folder: evaluate on its held-out frames")
+    src.add_argument("--zero-shot", action="store_true",
+                     help="instructions in wording the captioner never uses, against rendered canonical poses")
     ev.add_argument("--frames", type=int, default=600, help="frames rendered from --motions (default 600)")
     ev.add_argument("--seed", type=int, default=0, help="seed of the frame choice and the random cameras")
     ev.add_argument("--style", choices=("describe", "command"), default="describe",
@@ -110,6 +112,17 @@ def evaluate(args: argparse.Namespace) -> int:
     from anyskill_cli.reward.humanoid_clip.evaluate import family_recall, format_recall, render_library, write_json
 
     scorer = _scorer(args.model)
+    if args.zero_shot:
+        from anyskill_cli.reward.humanoid_clip.evaluate import format_zero_shot, zero_shot
+
+        res = zero_shot(scorer)
+        res.update(model=scorer.name, version=scorer.version)
+        print(f"{scorer.name} ({scorer.version}): zero-shot instructions against {len(res['poses'])} canonical poses")
+        print(format_zero_shot(res))
+        if args.out:
+            write_json(Path(args.out) / "zero_shot.json", res)
+            print(f"  {Path(args.out) / 'zero_shot.json'}")
+        return 0
     if args.motions:
         frames = render_library(args.motions, args.frames, scorer.image_size, args.seed, progress=not args.quiet)
         where = f"{len(frames)} frames rendered from {args.motions}"

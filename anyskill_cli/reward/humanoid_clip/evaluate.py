@@ -168,3 +168,72 @@ def write_json(path: Path, obj: dict) -> None:
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(obj, indent=1) + "\n")
     tmp.replace(path)
+
+
+# Zero-shot wording: instructions written after training, in none of the captioner's wordings,
+# each paired with the canonical pose it asks for (poses.build arguments).
+CANONICAL = {
+    "arms overhead": dict(arms="overhead"),
+    "squat": dict(legs="squat", torso="lean_forward"),
+    "standing": dict(),
+    "T pose": dict(arms="side"),
+    "arms forward": dict(arms="forward"),
+    "lying on the back": dict(legs="lie_up"),
+    "kneeling": dict(legs="kneel"),
+    "bowing": dict(torso="bow"),
+    "knee up": dict(legs="knee_up"),
+    "sitting": dict(legs="sit"),
+}
+ZERO_SHOT = (
+    ("lift both hands over your head", "arms overhead"),
+    ("get down low on your heels", "squat"),
+    ("stretch your arms out like wings", "T pose"),
+    ("reach out in front of you like a sleepwalker", "arms forward"),
+    ("lie flat on the ground looking up at the sky", "lying on the back"),
+    ("drop to your knees", "kneeling"),
+    ("bend way over at the hips", "bowing"),
+    ("balance on one foot with the other knee high", "knee up"),
+    ("rest on your backside on the floor", "sitting"),
+    ("just stand there relaxed", "standing"),
+)
+
+
+def zero_shot(scorer, views: int = 8, texts=ZERO_SHOT) -> dict:
+    """For each (text, pose): over `views` camera yaws (3 m away, 1 m high, aimed at the pelvis),
+    how often the text's pose scores highest among the canonical poses, and the mean margin
+    (similarity to its pose minus the best other pose)."""
+    from anyskill_cli.render.batch import BatchRenderer
+    from anyskill_cli.render.camera import Camera
+    from anyskill_cli.reward.humanoid_clip import poses
+    from anyskill_cli.reward.humanoid_clip.model import load_before_gl
+
+    load_before_gl()
+    names = list(CANONICAL)
+    q = np.stack([poses.build(**CANONICAL[n]) for n in names])
+    t = np.asarray(scorer.encode_texts([x for x, _ in texts]))
+    sims = []
+    with BatchRenderer(scorer.image_size, scorer.image_size) as r:
+        for v in range(views):
+            yaw = 2 * np.pi * v / views
+            cam = Camera.lookat((3.0 * np.cos(yaw), 3.0 * np.sin(yaw), 1.0))
+            sims.append(_features(scorer, r.render(q, cam)) @ t.T)  # (poses, texts)
+    s = np.stack(sims)  # (views, poses, texts)
+    rows = []
+    for j, (text, want) in enumerate(texts):
+        i = names.index(want)
+        other = np.delete(s[:, :, j], i, axis=1)
+        margin = s[:, i, j] - other.max(axis=1)
+        rows.append({"text": text, "pose": want, "top1_views": float((margin > 0).mean()),
+                     "margin": float(margin.mean()), "margin_min": float(margin.min()),
+                     "runner_up": names[[k for k in range(len(names)) if k != i][int(np.argmax(other.mean(axis=0)))]]})
+    return {"views": views, "poses": names, "texts": rows,
+            "top1_views_mean": float(np.mean([r["top1_views"] for r in rows]))}
+
+
+def format_zero_shot(res: dict) -> str:
+    lines = [f"{'text':46s} {'pose':18s} {'top-1 views':>11s} {'margin':>7s} {'min':>7s}  runner-up"]
+    for r in res["texts"]:
+        lines.append(f"{r['text'][:46]:46s} {r['pose']:18s} {r['top1_views']:11.2f} {r['margin']:7.3f} "
+                     f"{r['margin_min']:7.3f}  {r['runner_up']}")
+    lines.append(f"mean top-1 over {res['views']} views: {res['top1_views_mean']:.2f} (chance {1 / len(res['poses']):.2f})")
+    return "\n".join(lines)
