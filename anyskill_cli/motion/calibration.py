@@ -24,9 +24,14 @@ def _leading(speed: np.ndarray, fps: float) -> int:
     """Number of leading calibration frames given step speeds (T-1,) in m/s."""
     n_win = max(2, int(round(WINDOW_S * fps)))
     n_loc = max(3, int(round(LOCAL_S * fps)))
+    n = min(n_win, len(speed) - n_loc)
+    if n <= 0:
+        return 0
+    # after[t]: the median speed over the n_loc steps following step t (one call for all t)
+    after_all = np.median(np.lib.stride_tricks.sliding_window_view(speed[1 : n + n_loc], n_loc), axis=-1)
     last_jump = -1
-    for t in range(min(n_win, len(speed) - n_loc)):
-        after = np.median(speed[t + 1 : t + 1 + n_loc])
+    for t in range(n):
+        after = after_all[t]
         short = t + 1 <= max(2, int(round(POSE_S * fps)))
         held = bool(np.all(speed[1:t] < STILL_MPS))  # frame 0 itself may jump into the hold
         if speed[t] > JUMP_MPS and speed[t] > JUMP_RATIO * max(after, 0.2) and (short or held):
@@ -34,9 +39,8 @@ def _leading(speed: np.ndarray, fps: float) -> int:
     if last_jump < 0:
         return 0
     k = last_jump + 1  # frames 0..last_jump are before the jump
-    while k < min(n_win, len(speed) - n_loc):
-        after = np.median(speed[k + 1 : k + 1 + n_loc])
-        if speed[k] <= EASE_RATIO * max(after, 0.2):
+    while k < n:
+        if speed[k] <= EASE_RATIO * max(after_all[k], 0.2):
             break
         k += 1
     return k

@@ -46,6 +46,8 @@ def continuous_path(cands: np.ndarray, cost: np.ndarray, weight: float = CONTINU
     step = weight * ((cands[:, None, 1:] - cands[None, :, :-1]) ** 2).sum(-1)  # (K now, K prev, T-1)
     step = np.moveaxis(step, -1, 0).tolist()
     cost_t = cost.T.tolist()
+    if K == 2:
+        return _path2(step, cost_t)
     acc = cost_t[0]
     back = []
     for t in range(1, T):
@@ -61,6 +63,28 @@ def continuous_path(cands: np.ndarray, cost: np.ndarray, weight: float = CONTINU
     idx[-1] = min(range(K), key=acc.__getitem__)
     for t in range(T - 1, 0, -1):
         idx[t - 1] = back[t - 1][idx[t]]
+    return idx
+
+
+def _path2(step: list, cost_t: list) -> np.ndarray:
+    """`continuous_path` for two candidates, unrolled (plain floats: the loop runs every frame)."""
+    T = len(cost_t)
+    a0, a1 = cost_t[0]
+    back0 = [0] * T
+    back1 = [0] * T
+    for t in range(1, T):
+        (s00, s01), (s10, s11) = step[t - 1]
+        c0, c1 = cost_t[t]
+        v0, v1 = a0 + s00, a1 + s01
+        back0[t], n0 = (0, v0) if v0 <= v1 else (1, v1)
+        v0, v1 = a0 + s10, a1 + s11
+        back1[t], n1 = (0, v0) if v0 <= v1 else (1, v1)
+        a0, a1 = n0 + c0, n1 + c1
+    idx = np.empty(T, int)
+    k = 0 if a0 <= a1 else 1
+    for t in range(T - 1, -1, -1):
+        idx[t] = k
+        k = back0[t] if k == 0 else back1[t]
     return idx
 
 
@@ -94,30 +118,39 @@ SEGMENT_AXIS = {
 }
 
 
-def _axis_mats(ang: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
-    """Rotations (n, 3, 3) about one coordinate axis and their derivatives by the angle."""
-    c, s = np.cos(ang), np.sin(ang)
-    i, j = [(1, 2), (2, 0), (0, 1)][axis]
-    m = np.zeros(ang.shape + (3, 3))
-    d = np.zeros(ang.shape + (3, 3))
-    m[..., axis, axis] = 1.0
-    m[..., i, i] = m[..., j, j] = c
-    m[..., i, j], m[..., j, i] = -s, s
-    d[..., i, i] = d[..., j, j] = -s
-    d[..., i, j], d[..., j, i] = -c, c
-    return m, d
-
-
 def _xyz(ang: np.ndarray) -> np.ndarray:
-    x, y, z = (_axis_mats(ang[..., k], k)[0] for k in range(3))
-    return x @ y @ z
+    """R = Rx(a) Ry(b) Rz(c) (n, 3, 3) in closed form (this is the solver's inner loop)."""
+    ca, sa = np.cos(ang[..., 0]), np.sin(ang[..., 0])
+    cb, sb = np.cos(ang[..., 1]), np.sin(ang[..., 1])
+    cc, sc = np.cos(ang[..., 2]), np.sin(ang[..., 2])
+    return np.stack([
+        cb * cc, -cb * sc, sb,
+        sa * sb * cc + ca * sc, -sa * sb * sc + ca * cc, -sa * cb,
+        -ca * sb * cc + sa * sc, ca * sb * sc + sa * cc, ca * cb,
+    ], -1).reshape(ang.shape[:-1] + (3, 3))
 
 
 def _xyz_grad(ang: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
-    """R = Rx Ry Rz (n, 3, 3) and its three partial derivatives."""
-    (x, dx), (y, dy), (z, dz) = (_axis_mats(ang[..., k], k) for k in range(3))
-    yz = y @ z
-    return x @ yz, [dx @ yz, x @ dy @ z, x @ y @ dz]
+    """R = Rx Ry Rz (n, 3, 3) and its three partial derivatives, in closed form."""
+    ca, sa = np.cos(ang[..., 0]), np.sin(ang[..., 0])
+    cb, sb = np.cos(ang[..., 1]), np.sin(ang[..., 1])
+    cc, sc = np.cos(ang[..., 2]), np.sin(ang[..., 2])
+    z = np.zeros_like(ca)
+    shape = ang.shape[:-1] + (3, 3)
+    m = lambda *e: np.stack(e, -1).reshape(shape)  # noqa: E731
+    r = m(cb * cc, -cb * sc, sb,
+          sa * sb * cc + ca * sc, -sa * sb * sc + ca * cc, -sa * cb,
+          -ca * sb * cc + sa * sc, ca * sb * sc + sa * cc, ca * cb)
+    da = m(z, z, z,
+           ca * sb * cc - sa * sc, -ca * sb * sc - sa * cc, -ca * cb,
+           sa * sb * cc + ca * sc, -sa * sb * sc + ca * cc, -sa * cb)
+    db = m(-sb * cc, sb * sc, cb,
+           sa * cb * cc, -sa * cb * sc, sa * sb,
+           -ca * cb * cc, ca * cb * sc, -ca * sb)
+    dc = m(-cb * sc, -cb * cc, z,
+           -sa * sb * sc + ca * cc, -sa * sb * cc - ca * sc, z,
+           ca * sb * sc + sa * cc, ca * sb * cc - sa * sc, z)
+    return r, [da, db, dc]
 
 
 def pose_cost(local: np.ndarray, ang: np.ndarray, axis=None) -> np.ndarray:
@@ -164,43 +197,19 @@ def _rows(axis, frames: np.ndarray):
     return axis if axis is None or np.ndim(axis) == 1 else np.asarray(axis)[frames]
 
 
-STEP_JUMP = 0.35  # rad per frame (10 rad/s at 30 fps): a step this large is checked for a flip
-CONTINUE_FRAMES = 8  # how far a solution is carried on from before (after) a large step
-
-
-def _continuation(local: np.ndarray, out: np.ndarray, starts: np.ndarray, direction: int, lo, hi, axis) -> np.ndarray:
-    """`out` with the frames after (direction 1) or before (-1) each large step re-solved one by
-    one from the previous frame's solution, so the pose stays in the basin the motion was in.
-
-    All steps advance in lockstep (one refinement call per frame offset, not per frame).
-    """
-    T = len(out)
-    path = out.copy()
-    prev = out[starts - direction]
-    live = np.ones(len(starts), bool)
-    for k in range(CONTINUE_FRAMES):
-        t = starts + direction * k
-        live &= (t >= 0) & (t < T)
-        if not live.any():
-            break
-        tt = t[live]
-        a = refine_clamped(local[tt], prev[live], lo, hi, _rows(axis, tt), iters=15)
-        path[tt] = a
-        prev[live] = a
-        live[live] = np.abs(a - out[tt]).max(-1) > 0.05  # stop once it meets the chosen path again
-    return path
+STEP_JUMP = 0.35  # rad per frame (10 rad/s at 30 fps): a larger step is checked for a jump
 
 
 def solve_ball(local: np.ndarray, lo: np.ndarray, hi: np.ndarray, axis=None) -> tuple[np.ndarray, int]:
     """Angles (T, 3) of a 3-DoF joint reaching `local` (T, 3, 3) as well as its range allows.
 
-    Both Euler branches are clamped and, where a limit is hit, refined (`refine_clamped`); the
-    branch sequence is then chosen for low pose cost with temporal continuity (`continuous_path`).
-    Where the limits still make the chosen pose jump between frames, the frames after and before
-    the jump are re-solved one by one from the neighbouring solution (`_continuation`) and the
-    choice is made again, so the joint neither flips nor leaves the segment far from where it
-    should point. A jump the limits still force is spread over the frames around it
-    (`_ease_jumps`).
+    Both Euler branches are clamped and, where a limit is hit, refined (`refine_clamped`) so the
+    segment still points where it should; the branch sequence is then chosen for low pose cost
+    with temporal continuity (`continuous_path`), and a jump the limits still force (one branch
+    becoming reachable, gimbal lock) is spread over the frames around it (`_ease_jumps`).
+    Re-solving the frames beside such a jump from their neighbour's solution was tried: on the
+    eight clips with the most jumps it doubled the solver's time and left more discontinuities
+    (29 against 26) and a larger segment error than easing alone.
     """
     cands = euler_candidates(local, lo, hi)
     raw = cands.copy()
@@ -218,14 +227,6 @@ def solve_ball(local: np.ndarray, lo: np.ndarray, hi: np.ndarray, axis=None) -> 
     late = at[idx, np.arange(T)] & ~need[idx, np.arange(T)]  # chosen for continuity, not yet refined
     if late.any():
         out[late] = refine_clamped(local[late], out[late], lo, hi, _rows(axis, np.flatnonzero(late)))
-    if T > 2 and at.any():
-        big = np.flatnonzero(np.abs(np.diff(out, axis=0)).max(-1) > STEP_JUMP) + 1  # out[t-1] -> out[t]
-        if len(big):
-            extra = [_continuation(local, out, big, 1, lo, hi, axis), _continuation(local, out, big - 1, -1, lo, hi, axis)]
-            cands = np.concatenate([cands, np.stack(extra)])
-            cost = np.concatenate([cost, np.stack([pose_cost(local, c, axis) for c in extra])])
-            idx = continuous_path(cands, cost)
-            out = cands[idx, np.arange(T)]
     near = raw[np.abs(raw - out).sum(-1).argmin(0), np.arange(T)]  # the unclamped branch it came from
     clamped = int((np.abs(out - near) > CLAMP_TOL).sum())
     return _ease_jumps(out, local), clamped
