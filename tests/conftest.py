@@ -15,6 +15,12 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 BUNDLED = REPO / "motions" / "default"
 
+# MuJoCo picks its GL backend when first imported; tests that render run after tests that only
+# simulate, so choose a working offscreen backend (EGL or OSMesa) before any test imports MuJoCo.
+from anyskill_cli.render.gl import ensure_backend  # noqa: E402
+
+ensure_backend()
+
 
 def _mocap_dir() -> tuple[Path | None, str]:
     """(the mocap folder or None, where it was looked for and why there)."""

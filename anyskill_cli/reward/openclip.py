@@ -161,6 +161,8 @@ def _split(spec: str, flag: str) -> tuple[str, str]:
 def load(spec: str, device: str = "cpu", precision: str = "auto") -> OpenCLIPScorer:
     """`openclip:MODEL/PRETRAINED` from local weights only; a one-line error when they are missing."""
     model_name, pretrained = _split(spec, "openclip")
+    if model_name == "anyskill-tiny":
+        register_tiny()
     path, looked = find_weights(model_name, pretrained)
     if path is None:
         raise AnyskillError(

@@ -111,6 +111,9 @@ def score_frames(scorer: Any, qpos: Any, texts: list[str], every: int = 5) -> An
 
 
 def run(cfg: PlayHLCConfig, scorer: Any = None, llc: Any = None) -> PlayHLCResult:
+    from anyskill_cli.render.gl import ensure_backend
+
+    ensure_backend()  # before anything imports MuJoCo
     import numpy as np
 
     from anyskill_cli.errors import AnyskillError
@@ -119,11 +122,9 @@ def run(cfg: PlayHLCConfig, scorer: Any = None, llc: Any = None) -> PlayHLCResul
     from anyskill_cli.hlc.policy import FrozenHLC
     from anyskill_cli.llc.policy import FrozenLLC
     from anyskill_cli.motion.clipfile import save_clip
-    from anyskill_cli.render.gl import ensure_backend
     from anyskill_cli.stages.play_llc import safe_name
     from anyskill_cli.stages.train_hlc import make_hlc_env
 
-    ensure_backend()
     run_dir = Path(cfg.run)
     out = Path(cfg.out) if cfg.out else run_dir / "play"
     first = FrozenHLC.load(run_dir, "latest")

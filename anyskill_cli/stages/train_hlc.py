@@ -185,6 +185,9 @@ class _KeepBest:
 
 
 def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
+    from anyskill_cli.render.gl import ensure_backend
+
+    ensure_backend()  # before anything imports MuJoCo: the GL backend is chosen at its import
     from anyskill_cli.hlc.trainer import PANELS, HLCTrainer
     from anyskill_cli.render.batch import BatchRenderer
     from anyskill_cli.render.camera import Camera
