@@ -46,6 +46,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     src.add_argument("--zero-shot", action="store_true",
                      help="instructions in wording the captioner never uses, against rendered canonical poses")
     ev.add_argument("--frames", type=int, default=600, help="frames rendered from --motions (default 600)")
+    ev.add_argument("--procedural-only", action="store_true",
+                    help="with --data: only the held-out procedural poses (not frames of clips whose neighbours trained)")
     ev.add_argument("--seed", type=int, default=0, help="seed of the frame choice and the random cameras")
     ev.add_argument("--style", choices=("describe", "command"), default="describe",
                     help="query wording: 'a person with ...' or an instruction (default describe)")
@@ -128,7 +130,9 @@ def evaluate(args: argparse.Namespace) -> int:
         where = f"{len(frames)} frames rendered from {args.motions}"
     else:
         frames = list(dataset.iter_frames(args.data, split="heldout", captioner_version=CAPTIONER_VERSION))
-        where = f"{len(frames)} held-out frames of {args.data}"
+        if args.procedural_only:
+            frames = [f for f in frames if f.source == "procedural"]
+        where = f"{len(frames)} held-out {'procedural ' if args.procedural_only else ''}frames of {args.data}"
     res = family_recall(scorer, frames, style=args.style)
     res.update(model=scorer.name, version=scorer.version, source=args.motions or args.data, captioner=CAPTIONER_VERSION)
     print(f"{scorer.name} ({scorer.version}) on {where}; queries: held-out wordings, style {args.style}")
