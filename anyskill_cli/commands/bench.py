@@ -12,6 +12,7 @@ BENCHES = {
     "sim": "raw physics vs full environment step, threads, PyBullet beside MuJoCo",
     "llc": "end-to-end train-llc throughput and time shares",
     "render": "batched offscreen rendering, frames per second at 224 x 224",
+    "hlc": "train-hlc: render and scorer rates, end-to-end control steps per second",
 }
 
 

@@ -23,8 +23,19 @@ def probe(backend: str, timeout: float = 30.0) -> tuple[bool, str]:
     return res.returncode == 0, msg
 
 
+def _load_triton_first() -> None:
+    """Import triton (shipped with torch's CUDA builds) before any GL context exists: its bundled
+    LLVM clashes with Mesa's, and importing it after an EGL context was created segfaults (the other
+    order works). transformers and torch._dynamo import it lazily, so take it first, once."""
+    try:
+        import triton  # noqa: F401
+    except ImportError:
+        pass
+
+
 def ensure_backend() -> str:
     """Set MUJOCO_GL to a working backend (respecting a user's choice) and return it."""
+    _load_triton_first()
     chosen = os.environ.get("MUJOCO_GL")
     if chosen:
         os.environ.setdefault("PYOPENGL_PLATFORM", chosen)
