@@ -69,6 +69,9 @@ def read_texts(cfg: TrainHLCConfig) -> tuple[list[str], list[float]]:
             if p.weight > 0:
                 texts.append(p.text)
                 weights.append(float(p.weight))
+    if any(not t.strip() for t in texts):
+        raise AnyskillError("--text: an instruction is empty; give the text to follow, e.g. "
+                            "--text \"raise both arms above the head\"")
     if not texts:
         raise AnyskillError("--text: give the instruction to learn, e.g. --text \"raise both arms above the head\" "
                             "(or --text-file prompts/FILE.yaml)")
@@ -93,11 +96,7 @@ def load_reward_model(cfg: TrainHLCConfig, device: str) -> Any:
         if not Path(cfg.clip_weights).is_file():
             raise AnyskillError(f"--clip-weights {cfg.clip_weights}: file not found")
         os.environ["ANYSKILL_CLIP_WEIGHTS"] = str(cfg.clip_weights)
-    scorer = load_scorer(cfg.reward_model, device)
-    if scorer.is_random:
-        print(f"train-hlc: {scorer.name} has RANDOM weights (tests and benchmarks only): its rewards mean nothing",
-              file=sys.stderr)
-    return scorer
+    return load_scorer(cfg.reward_model, device)
 
 
 def latent_bank(llc: Any, cfg: TrainHLCConfig, control_dt: float, gen: torch.Generator) -> torch.Tensor:
@@ -209,6 +208,9 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
     check_texts(scorer, texts)
     if resume_meta is not None:
         check_resume(resume_meta, llc, scorer)
+    if scorer.is_random:
+        print(f"train-hlc: {scorer.name} has RANDOM weights (tests and benchmarks only): its rewards mean nothing",
+              file=sys.stderr)
     size = cfg.image_size or scorer.image_size
     env = make_hlc_env(llc, cfg)
     renderer = None
