@@ -61,9 +61,26 @@ def test_planted_feet_stay_on_the_floor(full_library):
 
 
 def test_group_distribution_rebalanced(full_library):
-    groups = full_library.overall["groups"]
-    for level in ("primary", "secondary"):
-        shares = [g for g in groups[level].values() if g["clips"] > 0]
-        rare = min(shares, key=lambda g: g["clips"])
-        common = max(shares, key=lambda g: g["clips"])
-        assert rare["after"] > rare["before"] and common["after"] < common["before"]
+    # Categories are correlated (dances, strikes and jumps are all primary "complex"), so the most
+    # common primary group can gain share from its rare secondaries; what the formula guarantees is
+    # checked instead: the rare secondary gains and the common one loses, the (primary, secondary)
+    # cells end up more even, and with the secondary fixed a rarer primary weighs more.
+    groups = full_library.overall["groups"]["secondary"]
+    shares = [g for g in groups.values() if g["clips"] > 0]
+    rare = min(shares, key=lambda g: g["clips"])
+    common = max(shares, key=lambda g: g["clips"])
+    assert rare["after"] > rare["before"] and common["after"] < common["before"]
+    clips = full_library.clips
+    cells: dict = {}
+    for c in clips:
+        n, w = cells.get((c["primary"], c["secondary"]), (0, 0.0))
+        cells[(c["primary"], c["secondary"])] = (n + 1, w + c["weight"])
+    count = np.array([n for n, _ in cells.values()], float) / len(clips)
+    weight = np.array([w for _, w in cells.values()])
+    entropy = lambda x: float(-(x * np.log(x)).sum())  # noqa: E731
+    assert entropy(weight / weight.sum()) > entropy(count)
+    n_primary = {g: v["clips"] for g, v in full_library.overall["groups"]["primary"].items()}
+    for a in clips:
+        for b in clips:
+            if a["secondary"] == b["secondary"] and n_primary[a["primary"]] < n_primary[b["primary"]]:
+                assert a["weight"] > b["weight"], (a["name"], b["name"])
