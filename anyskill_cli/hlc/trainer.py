@@ -27,6 +27,7 @@ from anyskill_cli.rl.normalizer import RunningNorm
 from anyskill_cli.rl.storage import PPO_FIELDS, Rollout
 from anyskill_cli.rl.timer import Timer
 
+ENV_STATE = ("ep_steps", "text_id", "text_left", "prev_sim", "dec_count", "fresh", "hist", "hist_n")  # per env, saved
 PANELS = ("reward/total", "reward/clip", "reward/latent", "similarity/mean", "episode/length", "et/head_rate",
           "et/decrease_rate", "loss/actor", "loss/critic", "ppo/clip_fraction", "ppo/kl", "time/steps_per_s")
 
@@ -265,41 +266,23 @@ class HLCTrainer:
         return {k: m.arch for k, m in self.networks().items()}
 
     def state_dict(self) -> dict[str, Any]:
-        from anyskill_cli.runs.checkpoint import to_saveable
+        from anyskill_cli.runs.checkpoint import learner_state, to_saveable
 
-        state = {
-            "networks": {k: m.state_dict() for k, m in self.networks().items()},
-            "normalizers": {k: m.state_dict() for k, m in self.normalizers().items()},
-            "optimizer": self.opt.state_dict(),
-            "rng": {"trainer": self.gen.get_state(), "torch": torch.get_rng_state()},
-            "counters": dict(self.counters),
-            "text_features": self.text_feat, "latent_bank": self.bank,
-            "envs": {"obs": to_saveable(self.obs), "ep_steps": self.ep_steps, "text_id": self.text_id,
-                     "text_left": self.text_left, "prev_sim": self.prev_sim, "dec_count": self.dec_count,
-                     "fresh": self.fresh, "hist": self.hist, "hist_n": self.hist_n},
-        }
-        get_state = getattr(self.env, "get_state", None)
-        if callable(get_state):
-            state["env_state"] = to_saveable(get_state())
+        state = learner_state(self.networks(), self.normalizers(), self.opt, self.gen, self.counters, self.env)
+        state["text_features"], state["latent_bank"] = self.text_feat, self.bank
+        state["envs"] = {"obs": to_saveable(self.obs), **{k: getattr(self, k) for k in ENV_STATE}}
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> bool:
-        from anyskill_cli.runs.checkpoint import to_numpy
+        from anyskill_cli.runs.checkpoint import restore_env, restore_modules, to_numpy
 
-        for k, m in self.networks().items():
-            m.load_state_dict(state["networks"][k])
-        for k, m in self.normalizers().items():
-            m.load_state_dict(state["normalizers"][k])
+        restore_modules(state, self.networks(), self.normalizers(), self.gen)
         self.opt.load_state_dict(state["optimizer"])
-        self.gen.set_state(state["rng"]["trainer"])
-        torch.set_rng_state(state["rng"]["torch"])
         self.counters.update(state["counters"])
-        e = state["envs"]
-        for name in ("ep_steps", "text_id", "text_left", "prev_sim", "dec_count", "fresh", "hist", "hist_n"):
-            setattr(self, name, e[name].clone())
-        if "env_state" in state and callable(getattr(self.env, "set_state", None)):
-            self.env.set_state(to_numpy(state["env_state"]))
-            self.obs = to_numpy(e["obs"])
+        for name in ENV_STATE:
+            setattr(self, name, state["envs"][name].clone())
+        if restore_env(self.env, state):
+            self.obs = to_numpy(state["envs"]["obs"])
             return True
         self.obs = self.env.reset()
         return False

@@ -340,31 +340,19 @@ class Trainer:
 
     def state_dict(self) -> dict[str, Any]:
         """Everything needed to continue bit for bit (tensors and plain types only)."""
-        from anyskill_cli.runs.checkpoint import to_saveable
+        from anyskill_cli.runs.checkpoint import learner_state, to_saveable
 
-        state = {
-            "networks": {k: m.state_dict() for k, m in self.networks().items()},
-            "normalizers": {k: m.state_dict() for k, m in self.normalizers().items()},
-            "optimizer": self.opt.state_dict(),
-            "buffers": {"demo": self.demo.state_dict(), "replay": self.replay.state_dict()},
-            "rng": {"trainer": self.gen.get_state(), "torch": torch.get_rng_state()},
-            "counters": dict(self.counters),
-            "envs": {"obs": to_saveable(self.obs), "z": self.z, "src_clip": self.src_clip, "src_end": self.src_end,
-                     "latent_left": self.latent_left, "ep_steps": self.ep_steps},
-        }
-        get_state = getattr(self.env, "get_state", None)
-        if callable(get_state):
-            state["env_state"] = to_saveable(get_state())
+        state = learner_state(self.networks(), self.normalizers(), self.opt, self.gen, self.counters, self.env)
+        state["buffers"] = {"demo": self.demo.state_dict(), "replay": self.replay.state_dict()}
+        state["envs"] = {"obs": to_saveable(self.obs), "z": self.z, "src_clip": self.src_clip, "src_end": self.src_end,
+                         "latent_left": self.latent_left, "ep_steps": self.ep_steps}
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> bool:
         """Restore a `state_dict`; returns False when the env state could not be restored (env reset)."""
-        from anyskill_cli.runs.checkpoint import to_numpy
+        from anyskill_cli.runs.checkpoint import restore_env, restore_modules, to_numpy
 
-        for k, m in self.networks().items():
-            m.load_state_dict(state["networks"][k])
-        for k, m in self.normalizers().items():
-            m.load_state_dict(state["normalizers"][k])
+        restore_modules(state, self.networks(), self.normalizers(), self.gen)
         try:
             self.opt.load_state_dict(state["optimizer"])
             self.replay.load_state_dict(state["buffers"]["replay"])
@@ -372,15 +360,11 @@ class Trainer:
             raise AnyskillError(f"this checkpoint was saved by an older train-llc ({e}); it can be played "
                                 "but not resumed: start a new run") from None
         self.demo.load_state_dict(state["buffers"]["demo"])
-        self.gen.set_state(state["rng"]["trainer"])
-        torch.set_rng_state(state["rng"]["torch"])
         self.counters.update(state["counters"])
         envs = state["envs"]
         self.z, self.src_clip, self.src_end = envs["z"].clone(), envs["src_clip"].clone(), envs["src_end"].clone()
         self.latent_left, self.ep_steps = envs["latent_left"].clone(), envs["ep_steps"].clone()
-        set_state = getattr(self.env, "set_state", None)
-        if "env_state" in state and callable(set_state):
-            set_state(to_numpy(state["env_state"]))
+        if restore_env(self.env, state):
             self.obs = to_numpy(envs["obs"])
             return True
         self.obs = self.env.reset()

@@ -61,6 +61,42 @@ def to_numpy(x: Any) -> Any:
     return x
 
 
+def learner_state(networks: dict, normalizers: dict, opt: Any, gen: torch.Generator, counters: dict,
+                  env: Any) -> dict[str, Any]:
+    """What every learner saves to continue bit for bit: module states, optimiser, RNGs, counters and,
+    when the env can save it, its state. Learners add their own per-env state beside it."""
+    state = {
+        "networks": {k: m.state_dict() for k, m in networks.items()},
+        "normalizers": {k: m.state_dict() for k, m in normalizers.items()},
+        "optimizer": opt.state_dict(),
+        "rng": {"trainer": gen.get_state(), "torch": torch.get_rng_state()},
+        "counters": dict(counters),
+    }
+    get_state = getattr(env, "get_state", None)
+    if callable(get_state):
+        state["env_state"] = to_saveable(get_state())
+    return state
+
+
+def restore_modules(state: dict[str, Any], networks: dict, normalizers: dict, gen: torch.Generator) -> None:
+    """Load the module states and RNGs of `learner_state` (the optimiser is the caller's: its errors differ)."""
+    for k, m in networks.items():
+        m.load_state_dict(state["networks"][k])
+    for k, m in normalizers.items():
+        m.load_state_dict(state["normalizers"][k])
+    gen.set_state(state["rng"]["trainer"])
+    torch.set_rng_state(state["rng"]["torch"])
+
+
+def restore_env(env: Any, state: dict[str, Any]) -> bool:
+    """Put the env back in its saved state; False when there is none or the env cannot take it."""
+    set_state = getattr(env, "set_state", None)
+    if "env_state" in state and callable(set_state):
+        set_state(to_numpy(state["env_state"]))
+        return True
+    return False
+
+
 def _atomic(path: Path, write) -> None:
     tmp = path.with_name(path.name + ".tmp")
     write(tmp)
