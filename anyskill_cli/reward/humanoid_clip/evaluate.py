@@ -144,6 +144,10 @@ def format_scores(table: dict, texts: list[str]) -> str:
         vals = [row[t] for t in texts]
         best = texts[int(np.argmax(vals))]
         lines.append(f"{Path(p).stem:{w}s} " + " ".join(f"{v:28.3f}" for v in vals) + f"   {best[:40]}")
+    # Per text (what a reward with a fixed instruction compares): which clip it scores highest.
+    names = list(table)
+    tops = [Path(names[int(np.argmax([table[p][t] for p in names]))]).stem for t in texts]
+    lines.append(f"{'best clip':{w}s} " + " ".join(f"{c[:28]:>28s}" for c in tops))
     return "\n".join(lines)
 
 
