@@ -112,6 +112,8 @@ def _reach(path, parser, cls, f, tp) -> tuple[str, Any] | None:
             if isinstance(action, argparse.BooleanOptionalAction):
                 flag = next(o for o in action.option_strings if o.startswith("--no-") != value)
                 argv = _fill(parser, None, []) + [flag]
+            elif isinstance(action, argparse._AppendAction):  # repeated flag, one value each (texts hold commas)
+                argv = _fill(parser, None, []) + [t for v in tokens[0].split(",") for t in (action.option_strings[0], v)]
             else:
                 argv = _fill(parser, None, []) + [action.option_strings[0], *tokens]
         else:

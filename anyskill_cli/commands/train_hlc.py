@@ -24,7 +24,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="instruction to follow (repeatable: each env samples one)")
     p.add_argument("--text-file", metavar="YAML", help="prompt file (prompts/*.yaml) with texts and weights")
     p.add_argument("--reward-model", metavar="NAME", help="image-text scorer: openclip:ViT-B-32/laion2b_s34b_b79k "
-                   "(default), humanoid-clip:default (offline), openclip-random:MODEL (tests only)")
+                   "(as in the paper), humanoid-clip:default (offline), openclip-random:MODEL (tests only)")
     p.add_argument("--clip-weights", metavar="PATH", help="OpenCLIP weights file for --reward-model openclip:...")
     p.add_argument("--motions", metavar="DIR", help="the controller's motion library (default: the one it names)")
     p.add_argument("--general", action="store_true", default=None, help="general multi-text policy (text feature in the observation)")
