@@ -15,7 +15,8 @@ from anyskill_cli.config import add_dataclass_flags, config_class, flags_to_over
 from anyskill_cli.errors import AnyskillError
 
 # Stage configs per action, whose every field the action's flags reach (tests/test_cli_config_flags.py).
-CONFIG = {"study": {"make": "anyskill_cli.eval.study:StudyConfig",
+CONFIG = {"run": "anyskill_cli.stages.evaluate:EvalConfig",
+          "study": {"make": "anyskill_cli.eval.study:StudyConfig",
                     "aggregate": "anyskill_cli.eval.aggregate:AggregateConfig"}}
 DEFAULT_ACTION = "run"
 
@@ -75,17 +76,30 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 
 def add_rollout_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """`anyskill eval [run] INPUT... --out DIR`: roll out and score policies and motion files."""
-    run = sub.add_parser("run", help="(the default) roll out and score INPUT...: CLIP_S, physics metrics, videos",
-                         description="Roll out HLC/LLC runs or replay motion files and score them.")
-    run.add_argument("inputs", metavar="INPUT", nargs="+", help="HLC or LLC run folders, or motion files")
-    run.add_argument("--out", required=True, metavar="DIR", help="evaluation folder to write")
+    run = sub.add_parser("run", help="(the default) roll out and score INPUT...: CLIP_S, retrieval, physics, videos",
+                         description="Roll out train-hlc runs (their own text) or replay motion files (--text) with "
+                         "the evaluation camera; CLIP_S per scorer with 95%% bootstrap intervals, text retrieval "
+                         "against the evaluation set, physics and motion metrics, state checks. Writes "
+                         "OUT/eval_info.json, OUT/summary.md and OUT/summary.csv (one row per method); "
+                         "--export-videos DIR writes captioned H.264 videos for `eval study make`.")
+    run.add_argument("inputs", metavar="INPUT", nargs="+", help="train-hlc run folders or motion files (.npz)")
+    run.add_argument("--text", dest="texts", action="append", metavar="TEXT",
+                     help="instruction of the motion-file inputs (one for all, or repeat once per motion file)")
+    run.add_argument("--reward-model", dest="reward_models", action="append", metavar="NAME",
+                     help="scorer for CLIP_S (repeatable; default humanoid-clip:default and OpenCLIP ViT-B-32 when "
+                          "its weights are here)")
+    add_dataclass_flags(run, config_class(CONFIG["run"]), skip=("inputs", "texts", "reward_models"))
     run.set_defaults(func=cmd_run)
     return run
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    raise AnyskillError("eval INPUT...: the rollout evaluation is not available yet; "
-                        "`anyskill eval study make|aggregate` and `anyskill eval suite` are (see `anyskill eval --help`)")
+    from anyskill_cli.stages.evaluate import EvalConfig, run
+
+    overrides = flags_to_overrides(args, EvalConfig)
+    res = run(load_config(EvalConfig, None, overrides))
+    print(res.summary())
+    return 0
 
 
 def add_study_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:

@@ -1,0 +1,246 @@
+"""The eval stage: score policies and motion files on the same table (docs/method.md section 8).
+
+Inputs are train-hlc run folders (rolled out `episodes` times from the standing start with their
+own text) or motion files (`anyskill.motion/1`, replayed as they are; their text comes from
+--text). Every method's frames are rendered with the evaluation camera (the training camera:
+3 m in front of the start, 1 m high, aimed at the pelvis) at each scorer's size, and scored:
+- CLIP_S = 100 x mean cosine between frame features and the text feature, per scorer, with its
+  frame distribution and a 95% bootstrap interval (episodes resampled whole);
+- text retrieval: the share of frames whose best-matching instruction, among the evaluation set's
+  (the inputs' texts plus the held-out set `eval_texts`), is the method's own;
+- physics and motion quality (`eval.metrics.motion_metrics`): falls, foot skating, ground and
+  self penetration, joint-limit hits, jerk; and the state checks of `eval.pose_checks`.
+A scorer whose weights are missing is skipped and named as absent in every table. Writes
+OUT/eval_info.json (config, code version, scorers with versions, every metric, videos in the
+layout `eval study make` reads), OUT/summary.md and OUT/summary.csv (one row per method, the
+paper's Table 1 columns that need no raters); `export_videos` writes captioned H.264 videos in a
+background thread while scoring goes on.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from anyskill_cli.config import field
+from anyskill_cli.errors import AnyskillError
+
+MARKER = ".anyskill_eval.json"  # marks a video folder as one evaluation's
+
+
+@dataclass
+class EvalConfig:
+    inputs: list[str] = field([], "train-hlc run folders or motion files (.npz)")
+    out: str = field("", "evaluation folder to write")
+    texts: list[str] = field([], "instruction for the motion-file inputs (--text; one, or one per motion file)")
+    reward_models: list[str] = field(["humanoid-clip:default", "openclip:ViT-B-32/laion2b_s34b_b79k"],
+                                     "scorers for CLIP_S (those whose weights are missing are reported absent)")
+    eval_texts: str = field("prompts/eval.yaml", "instructions that compete with each method's own in text retrieval")
+    episodes: int = field(4, "rollouts per policy")
+    frame_stride: int = field(5, "score every this many frames")
+    export_videos: str = field("", "folder for captioned H.264 videos (one evaluation's only)")
+    max_videos: int = field(8, "at most this many videos in all")
+    overwrite: bool = field(False, "replace an existing evaluation in --out / --export-videos")
+    seed: int = field(1, "env seed of the rollouts")
+
+
+@dataclass
+class EvalResult:
+    out: Path
+    info: dict[str, Any]
+
+    def summary(self) -> str:
+        return (self.out / "summary.md").read_text() + f"\n  report: {self.out / 'eval_info.json'}"
+
+
+def _input_kind(path: Path) -> str:
+    if path.is_file() and path.suffix == ".npz":
+        return "motion"
+    if path.is_dir() and (path / "checkpoints" / "latest.json").is_file():
+        schema = json.loads((path / "checkpoints" / "latest.json").read_text()).get("schema", "")
+        if schema.startswith("anyskill.hlc_checkpoint"):
+            return "hlc"
+        raise AnyskillError(f"{path}: a {schema.split('.')[-1].split('_')[0]} run; eval takes train-hlc runs and "
+                            "motion files (evaluate a low-level controller with `anyskill play-llc`)")
+    raise AnyskillError(f"{path}: not a train-hlc run folder or a motion file (.npz); check the path")
+
+
+def _check(cfg: EvalConfig) -> list[tuple[Path, str, str]]:
+    """(path, kind, text) per input, before any work; one line for each mistake."""
+    if not cfg.inputs:
+        raise AnyskillError("eval: give INPUT... (train-hlc run folders or motion files)")
+    if not cfg.out:
+        raise AnyskillError("--out DIR is required")
+    kinds = [(Path(p), _input_kind(Path(p))) for p in cfg.inputs]
+    motions = [p for p, k in kinds if k == "motion"]
+    if motions and not cfg.texts:
+        raise AnyskillError(f"{motions[0]}: a motion file has no instruction; pass --text \"...\" for it")
+    if cfg.texts and len(cfg.texts) not in (1, len(motions)):
+        raise AnyskillError(f"--text: give one text for all motion files or one per motion file ({len(motions)})")
+    out, m = [], 0
+    for p, k in kinds:
+        if k == "hlc":
+            text = json.loads((p / "checkpoints" / "latest.json").read_text())["texts"][0]
+        else:
+            text = cfg.texts[m if len(cfg.texts) > 1 else 0]
+            m += 1
+        out.append((p, k, text))
+    for folder, flag in ((Path(cfg.out), "--out"), (Path(cfg.export_videos) if cfg.export_videos else None, "--export-videos")):
+        if folder is None or not folder.exists():
+            continue
+        if not folder.is_dir():
+            raise AnyskillError(f"{flag} {folder}: is a file; pass a folder")
+        if (folder / "eval_info.json").exists() or (folder / MARKER).exists():
+            if not cfg.overwrite:
+                raise AnyskillError(f"{flag} {folder}: already holds another evaluation; pass another folder or --overwrite")
+    return out
+
+
+def _scorers(names: list[str]) -> tuple[list[Any], dict[str, str]]:
+    from anyskill_cli.reward.base import load_scorer
+
+    loaded, absent = [], {}
+    for name in names:
+        try:
+            loaded.append(load_scorer(name))
+        except AnyskillError as exc:
+            absent[name] = str(exc)
+    if not loaded:
+        raise AnyskillError("--reward-model: none of the scorers could be loaded (" + "; ".join(absent.values()) + ")")
+    return loaded, absent
+
+
+def _trajectory(path: Path, kind: str, cfg: EvalConfig) -> tuple[np.ndarray, np.ndarray, float]:
+    """qpos (T, E, 35), fallen (T, E) and fps of a method's episodes."""
+    if kind == "motion":
+        from anyskill_cli.eval.metrics import fallen_frames
+        from anyskill_cli.geometry.rotations import quat_to_matrix
+        from anyskill_cli.motion.clipfile import load_clip
+        from anyskill_cli.render.playback import clip_qpos
+
+        clip = load_clip(path)
+        fallen = fallen_frames(clip.body_pos.astype(np.float64), quat_to_matrix(clip.body_quat.astype(np.float64)))
+        return clip_qpos(clip)[:, None], np.asarray(fallen)[:, None], float(clip.fps)
+    from anyskill_cli.hlc.config import TrainHLCConfig
+    from anyskill_cli.hlc.policy import FrozenHLC
+    from anyskill_cli.llc.policy import FrozenLLC
+    from anyskill_cli.stages.play_hlc import rollout_hlc
+    from anyskill_cli.stages.train_hlc import make_hlc_env
+
+    hlc = FrozenHLC.load(path)
+    tcfg = TrainHLCConfig.from_saved(hlc.meta["config"])
+    llc = FrozenLLC.load(hlc.meta["llc"]["path"])
+    env = make_hlc_env(llc, tcfg, num_envs=cfg.episodes, seed=cfg.seed)
+    try:
+        traj = rollout_hlc(hlc, llc, env, tcfg.episode_steps, tcfg.llc_steps, 0)
+    finally:
+        env.close()
+    return traj.qpos, traj.fallen, 1.0 / traj.dt
+
+
+def run(cfg: EvalConfig) -> EvalResult:
+    from anyskill_cli.render.gl import ensure_backend
+
+    ensure_backend()
+    from anyskill_cli.eval import metrics as M
+    from anyskill_cli.eval.pose_checks import body_positions, pose_checks
+    from anyskill_cli.envs.observations import body_state
+    from anyskill_cli.render.batch import BatchRenderer
+    from anyskill_cli.render.camera import Camera
+    from anyskill_cli.runs.rundir import code_version
+    from anyskill_cli.stages.play_hlc import _captioned_video
+    from anyskill_cli.stages.play_llc import safe_name
+
+    methods = _check(cfg)
+    scorers, absent = _scorers(cfg.reward_models)
+    pool_texts: list[str] = []
+    if cfg.eval_texts and Path(cfg.eval_texts).is_file():
+        from anyskill_cli.prompts.format import read_prompts
+
+        pool_texts = [p.text for p in read_prompts(cfg.eval_texts)]
+    own = list(dict.fromkeys(t for _, _, t in methods))
+    eval_set = own + [t for t in pool_texts if t not in own]
+    rows, videos, jobs = [], [], []
+    video_dir = Path(cfg.export_videos) if cfg.export_videos else None
+    writer = ThreadPoolExecutor(max_workers=1)  # videos are written off the scoring loop
+    try:
+        for idx, (path, kind, text) in enumerate(methods):
+            qpos, fallen, fps = _trajectory(path, kind, cfg)
+            name = f"{idx:02d}_{path.stem if kind == 'motion' else path.name}"
+            t, e = qpos.shape[:2]
+            flat = qpos.reshape(t * e, 35)
+            st = body_state(flat, np.zeros((t * e, 34)))
+            per_ep = [M.motion_metrics(st.body_pos.reshape(t, e, 15, 3)[:, i], st.body_rot.reshape(t, e, 15, 3, 3)[:, i],
+                                       qpos[:, i, 7:], fps, fallen=fallen[:, i]) for i in range(e)]
+            row: dict[str, Any] = {"method": name, "input": str(path), "kind": kind, "text": text, "episodes": e,
+                                   "frames": t, "checks": pose_checks(qpos, fallen, 1.0 / fps), "motion": {}}
+            for key in per_ep[0]:
+                vals = [m[key] for m in per_ep if isinstance(m[key], (int, float)) and not isinstance(m[key], bool)]
+                row["motion"][key] = float(np.mean(vals)) if vals else None
+            row["motion"]["fell_episodes"] = int(sum(m["fell"] for m in per_ep))
+            sel = qpos[::cfg.frame_stride]
+            groups = np.broadcast_to(np.arange(e), sel.shape[:2]).reshape(-1)
+            row["scores"] = {}
+            for s in scorers:
+                with BatchRenderer(s.image_size, s.image_size) as r:
+                    feats = s.encode_images(r.render(sel.reshape(-1, 35), Camera.hlc())).numpy()
+                text_feats = s.encode_texts(eval_set).numpy()
+                cos = M.cosines(feats, text_feats[eval_set.index(text)])
+                lo, hi = M.bootstrap_ci(100.0 * cos, groups=groups, seed=cfg.seed)
+                row["scores"][s.name] = {
+                    "clip_s": 100.0 * float(cos.mean()), "ci95": [lo, hi], "is_random": bool(s.is_random),
+                    "frame_quantiles": [100.0 * float(q) for q in np.quantile(cos, [0.05, 0.25, 0.5, 0.75, 0.95])],
+                    "retrieval": M.text_retrieval(feats, text_feats, eval_set.index(text)),
+                    "retrieval_chance": 1.0 / len(eval_set)}
+            if video_dir is not None and len(jobs) < cfg.max_videos:
+                video_dir.mkdir(parents=True, exist_ok=True)
+                vpath = video_dir / f"{name}_{safe_name(text)[:40]}.mp4"
+                jobs.append(writer.submit(_captioned_video, qpos[:, 0], text, vpath, fps, 480, 360))
+                videos.append({"path": str(vpath), "method": name, "text": text})
+            rows.append(row)
+        for j in jobs:
+            j.result()
+    finally:
+        writer.shutdown(wait=True)
+    out = Path(cfg.out)
+    out.mkdir(parents=True, exist_ok=True)
+    if video_dir is not None:
+        (video_dir / MARKER).write_text(json.dumps({"eval": str(out.resolve())}))
+    info = {"config": dataclasses.asdict(cfg), "code_version": code_version(),
+            "scorers": [{"name": s.name, "version": s.version, "is_random": bool(s.is_random)} for s in scorers],
+            "absent_scorers": absent, "eval_set": eval_set, "methods": rows, "videos": videos}
+    (out / "eval_info.json").write_text(json.dumps(info, indent=2))
+    _write_tables(out, rows, [s.name for s in scorers], absent)
+    return EvalResult(out, info)
+
+
+def _write_tables(out: Path, rows: list[dict], scorers: list[str], absent: dict[str, str]) -> None:
+    cols = ["method", "text"] + [f"CLIP_S {s}" for s in scorers] + [f"retrieval {s}" for s in scorers] + \
+        ["fell", "foot skating m/s", "ground pen. max m", "self pen. frames", "jerk m/s^3", "hands above head",
+         "pelvis m"]
+    table = []
+    for r in rows:
+        m, c = r["motion"], r["checks"]
+        fmt = lambda v, f="{:.3f}": "-" if v is None else f.format(v)  # noqa: E731
+        table.append([r["method"], r["text"]]
+                     + [f"{r['scores'][s]['clip_s']:.2f} [{r['scores'][s]['ci95'][0]:.2f}, {r['scores'][s]['ci95'][1]:.2f}]"
+                        for s in scorers]
+                     + [f"{r['scores'][s]['retrieval']:.2f} (chance {r['scores'][s]['retrieval_chance']:.2f})" for s in scorers]
+                     + [f"{m['fell_episodes']}/{r['episodes']}", fmt(m["foot_skating_mps"]), fmt(m["ground_penetration_max_m"]),
+                        fmt(m["self_penetration_frames"]), fmt(m["mean_jerk_mps3"], "{:.1f}"),
+                        fmt(c["hands_above_head"], "{:.2f}"), fmt(c["pelvis_height_m"], "{:.2f}")])
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)] + ["| " + " | ".join(t) + " |" for t in table]
+    notes = [f"Absent scorer {k}: {v}" for k, v in absent.items()]
+    notes += [f"{s} has RANDOM weights: its scores mean nothing (tests only)" for s in scorers if s.startswith("openclip-random")]
+    (out / "summary.md").write_text("\n".join(lines + [""] + notes) + "\n")
+    with (out / "summary.csv").open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(cols)
+        w.writerows(table)

@@ -1,0 +1,65 @@
+"""`anyskill eval INPUT...` on motion files: the bundled raise_arms and squat clips through the CLI,
+CLIP_S equal to a direct computation on the random test scorer, absent scorers named, bad input."""
+
+from __future__ import annotations
+
+import json
+
+
+from anyskill_cli.cli import main
+
+RANDOM = "openclip-random:anyskill-tiny"
+
+
+def test_motion_files_are_scored_checked_and_exported(bundled_library, tmp_path, capsys):
+    arms, squat = bundled_library / "clips" / "raise_arms.npz", bundled_library / "clips" / "squat.npz"
+    out, vids = tmp_path / "eval", tmp_path / "videos"
+    assert main(["eval", str(arms), str(squat), "--text", "raise both arms above the head", "--text", "squat down low",
+                 "--reward-model", RANDOM, "--reward-model", "openclip:ViT-B-32/laion2b_s34b_b79k", "--out", str(out),
+                 "--export-videos", str(vids), "--eval-texts", ""]) == 0
+    info = json.loads((out / "eval_info.json").read_text())
+    a, s = info["methods"]
+    # State checks from the clips' own bodies: the raised-arms clip has its hands up, the squat goes low.
+    assert a["checks"]["hands_above_head"] > 0.3 > s["checks"]["hands_above_head"]
+    assert s["checks"]["pelvis_height_m"] < a["checks"]["pelvis_height_m"] - 0.05
+    assert a["motion"]["ground_penetration_max_m"] < 0.02 and a["motion"]["fell_episodes"] == 0
+    # The OpenCLIP weights are not on this machine: named as absent, the rest still runs.
+    assert "openclip:ViT-B-32/laion2b_s34b_b79k" in info["absent_scorers"]
+    assert "Absent scorer openclip:ViT-B-32" in (out / "summary.md").read_text()
+    # CLIP_S is 100 x the mean cosine of the frames the evaluation rendered, recomputed here.
+    from anyskill_cli.motion.clipfile import load_clip
+    from anyskill_cli.render.batch import BatchRenderer
+    from anyskill_cli.render.camera import Camera
+    from anyskill_cli.render.playback import clip_qpos
+    from anyskill_cli.reward.base import load_scorer
+
+    scorer = load_scorer(RANDOM)
+    q = clip_qpos(load_clip(arms))[::5]
+    with BatchRenderer(scorer.image_size, scorer.image_size) as r:
+        f = scorer.encode_images(r.render(q, Camera.hlc())).numpy()
+    t = scorer.encode_texts(["raise both arms above the head"]).numpy()[0]
+    assert abs(a["scores"][RANDOM]["clip_s"] - 100 * float((f @ t).mean())) < 1e-3
+    assert [v["method"] for v in info["videos"]] == [a["method"], s["method"]]
+    assert all((tmp_path / "videos" / v["path"].split("/")[-1]).stat().st_size > 1000 for v in info["videos"])
+    lines = (out / "summary.csv").read_text().splitlines()
+    assert len(lines) == 3 and lines[0].startswith("method,text,CLIP_S")
+    capsys.readouterr()
+    # The same video folder again: refused (another evaluation's videos), and nothing written.
+    out2 = tmp_path / "eval2"
+    assert main(["eval", str(arms), "--text", "x", "--reward-model", RANDOM, "--out", str(out2),
+                 "--export-videos", str(vids)]) == 2
+    assert "already holds another evaluation" in capsys.readouterr().err and not out2.exists()
+
+
+def test_bad_inputs_are_one_line(bundled_library, tmp_path, capsys):
+    arms = bundled_library / "clips" / "raise_arms.npz"
+    out = tmp_path / "eval"
+    for argv, expect in (
+        (["eval", str(arms), "--reward-model", RANDOM, "--out", str(out)], "has no instruction; pass --text"),
+        (["eval", str(tmp_path), "--text", "x", "--reward-model", RANDOM, "--out", str(out)], "not a train-hlc run"),
+        (["eval", str(arms), "--text", "x", "--reward-model", "nope:x", "--out", str(out)], "none of the scorers"),
+    ):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert expect in err and len(err.strip().splitlines()) == 1, err
+        assert not out.exists()
