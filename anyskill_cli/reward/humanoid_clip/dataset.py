@@ -137,7 +137,7 @@ def read_shard(path: str | Path) -> tuple[dict[str, str], Iterator[Frame]]:
 
 def _stream(path: Path) -> Iterator:
     """Yields the shard's metadata dict first, then its frames, reading records in order."""
-    from mcap import exceptions, records
+    from mcap import records
     from mcap.stream_reader import StreamReader
 
     if not path.is_file():
@@ -173,9 +173,7 @@ def _stream(path: Path) -> Iterator:
                     ended = True
     except InputFileError:
         raise
-    except (exceptions.McapError, ValueError, KeyError, EOFError, OSError, json.JSONDecodeError) as exc:
-        raise InputFileError(path, f"damaged or truncated MCAP shard ({type(exc).__name__}: {exc}); {FIX}") from None
-    except Exception as exc:  # the mcap reader signals truncation with struct/zstd errors of its own
+    except Exception as exc:  # McapError, EndOfFile, and struct/zstd/JSON errors of truncated records
         raise InputFileError(path, f"damaged or truncated MCAP shard ({type(exc).__name__}: {exc}); {FIX}") from None
     if meta is None:
         raise InputFileError(path, f"not a humanoid-clip dataset shard (no {PROFILE} metadata); {FIX}")

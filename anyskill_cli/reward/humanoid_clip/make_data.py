@@ -12,7 +12,6 @@ makes only the missing ones.
 from __future__ import annotations
 
 import dataclasses
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -262,7 +261,3 @@ def _label_counts(out: Path) -> dict:
                 counts[fam][lab] = counts[fam].get(lab, 0) + 1
     return counts
 
-
-def describe(out: str | Path) -> str:
-    """A one-paragraph JSON-ish summary of a dataset folder (for logs)."""
-    return json.dumps(dataset.read_manifest(out).get("label_counts", {}))

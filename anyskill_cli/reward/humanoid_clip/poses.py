@@ -349,9 +349,9 @@ def _draw(rng: np.random.Generator, legs: str, noise: float, uniform_share: floa
         jitter[[0, 4]] *= 0.15
     pitch = _set_legs(dof, v + np.concatenate([[0], jitter]))
     # A share of body parts drawn uniformly within the joint ranges keeps odd poses in the data.
-    for names in (("right_shoulder", "right_elbow"), ("left_shoulder", "left_elbow"), ("abdomen",)):
+    for prefixes in (("right_shoulder", "right_elbow"), ("left_shoulder", "left_elbow"), ("abdomen",)):
         if rng.random() < uniform_share:
-            idx = [i for i, n in enumerate(spec.DOF_NAMES) if n.startswith(names)]
+            idx = [i for i, n in enumerate(spec.DOF_NAMES) if n.startswith(prefixes)]
             dof[idx] = rng.uniform(spec.DOF_LOWER[idx], spec.DOF_UPPER[idx])
     root = _rot("z", rng.uniform(-180, 180)) @ _rot("y", pitch + rng.normal(0, 4)) @ _rot("x", rng.normal(0, 3))
     lift = rng.uniform(0.12, 0.5) if legs == "air" else 0.0
