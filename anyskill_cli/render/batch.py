@@ -4,7 +4,8 @@ One MuJoCo model, one MjData and one offscreen context per image size, reused ac
 (creating a GL context costs about 50 ms, a frame 8-15 ms at 224 px on a 2-core CPU). Each pose
 is placed kinematically (`mj_kinematics`, no physics) and rendered with its own camera
 (`render.camera.Camera`), so N characters that live in N separate simulations share one renderer.
-Shadows and reflections are off by default: they cost about 30% per frame and an image reward
+Shadows, reflections and multisampling are off by default, and the offscreen buffer has the
+image's size: on a software rasteriser these cost more than the frame itself, and an image reward
 gains nothing from them. `model` may be changed between calls (lights, floor colour) by callers
 that randomise the scene.
 """
@@ -18,7 +19,8 @@ from anyskill_cli.render.gl import ensure_backend
 
 
 class BatchRenderer:
-    def __init__(self, width: int = 224, height: int = 224, shadows: bool = False, reflections: bool = False):
+    def __init__(self, width: int = 224, height: int = 224, shadows: bool = False, reflections: bool = False,
+                 antialias: bool = False):
         ensure_backend()
         import mujoco
 
@@ -27,9 +29,12 @@ class BatchRenderer:
         self.mujoco = mujoco
         self.width, self.height = int(width), int(height)
         self.model = mujoco.MjModel.from_xml_path(str(ASSET))
-        # The offscreen buffer must hold the image; the asset's is 1280 x 720.
-        self.model.vis.global_.offwidth = max(self.width, int(self.model.vis.global_.offwidth))
-        self.model.vis.global_.offheight = max(self.height, int(self.model.vis.global_.offheight))
+        # An offscreen buffer of the image's own size (the asset's is 1280 x 720, for videos) and no
+        # multisampling: on Mesa's software rasteriser each costs as much as the frame itself
+        # (measured at 112 px: 74 ms a frame with both, 22 ms without); an image reward needs neither.
+        self.model.vis.global_.offwidth = self.width
+        self.model.vis.global_.offheight = self.height
+        self.model.vis.quality.offsamples = 4 if antialias else 0
         self.data = mujoco.MjData(self.model)
         self.renderer = mujoco.Renderer(self.model, self.height, self.width)
         self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = bool(shadows)
