@@ -24,7 +24,9 @@ from conftest import BUNDLED, REPO
 
 # Fields a user sets only from Python, with the reason; (class name, field) -> why. An entry that
 # becomes reachable from the command line fails the test, so this list cannot go stale.
-PYTHON_ONLY: dict[tuple[str, str], str] = {}
+PYTHON_ONLY: dict[tuple[str, str], str] = {
+    ("MakeDataConfig", "progress"): "reward-model make-data --quiet turns it off",
+}
 
 # Config dataclasses that are not the config of a command, with where their fields are reached.
 NESTED: dict[str, str] = {

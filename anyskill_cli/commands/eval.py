@@ -86,7 +86,7 @@ def add_rollout_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentPars
     run.add_argument("--text", dest="texts", action="append", metavar="TEXT",
                      help="instruction of the motion-file inputs (one for all, or repeat once per motion file)")
     run.add_argument("--reward-model", dest="reward_models", action="append", metavar="NAME",
-                     help="scorer for CLIP_S (repeatable; default humanoid-clip:default and OpenCLIP ViT-B-32 when "
+                     help="scorer for CLIP_S (repeatable; without it: the offline humanoid-clip model and OpenCLIP ViT-B-32 when "
                           "its weights are here)")
     add_dataclass_flags(run, config_class(CONFIG["run"]), skip=("inputs", "texts", "reward_models"))
     run.set_defaults(func=cmd_run)
