@@ -7,13 +7,6 @@ import sys
 
 from anyskill_cli.config import add_dataclass_flags, flags_to_overrides, load_config, parse_set
 
-# The stage configs behind the subcommands that have one (read by the flag-coverage test).
-CONFIG = {
-    "make-data": "anyskill_cli.reward.humanoid_clip.make_data:MakeDataConfig",
-    "train": "anyskill_cli.reward.humanoid_clip.train:TrainConfig",
-}
-
-
 # Stage configs per action, whose every field the flags reach (tests/test_cli_config_flags.py).
 CONFIG = {"make-data": "anyskill_cli.reward.humanoid_clip.make_data:MakeDataConfig",
           "train": "anyskill_cli.reward.humanoid_clip.train:TrainConfig"}
