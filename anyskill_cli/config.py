@@ -119,7 +119,11 @@ def load_config(cls: type[T], path: str | Path | None = None, overrides: dict[st
     if path is not None:
         p = Path(path)
         data = read_toml(p, "--config")
-        for key, value in _flatten(data).items():
+        try:
+            flat = _flatten(data)
+        except AnyskillError as exc:
+            raise AnyskillError(f"{p}: {exc}") from None
+        for key, value in flat.items():
             if key not in known:
                 raise AnyskillError(f"{p}: unknown key '{key}' (known: {', '.join(sorted(known))})")
             values[key] = _coerce(key, value, known[key], str(p))
@@ -134,13 +138,20 @@ def load_config(cls: type[T], path: str | Path | None = None, overrides: dict[st
     return cfg
 
 
-def _flatten(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-    """TOML tables are sections for readability only: [ppo] lr = 1 is the key 'lr'."""
+def _flatten(data: dict[str, Any], prefix: str = "", where: dict[str, str] | None = None) -> dict[str, Any]:
+    """TOML tables are sections for readability only: [ppo] lr = 1 is the key 'lr'. A key set in two
+    sections ([ppo] lr and [discriminator] lr) is an error, not a silent overwrite."""
+    where = {} if where is None else where
     out: dict[str, Any] = {}
     for key, value in data.items():
         if isinstance(value, dict) and key not in ("categories", "overrides"):
-            out.update(_flatten(value, prefix))
+            out.update(_flatten(value, f"{prefix}[{key}] ", where))
         else:
+            section = prefix.strip() or "the top level"
+            if key in where:
+                raise AnyskillError(f"'{key}' is set in {where[key]} and again in {section}; a config key may "
+                                    "appear once (sections only group keys)")
+            where[key] = section
             out[key] = value
     return out
 

@@ -110,3 +110,16 @@ def test_resume_config_merge_lives_in_the_stage(bundled_library, tmp_path):
     assert again.max_updates == 2 and again.num_envs == cfg.num_envs and again.resume
     saved = json.loads((tmp_path / "r" / "config.json").read_text())
     assert saved["num_envs"] == cfg.num_envs
+
+
+def test_a_key_in_two_toml_sections_is_an_error_not_an_overwrite(tmp_path):
+    from anyskill_cli.config import load_config
+    from anyskill_cli.llc.config import TrainLLCConfig
+
+    f = tmp_path / "c.toml"
+    f.write_text("[ppo]\nlr = 1e-4\n[discriminator]\nlr = 3e-4\n")
+    with pytest.raises(AnyskillError, match=r"c.toml: 'lr' is set in \[ppo\] and again in \[discriminator\]"):
+        load_config(TrainLLCConfig, f)
+    for name in ("llc_cpu", "llc_paper", "llc_tiny", "hlc_cpu", "hlc_paper", "hlc_tiny"):  # the shipped ones are clean
+        cls = TrainLLCConfig if name.startswith("llc") else __import__("anyskill_cli.hlc.config", fromlist=["x"]).TrainHLCConfig
+        load_config(cls, REPO / "pipelines" / f"{name}.toml")
