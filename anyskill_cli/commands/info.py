@@ -124,5 +124,12 @@ def main(args: argparse.Namespace) -> int:
     print(f"torch on GPU    {can}")
     if pool is not None:
         pool.shutdown(wait=False)
-    print("clip weights    not used yet (train-hlc / eval are not implemented in this version)")
+    try:
+        from anyskill_cli.reward.openclip import default_weights_status
+
+        print(f"clip weights    openclip:ViT-B-32/laion2b_s34b_b79k: {default_weights_status()}")
+    except Exception as exc:  # noqa: BLE001 - info must never fail
+        print(f"clip weights    unknown ({exc})")
+    shipped = Path(__file__).resolve().parent.parent / "data" / "humanoid_clip"
+    print(f"offline scorer  humanoid-clip:default: {'shipped' if shipped.is_dir() else 'missing from this installation'}")
     return 0

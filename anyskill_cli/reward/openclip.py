@@ -90,6 +90,25 @@ def find_weights(model: str, pretrained: str) -> tuple[Path | None, list[str]]:
     return None, looked
 
 
+DEFAULT_HUB = "laion/CLIP-ViT-B-32-laion2B-s34B-b79K"  # where OpenCLIP's table puts the default's weights
+
+
+def default_weights_status() -> str:
+    """Where the default scorer's weights are, or that they are missing: file system only, no
+    OpenCLIP import (for `anyskill info`)."""
+    explicit = os.environ.get("ANYSKILL_CLIP_WEIGHTS")
+    if explicit:
+        return f"{explicit} (ANYSKILL_CLIP_WEIGHTS)" + ("" if Path(explicit).is_file() else ": missing")
+    org, name = DEFAULT_HUB.split("/")
+    for d in _cache_dirs():
+        for f in WEIGHT_FILES:
+            hits = sorted((d / f"models--{org}--{name}").glob(f"snapshots/*/{f}"))
+            if hits:
+                return str(hits[-1])
+    return ("missing (pass --clip-weights PATH, or use --reward-model humanoid-clip:default, which ships "
+            "with anyskill)")
+
+
 def _file_hash(path: Path, limit: int = 1 << 24) -> str:
     """sha256 of the first 16 MiB and the size: identifies a weights file in milliseconds."""
     h = hashlib.sha256()
