@@ -74,11 +74,19 @@ def _scorer_rates(name: str, n: int, frames) -> dict | None:
     return out
 
 
-def _e2e(llc: str, scorer: str, n: int, every: bool, updates: int, tmp: Path) -> float:
+def _bundled_library(tmp: Path) -> str:
+    from anyskill_cli.stages.retarget import RetargetConfig, run
+
+    root = Path(__file__).resolve().parents[2]
+    run(RetargetConfig(inputs=[str(root / "motions" / "default")], out=str(tmp / "motions")), progress=False)
+    return str(tmp / "motions")
+
+
+def _e2e(llc: str, scorer: str, n: int, every: bool, updates: int, tmp: Path, motions: str) -> float:
     from anyskill_cli.hlc.config import TrainHLCConfig
     from anyskill_cli.stages.train_hlc import run
 
-    cfg = TrainHLCConfig(llc=llc, texts=["raise both arms above the head"], reward_model=scorer, num_envs=n,
+    cfg = TrainHLCConfig(llc=llc, texts=["raise both arms above the head"], reward_model=scorer, num_envs=n, motions=motions,
                          horizon=4, epochs=2, minibatch=max(8, n), max_updates=updates, play=False, progress=False,
                          render_every_llc_step=every, out=str(tmp / f"hlc_{n}_{int(every)}"), env_num_threads=0,
                          latent_bank=16, actor_hidden=[1024, 512], critic_hidden=[1024, 512], checkpoint_every=1000)
@@ -129,6 +137,7 @@ def run(args: argparse.Namespace) -> dict:
     e2e = []
     with tempfile.TemporaryDirectory() as tmp:
         llc = args.llc or _untrained_llc(Path(tmp))
+        motions = _bundled_library(Path(tmp))
         from anyskill_cli.errors import AnyskillError
         from anyskill_cli.reward.base import load_scorer
 
@@ -139,7 +148,7 @@ def run(args: argparse.Namespace) -> dict:
             scorer = "openclip-random:anyskill-tiny"
         for n in [int(x) for x in args.envs.split(",") if x.strip()]:
             for every in (False, True):
-                rate = _e2e(llc, scorer, n, every, args.updates, Path(tmp))
+                rate = _e2e(llc, scorer, n, every, args.updates, Path(tmp), motions)
                 e2e.append({"envs": n, "render_every_llc_step": every, "control_steps_per_s": round(rate, 1)})
                 print(f"  end to end ({scorer}) N={n:4d} render {'every LLC step ' if every else 'per HLC step   '}"
                       f"{rate:8.1f} control steps/s")

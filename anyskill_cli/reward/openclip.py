@@ -50,6 +50,17 @@ def preprocess(images: np.ndarray, size: int, mean=CLIP_MEAN, std=CLIP_STD):
     return (x - m) / sd
 
 
+def cpu_has_bf16() -> bool:
+    """Whether the CPU computes bf16 natively (AVX512-BF16 or AMX). Without it bf16 autocast is
+    emulated and slower than fp32 (measured on an AVX-512 CPU without it: ViT-B-32 at 1.9 img/s
+    in bf16 against 6.7 in fp32; with it, about 3x faster than fp32)."""
+    try:
+        flags = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return False
+    return "avx512_bf16" in flags or "amx_bf16" in flags
+
+
 def _cache_dirs() -> list[Path]:
     home = Path.home()
     dirs = [Path(os.environ["HF_HUB_CACHE"])] if os.environ.get("HF_HUB_CACHE") else []
@@ -136,9 +147,8 @@ class OpenCLIPScorer:
         mean = getattr(model.visual, "image_mean", None) or CLIP_MEAN
         std = getattr(model.visual, "image_std", None) or CLIP_STD
         self.mean, self.std = tuple(mean), tuple(std)
-        # bf16 autocast: 3x the fp32 image rate on a 2-core CPU (docs/method.md section 9).
         if precision == "auto":
-            precision = "fp16" if device.startswith("cuda") else "bf16"
+            precision = "fp16" if device.startswith("cuda") else ("bf16" if cpu_has_bf16() else "fp32")
         self.precision = precision
         self._torch = torch
 
