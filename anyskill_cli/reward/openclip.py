@@ -70,6 +70,20 @@ def _cache_dirs() -> list[Path]:
     return dirs
 
 
+def _hub_weights(d: Path, hub: str, looked: list[str]) -> Path | None:
+    """The newest OpenCLIP weights file of Hugging Face repo `hub` ("org/name") in cache folder `d`."""
+    if "/" not in hub:
+        return None
+    org, name = hub.split("/", 1)
+    repo = d / f"models--{org}--{name}"
+    looked.append(str(repo))
+    for f in WEIGHT_FILES:
+        hits = sorted(repo.glob(f"snapshots/*/{f}"))
+        if hits:
+            return hits[-1]
+    return None
+
+
 def find_weights(model: str, pretrained: str) -> tuple[Path | None, list[str]]:
     """The local weights file of OpenCLIP's (model, pretrained) and the places looked at."""
     looked: list[str] = []
@@ -86,14 +100,9 @@ def find_weights(model: str, pretrained: str) -> tuple[Path | None, list[str]]:
     hub = (cfg.get("hf_hub") or "").strip("/")
     url_name = Path(cfg.get("url") or "").name
     for d in _cache_dirs():
-        if hub:
-            repo = d / ("models--" + hub.split("/")[0] + "--" + hub.split("/")[1]) if "/" in hub else None
-            if repo is not None:
-                looked.append(str(repo))
-                for name in WEIGHT_FILES:
-                    hits = sorted(repo.glob(f"snapshots/*/{name}"))
-                    if hits:
-                        return hits[-1], looked
+        hit = _hub_weights(d, hub, looked) if hub else None
+        if hit is not None:
+            return hit, looked
         if url_name:
             looked.append(str(d / url_name))
             if (d / url_name).is_file():
@@ -110,12 +119,10 @@ def default_weights_status() -> str:
     explicit = os.environ.get("ANYSKILL_CLIP_WEIGHTS")
     if explicit:
         return f"{explicit} (ANYSKILL_CLIP_WEIGHTS)" + ("" if Path(explicit).is_file() else ": missing")
-    org, name = DEFAULT_HUB.split("/")
     for d in _cache_dirs():
-        for f in WEIGHT_FILES:
-            hits = sorted((d / f"models--{org}--{name}").glob(f"snapshots/*/{f}"))
-            if hits:
-                return str(hits[-1])
+        hit = _hub_weights(d, DEFAULT_HUB, [])
+        if hit is not None:
+            return str(hit)
     return ("missing (pass --clip-weights PATH, or use --reward-model humanoid-clip:default, which ships "
             "with anyskill)")
 
@@ -141,8 +148,7 @@ class OpenCLIPScorer:
         self.device = device
         size = model.visual.image_size
         self.image_size = int(size[0] if isinstance(size, (tuple, list)) else size)
-        self.feature_dim = int(model.text_projection.shape[1]) if hasattr(model, "text_projection") and \
-            model.text_projection is not None else int(self.encode_texts(["a"]).shape[1])
+        self.feature_dim = int(model.text_projection.shape[1])
         self.max_tokens = int(getattr(tokenizer, "context_length", 77))
         mean = getattr(model.visual, "image_mean", None) or CLIP_MEAN
         std = getattr(model.visual, "image_std", None) or CLIP_STD
