@@ -29,20 +29,20 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _untrained_llc(tmp: Path) -> str:
+    """A train-llc checkpoint with llc_cpu.toml's network sizes and no training (it costs what a trained one does)."""
     import dataclasses
 
+    import torch
+
     from anyskill_cli.config import load_config
+    from anyskill_cli.envs import EnvConfig, make_env
+    from anyskill_cli.llc.buffers import DemoTable
     from anyskill_cli.llc.config import TrainLLCConfig
     from anyskill_cli.llc.trainer import Trainer
     from anyskill_cli.stages.train_llc import save_checkpoint
 
     root = Path(__file__).resolve().parents[2]
     cfg = load_config(TrainLLCConfig, root / "pipelines" / "llc_cpu.toml", {"num_envs": 2, "env_num_threads": 1})
-    from anyskill_cli.llc.buffers import DemoTable
-    import torch
-
-    from anyskill_cli.envs import EnvConfig, make_env
-
     env = make_env(EnvConfig(num_envs=2, num_threads=1, init_ref_prob=0.0, init_fall_prob=0.0))
     table = DemoTable([torch.zeros(90, env.amp_dim)], torch.ones(1), ["none"])
     trainer = Trainer(dataclasses.replace(cfg, demo_buffer_size=64, replay_buffer_size=64), env, table)
@@ -109,26 +109,14 @@ def run(args: argparse.Namespace) -> dict:
     from anyskill_cli.render.batch import BatchRenderer
     from anyskill_cli.render.camera import Camera
 
-    rng = np.random.default_rng(0)
-
-    def poses(n: int) -> np.ndarray:
-        q = np.zeros((n, 35))
-        q[:, 2], q[:, 3] = 0.89, 1.0
-        q[:, 7:] = rng.uniform(-0.4, 0.4, (n, 28))
-        return q
+    from anyskill_cli.bench.render import measure, poses
 
     def frames(size: int, n: int) -> np.ndarray:
         with BatchRenderer(size, size) as r:
             return r.render(poses(n), Camera.hlc())
 
     print(f"train-hlc throughput ({backend}, {os.cpu_count()} cpus; load average {os.getloadavg()[0]:.1f})")
-    render = {}
-    for size in (224, 128, 64):
-        with BatchRenderer(size, size) as r:
-            r.render(poses(2), Camera.hlc())
-            t0 = time.perf_counter()
-            r.render(poses(args.images), Camera.hlc())
-            render[size] = round(args.images / (time.perf_counter() - t0), 1)
+    render = {size: round(measure(size, args.images, 1, False), 1) for size in (224, 128, 64)}
     print("  render frames/s: " + ", ".join(f"{k} px {v}" for k, v in render.items()))
     scorers = [r for r in (_scorer_rates(s.strip(), args.images, frames) for s in args.scorers.split(",") if s.strip()) if r]
     for r in scorers:

@@ -1,8 +1,8 @@
 """Batched offscreen rendering: frames per second at a given size (default 224 x 224, the CLIP input).
 
-Renders N poses of the bundled walk-like random poses (random hinge angles within +-0.3 rad) per
-call with the HLC camera, with shadows and reflections off (the default) and on, and prints frames/s
-for each, side by side in one run. Rendering cost hardly depends on N: it is per frame.
+Renders N standing poses with random hinge angles (within +-0.3 rad) per call with the HLC camera,
+plainly (the default) and with shadows, reflections and multisampling on, and prints frames/s for
+each, side by side in one run. Rendering cost hardly depends on N: it is per frame.
 """
 
 from __future__ import annotations
@@ -17,17 +17,23 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--calls", type=int, default=8, help="render calls per setting")
 
 
-def measure(size: int, batch: int, calls: int, shadows: bool) -> float:
+def poses(n: int, seed: int = 0):
+    """(n, 35) standing characters with random hinge angles within +-0.3 rad."""
     import numpy as np
 
+    q = np.zeros((n, 35))
+    q[:, 2], q[:, 3] = 0.89, 1.0
+    q[:, 7:] = np.random.default_rng(seed).uniform(-0.3, 0.3, (n, 28))
+    return q
+
+
+def measure(size: int, batch: int, calls: int, shadows: bool) -> float:
+    """Frames per second of `calls` batched render calls of `batch` poses at size x size."""
     from anyskill_cli.render.batch import BatchRenderer
     from anyskill_cli.render.camera import Camera
 
-    rng = np.random.default_rng(0)
-    q = np.zeros((batch, 35))
-    q[:, 2], q[:, 3] = 0.89, 1.0
-    q[:, 7:] = rng.uniform(-0.3, 0.3, (batch, 28))
-    with BatchRenderer(size, size, shadows=shadows, reflections=shadows) as r:
+    q = poses(batch)
+    with BatchRenderer(size, size, shadows=shadows, reflections=shadows, antialias=shadows) as r:
         r.render(q[:2], Camera.hlc())  # warm-up: context and textures
         t0 = time.perf_counter()
         for _ in range(calls):
@@ -44,6 +50,6 @@ def run(args: argparse.Namespace) -> dict:
     plain = measure(args.size, args.batch, args.calls, False)
     shaded = measure(args.size, args.batch, args.calls, True)
     print(f"offscreen rendering ({backend}, {os.cpu_count()} cpus), {args.size} x {args.size}, batch {args.batch}")
-    print(f"  shadows/reflections off: {plain:7.1f} frames/s")
-    print(f"  shadows/reflections on:  {shaded:7.1f} frames/s  (off is {plain / shaded:.2f}x)")
+    print(f"  plain (default):                          {plain:7.1f} frames/s")
+    print(f"  shadows, reflections and multisampling on: {shaded:7.1f} frames/s  (plain is {plain / shaded:.2f}x)")
     return {"render": {"size": args.size, "backend": backend, "fps": round(plain, 1), "fps_shadows": round(shaded, 1)}}

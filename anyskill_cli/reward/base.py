@@ -91,7 +91,5 @@ def check_texts(scorer: Scorer, texts: list[str], flag: str = "--text") -> None:
 
 def unit_rows(x):
     """L2-normalise the rows of a torch tensor (float32)."""
-    import torch
-
     x = x.float()
     return x / x.norm(dim=-1, keepdim=True).clamp(min=1e-12)

@@ -150,12 +150,12 @@ def run(cfg: EvalConfig) -> EvalResult:
 
     ensure_backend()
     from anyskill_cli.eval import metrics as M
-    from anyskill_cli.eval.pose_checks import body_positions, pose_checks
+    from anyskill_cli.eval.pose_checks import pose_checks
     from anyskill_cli.envs.observations import body_state
     from anyskill_cli.render.batch import BatchRenderer
     from anyskill_cli.render.camera import Camera
     from anyskill_cli.runs.rundir import code_version
-    from anyskill_cli.stages.play_hlc import _captioned_video
+    from anyskill_cli.stages.play_hlc import captioned_video
     from anyskill_cli.stages.play_llc import safe_name
 
     methods = _check(cfg)
@@ -170,6 +170,8 @@ def run(cfg: EvalConfig) -> EvalResult:
     rows, videos, jobs = [], [], []
     video_dir = Path(cfg.export_videos) if cfg.export_videos else None
     writer = ThreadPoolExecutor(max_workers=1)  # videos are written off the scoring loop
+    renderers = {s.image_size: BatchRenderer(s.image_size, s.image_size) for s in scorers}  # one GL context per size
+    text_feats = {s.name: s.encode_texts(eval_set).numpy() for s in scorers}  # the same set for every method
     try:
         for idx, (path, kind, text) in enumerate(methods):
             qpos, fallen, fps = _trajectory(path, kind, cfg)
@@ -189,26 +191,26 @@ def run(cfg: EvalConfig) -> EvalResult:
             groups = np.broadcast_to(np.arange(e), sel.shape[:2]).reshape(-1)
             row["scores"] = {}
             for s in scorers:
-                with BatchRenderer(s.image_size, s.image_size) as r:
-                    feats = s.encode_images(r.render(sel.reshape(-1, 35), Camera.hlc())).numpy()
-                text_feats = s.encode_texts(eval_set).numpy()
-                cos = M.cosines(feats, text_feats[eval_set.index(text)])
+                feats = s.encode_images(renderers[s.image_size].render(sel.reshape(-1, 35), Camera.hlc())).numpy()
+                cos = M.cosines(feats, text_feats[s.name][eval_set.index(text)])
                 lo, hi = M.bootstrap_ci(100.0 * cos, groups=groups, seed=cfg.seed)
                 row["scores"][s.name] = {
                     "clip_s": 100.0 * float(cos.mean()), "ci95": [lo, hi], "is_random": bool(s.is_random),
                     "frame_quantiles": [100.0 * float(q) for q in np.quantile(cos, [0.05, 0.25, 0.5, 0.75, 0.95])],
-                    "retrieval": M.text_retrieval(feats, text_feats, eval_set.index(text)),
+                    "retrieval": M.text_retrieval(feats, text_feats[s.name], eval_set.index(text)),
                     "retrieval_chance": 1.0 / len(eval_set)}
             if video_dir is not None and len(jobs) < cfg.max_videos:
                 video_dir.mkdir(parents=True, exist_ok=True)
                 vpath = video_dir / f"{name}_{safe_name(text)[:40]}.mp4"
-                jobs.append(writer.submit(_captioned_video, qpos[:, 0], text, vpath, fps, 480, 360))
+                jobs.append(writer.submit(captioned_video, qpos[:, 0], text, vpath, fps, 480, 360))
                 videos.append({"path": str(vpath), "method": name, "text": text})
             rows.append(row)
         for j in jobs:
             j.result()
     finally:
         writer.shutdown(wait=True)
+        for r in renderers.values():
+            r.close()
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     if video_dir is not None:

@@ -77,7 +77,7 @@ def rollout_hlc(hlc: Any, llc: Any, env: Any, steps: int, llc_steps: int, text_i
     return rollout(env, act, steps * llc_steps)
 
 
-def _captioned_video(qpos: Any, text: str, path: Path, fps: float, width: int, height: int) -> Path:
+def captioned_video(qpos: Any, text: str, path: Path, fps: float, width: int, height: int) -> Path:
     import cv2
 
     from anyskill_cli.render.playback import HumanoidRenderer
@@ -165,7 +165,7 @@ def run(cfg: PlayHLCConfig, scorer: Any = None, llc: Any = None) -> PlayHLCResul
             from anyskill_cli.render.playback import render_sheet
 
             for i in range(min(cfg.episodes, cfg.max_videos)):
-                videos.append(str(_captioned_video(traj.qpos[:, i], text, folder / f"episode_{i:02d}_{safe_name(text)[:40]}.mp4",
+                videos.append(str(captioned_video(traj.qpos[:, i], text, folder / f"episode_{i:02d}_{safe_name(text)[:40]}.mp4",
                                                    fps, cfg.width, cfg.height)))
             render_sheet([traj.qpos[:, i] for i in range(min(cfg.episodes, 4))], fps, folder / "sheet.png",
                          frames=8, size=200, labels=[f"{which} ep{i}: {text}" for i in range(min(cfg.episodes, 4))])

@@ -100,17 +100,13 @@ def load_reward_model(cfg: TrainHLCConfig, device: str) -> Any:
 
 
 def latent_bank(llc: Any, cfg: TrainHLCConfig, control_dt: float, gen: torch.Generator) -> torch.Tensor:
-    """`cfg.latent_bank` encodings of random 2-s windows of the controller's motion library (K, Z);
-    the shipped controller carries its own bank."""
+    """`cfg.latent_bank` encodings of random 2-s windows of the controller's motion library (K, Z)."""
     from anyskill_cli.envs.interface import ENC_FRAMES
     from anyskill_cli.llc.setup import build_demo_table
     from anyskill_cli.motion.library import MotionLibrary
 
-    stored = llc.meta.get("latent_bank_path")
     motions = cfg.motions or llc.config.get("motions", "")
     if not motions or not Path(motions, "library.toml").is_file():
-        if stored:
-            return torch.load(stored, weights_only=True)[: cfg.latent_bank]
         raise AnyskillError(f"--motions: the controller's motion library {motions or '(none recorded)'} is not here; "
                             "pass --motions DIR (the library it was trained on) for the latent bank")
     table = build_demo_table(MotionLibrary.load(motions), control_dt)
@@ -132,17 +128,27 @@ def make_hlc_env(llc: Any, cfg: TrainHLCConfig, num_envs: int | None = None, see
     return make_llc_env(tcfg, None, num_envs=num_envs or cfg.num_envs, terminate=False, random_heading=False)
 
 
-def check_resume(meta: dict[str, Any], llc: Any, scorer: Any) -> None:
+def provenance(llc: Any, scorer: Any, texts: list[str], weights: list[float], image_size: int) -> dict[str, Any]:
+    """What a checkpoint records about how it was trained: texts, controller and scorer (hashed once)."""
+    return {"texts": texts, "text_weights": weights,
+            "llc": {"path": str(llc.path), "hash": file_hash(llc.path)},
+            "reward_model": {"name": scorer.name, "version": scorer.version, "is_random": bool(scorer.is_random),
+                             "image_size": int(image_size)}}
+
+
+def check_resume(meta: dict[str, Any], made_with: dict[str, Any]) -> None:
+    """A resumed run must use the controller and the scorer it was trained with."""
     saved_llc, saved_rm = meta.get("llc", {}), meta.get("reward_model", {})
-    if saved_llc.get("hash") and saved_llc["hash"] != file_hash(llc.path):
+    llc, rm = made_with["llc"], made_with["reward_model"]
+    if saved_llc.get("hash") and saved_llc["hash"] != llc["hash"]:
         raise AnyskillError(f"--resume: the run was trained with the controller {saved_llc.get('path')} "
-                            f"(hash {saved_llc['hash']}), and {llc.path} differs; resume with that controller")
-    if saved_rm.get("version") and (saved_rm.get("name"), saved_rm.get("version")) != (scorer.name, scorer.version):
+                            f"(hash {saved_llc['hash']}), and {llc['path']} differs; resume with that controller")
+    if saved_rm.get("version") and (saved_rm.get("name"), saved_rm.get("version")) != (rm["name"], rm["version"]):
         raise AnyskillError(f"--resume: the run was trained with the reward model {saved_rm.get('name')} "
-                            f"({saved_rm.get('version')}), not {scorer.name} ({scorer.version}); start a new run")
+                            f"({saved_rm.get('version')}), not {rm['name']} ({rm['version']}); start a new run")
 
 
-def save_checkpoint(trainer: Any, run_dir: Path, name: str, full: bool, weights: list[float]) -> Path:
+def save_checkpoint(trainer: Any, run_dir: Path, name: str, full: bool, made_with: dict[str, Any]) -> Path:
     from anyskill_cli.runs import checkpoint
     from anyskill_cli.runs.rundir import code_version
 
@@ -152,13 +158,8 @@ def save_checkpoint(trainer: Any, run_dir: Path, name: str, full: bool, weights:
         tensors = {"networks": {k: m.state_dict() for k, m in trainer.networks().items()},
                    "normalizers": {k: m.state_dict() for k, m in trainer.normalizers().items()},
                    "text_features": trainer.text_feat, "latent_bank": trainer.bank}
-    s = trainer.scorer
     meta = {"kind": "resumable" if full else "policy", "arch": trainer.arch(), "config": dataclasses.asdict(trainer.cfg),
-            "counters": dict(trainer.counters), "code_version": code_version(),
-            "texts": trainer.texts, "text_weights": weights,
-            "llc": {"path": str(trainer.llc.path), "hash": file_hash(trainer.llc.path)},
-            "reward_model": {"name": s.name, "version": s.version, "is_random": bool(s.is_random),
-                             "image_size": int(trainer.renderer.width)},
+            "counters": dict(trainer.counters), "code_version": code_version(), **made_with,
             "env": {"obs_dim": trainer.env.obs_dim, "control_dt": float(trainer.env.control_dt)}}
     return checkpoint.save(run_dir / "checkpoints" / name, tensors, meta, "hlc")
 
@@ -206,12 +207,13 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
     llc = load_llc(cfg.llc, device)
     scorer = load_reward_model(cfg, device)
     check_texts(scorer, texts)
+    size = cfg.image_size or scorer.image_size
+    made_with = provenance(llc, scorer, texts, weights, size)
     if resume_meta is not None:
-        check_resume(resume_meta, llc, scorer)
+        check_resume(resume_meta, made_with)
     if scorer.is_random:
         print(f"train-hlc: {scorer.name} has RANDOM weights (tests and benchmarks only): its rewards mean nothing",
               file=sys.stderr)
-    size = cfg.image_size or scorer.image_size
     env = make_hlc_env(llc, cfg)
     renderer = None
     try:
@@ -224,7 +226,7 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
             exact = trainer.load_state_dict(resume_state)
         rundir.create(run_dir, cfg.overwrite, resume_dir is not None and run_dir.resolve() == resume_dir.resolve())
         rundir.write_run_files(run_dir, dataclasses.asdict(cfg), argv, cfg.seed)
-        save = lambda name, full: save_checkpoint(trainer, run_dir, name, full, weights)  # noqa: E731
+        save = lambda name, full: save_checkpoint(trainer, run_dir, name, full, made_with)  # noqa: E731
         keeper = _KeepBest(trainer, lambda: save("best", False))
         outcome = train_loop("train-hlc", keeper, run_dir, LoopSettings.from_config(cfg), save, PANELS,
                              lambda m: f"upd {trainer.counters['update']} sim {m.get('similarity/mean', 0):.3f}")
