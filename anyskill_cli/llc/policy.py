@@ -30,7 +30,7 @@ def resolve_llc(path: str | Path) -> Path:
     if str(path) == "default":
         ckpt = DEFAULT_DIR / "policy.pt"
         if not ckpt.is_file():
-            raise AnyskillError(f"--llc default: this installation has no shipped controller ({ckpt} is missing); "
+            raise AnyskillError(f"'default': this installation has no shipped controller ({ckpt} is missing); "
                                 "train one with `anyskill train-llc` and pass its run directory")
         return ckpt
     return resolve(path, "llc")

@@ -67,8 +67,11 @@ def _input_kind(path: Path) -> str:
         schema = json.loads((path / "checkpoints" / "latest.json").read_text()).get("schema", "")
         if schema.startswith("anyskill.hlc_checkpoint"):
             return "hlc"
-        raise AnyskillError(f"{path}: a {schema.split('.')[-1].split('_')[0]} run; eval takes train-hlc runs and "
-                            "motion files (evaluate a low-level controller with `anyskill play-llc`)")
+        from anyskill_cli.runs.checkpoint import KINDS
+
+        maker = next((m for s, m in KINDS.values() if s == schema), "another tool")
+        raise AnyskillError(f"{path}: a run made by `{maker}`; eval takes train-hlc runs and motion files "
+                            "(evaluate a low-level controller with `anyskill play-llc`)")
     raise AnyskillError(f"{path}: not a train-hlc run folder or a motion file (.npz); check the path")
 
 
