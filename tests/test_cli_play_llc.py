@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import io
+import json
 import re
 import sys
 from pathlib import Path
@@ -48,6 +49,13 @@ def test_play_llc_writes_what_help_names_and_shows_video_progress(tiny_run, bund
     assert "OUT/NN_<clip>.mp4" in help_text
     for name in ("sheet.png", "eval_info.json"):
         assert name in written and f"OUT/{name}" in help_text
+    per_clip = json.loads((out / "eval_info.json").read_text())["per_clip"]
+    for name, c in per_clip.items():  # motion fidelity beside retrieval and hand speed (eval.fidelity)
+        assert c["pose_error"] >= 0.0, name
+        assert (c["root_speed_ratio"] is None) == (c["root_speed_clip"] <= 0.2), name
+    assert per_clip["wave"]["joint_speed_ratio"] >= 0.0 and per_clip["idle"]["joint_speed_ratio"] is None
+    assert per_clip["squat"]["pelvis_range_ratio"] is not None and per_clip["wave"]["pelvis_range_ratio"] is None
+    assert "pose error" in capsys.readouterr().out
     bars = terminal.getvalue()
     assert "play-llc [" in bars  # the rollout
     assert re.search(r"videos \[#+\] 100\.0%", bars), bars  # the rendering, which is most of the time

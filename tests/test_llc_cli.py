@@ -92,6 +92,7 @@ def test_snapshots_are_judged_by_the_last_discriminator(small_library, tmp_path,
     for r in rows:
         assert r["judge/reward"] >= 0.0 and 0.0 <= r["judge/upright"] <= 1.0 and 0.0 <= r["judge/fell"] <= 1.0
         assert len(r["per_clip"]) == 3 and r["judge/hand_speed_ratio"] >= 0.0
+        assert r["judge/pose_error"] > 0.0 and all("root_speed_ratio" in c for c in r["per_clip"].values())
     assert len({r["judge/reward"] for r in rows}) == 3  # different policies, different scores
     assert (out / "judge.png").is_file()
     assert "judged by the discriminator of update 2 (latest.pt)" in capsys.readouterr().out

@@ -18,7 +18,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
         help="roll out a trained low-level controller under each clip's latent: videos + latent retrieval",
         description="For every clip k: z = E(window of clip k), roll the policy out with z held, encode the "
         "rollout's own 2-s windows and report how often the nearest demo encoding belongs to clip k (retrieval "
-        "accuracy; chance is 1/number of clips). Writes OUT/NN_<clip>.mp4 (NN: the clip's index in the library, "
+        "accuracy; chance is 1/number of clips), and how closely the rollouts perform the clip: DTW-aligned "
+        "body-position error (m) and the rollouts' joint speed, root speed (clips that travel) and pelvis height "
+        "range (clips that go down) as multiples of the clip's. Writes OUT/NN_<clip>.mp4 (NN: the clip's index in the library, "
         "at most --max-videos), OUT/sheet.png (reference and policy frames per clip) and OUT/eval_info.json; "
         "OUT defaults to RUN_DIR/play. On a CPU the videos take most of the time (a progress bar shows them). "
         "With --snapshots: roll out every policy snapshot the same way and score all of them with the run's last "

@@ -10,8 +10,10 @@ Every 10-frame window after the first 10 steps is scored by the same judge, the 
 discriminator with that checkpoint's encoder latent of the clip, through the training reward
 r = -log(1 - sigmoid(D)) * disc_reward_scale. Per snapshot: the judge's mean reward (overall and per
 clip), the share of env-steps on which the env's fall rule does not hold, the share of envs that fell,
-the latent retrieval accuracy of play-llc (the snapshot's own encoder), and the rollouts' hand
-speed as a share of each clip's own (mean over clips; 0 for a policy that only holds poses).
+the latent retrieval accuracy of play-llc (the snapshot's own encoder), the rollouts' hand
+speed as a share of each clip's own (mean over clips; 0 for a policy that only holds poses), and
+play-llc's DTW pose error and joint-speed ratio (`eval.fidelity`, mean over clips; per clip also the
+root-speed and pelvis-range ratios).
 """
 
 from __future__ import annotations
@@ -22,7 +24,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-PANELS = ("judge/reward", "judge/upright", "judge/fell", "judge/retrieval", "judge/hand_speed_ratio")
+PANELS = ("judge/reward", "judge/upright", "judge/fell", "judge/retrieval", "judge/hand_speed_ratio",
+          "judge/pose_error", "judge/joint_speed_ratio")
 
 
 @dataclass
@@ -37,14 +40,20 @@ class JudgeResult:
         lines = [f"play-llc --snapshots: {len(self.rows)} snapshots judged by the discriminator of update "
                  f"{self.judge_update} ({self.judge.name})"]
         lines.append(f"  {'update':>7} {'steps':>10} {'reward':>8} {'upright':>8} {'fell':>6} {'retrieval':>9} "
-                     f"{'hand speed':>10}")
+                     f"{'hand speed':>10} {'pose err':>8} {'joint speed':>11}")
         for r in self.rows:
             lines.append(f"  {r['update']:7d} {r['steps']:10d} {r['judge/reward']:8.3f} {r['judge/upright']:8.2f} "
-                         f"{r['judge/fell']:6.2f} {r['judge/retrieval']:9.2f} {r['judge/hand_speed_ratio']:10.2f}")
-        lines.append("  (hand speed: the rollouts' as a share of the clip's own, mean over clips)")
+                         f"{r['judge/fell']:6.2f} {r['judge/retrieval']:9.2f} {r['judge/hand_speed_ratio']:10.2f}"
+                         f" {r['judge/pose_error']:8.3f} {none_dash(r['judge/joint_speed_ratio']):>11}")
+        lines.append("  (hand and joint speed: the rollouts' as a share of the clip's own; pose error: DTW-aligned "
+                     "body positions, m; means over clips)")
         lines.append(f"  table: {self.out / 'judge.jsonl'}")
         lines.append(f"  plot:  {self.plot}")
         return "\n".join(lines)
+
+
+def none_dash(x: float | None) -> str:
+    return "-" if x is None else f"{x:.2f}"
 
 
 def snapshot_paths(latest: Path) -> list[Path]:
@@ -64,6 +73,7 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
     from anyskill_cli.envs.interface import DISC_FRAMES, ENC_FRAMES
     from anyskill_cli.envs.observations import AMP_HANDS
     from anyskill_cli.errors import AnyskillError
+    from anyskill_cli.eval.fidelity import clip_fidelity, clip_qpos
     from anyskill_cli.eval.rollout import latent_policy, rollout
     from anyskill_cli.llc import losses as L
     from anyskill_cli.llc.evaluation import Retrieval, clip_encodings, clip_hand_speeds, clip_latents, hand_speed
@@ -103,6 +113,7 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
             if table is None:
                 table = build_demo_table(lib, float(env.control_dt))
                 clip_speed = clip_hand_speeds(table, float(env.control_dt))
+                references = clip_qpos(lib, float(env.control_dt))
                 judge_z = clip_latents(clip_encodings(final, table, cfg.stride))[env_clip]
             retrieval = Retrieval(clip_encodings(policy, table, cfg.stride))
             z = clip_latents(retrieval.encodings)[env_clip]
@@ -118,7 +129,7 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
                     retrieval.add(policy.encode(obs["amp_hist60"]).cpu(), env_clip)
 
             try:
-                traj = rollout(env, latent_policy(policy, z), cfg.steps, record_qpos=False, on_step=score, progress=bar)
+                traj = rollout(env, latent_policy(policy, z), cfg.steps, on_step=score, progress=bar)
             finally:
                 env.close()
             counters = policy.meta.get("counters", {})
@@ -130,6 +141,8 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
             hands = traj.amp[..., AMP_HANDS]
             speed_ratio = [hand_speed(hands[:, env_clip.numpy() == k], dt) / max(clip_speed[k], 1e-6)
                            for k in range(k_clips)]
+            fidelity = [clip_fidelity(traj.qpos[:, env_clip.numpy() == k], references[k], dt) for k in range(k_clips)]
+            joint_ratios = [f["joint_speed_ratio"] for f in fidelity if f["joint_speed_ratio"] is not None]
             rows.append({
                 "update": int(counters.get("update", 0)), "steps": int(counters.get("steps", 0)),
                 "checkpoint": str(path),
@@ -138,10 +151,12 @@ def judge_snapshots(cfg: Any) -> JudgeResult:
                 "judge/fell": float(traj.fell.mean()),
                 "judge/retrieval": retrieval.overall()["accuracy"],
                 "judge/hand_speed_ratio": float(np.mean(speed_ratio)),
+                "judge/pose_error": float(np.mean([f["pose_error"] for f in fidelity])),
+                "judge/joint_speed_ratio": float(np.mean(joint_ratios)) if joint_ratios else None,
                 "per_clip": {name: {"reward": clip_reward[k], "upright": float(upright[k]),
                                     "fell": float(fell_clip[k]),
                                     "retrieval": clip_retrieval[name]["accuracy"],
-                                    "hand_speed_ratio": speed_ratio[k]}
+                                    "hand_speed_ratio": speed_ratio[k], **fidelity[k]}
                              for k, name in enumerate(lib.names)},
             })
     table_path = out / "judge.jsonl"

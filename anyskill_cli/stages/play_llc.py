@@ -4,7 +4,9 @@ For clip k: z_k = normalise(mean of E(every 2-s window of clip k)); `envs_per_cl
 from the standing pose and act deterministically with z_k held (`eval.rollout`). Every `stride`
 steps, once an env has 60 frames of its own motion, its window is encoded and matched to the
 nearest demo window encoding (`llc.evaluation.Retrieval`). Falls are the env's own rule, hand
-speed compares the rollouts' motion with the clip's. One video per clip shows the first of its envs.
+speed compares the rollouts' motion with the clip's, and `eval.fidelity` measures how closely they
+perform it: DTW-aligned body-position error, and joint-speed, root-speed and pelvis-range ratios
+for the clips that move, travel or go down. One video per clip shows the first of its envs.
 """
 
 from __future__ import annotations
@@ -51,11 +53,21 @@ class PlayLLCResult:
             lines.append(f"  {name[:40]:40s} acc {c['accuracy']:.2f}  cos own {c['cos_own']:.2f} / other {c['cos_other']:.2f}"
                          f"  fell {c['falls']}/{self.info['envs_per_clip']}"
                          f"  hand speed {c['hand_speed']:.2f} m/s (clip {c['hand_speed_clip']:.2f})")
+            lines.append(f"  {'':40s} pose error {c['pose_error']:.3f} m (DTW)  joint speed {ratio(c['joint_speed_ratio'])}"
+                         f" (clip {c['joint_speed_clip']:.2f} rad/s)"
+                         f"  root speed {ratio(c['root_speed_ratio'])} (clip {c['root_speed_clip']:.2f} m/s)"
+                         f"  pelvis range {ratio(c['pelvis_range_ratio'])} (clip {c['pelvis_range_clip']:.2f} m)")
+        lines.append("  (x: the rollouts' as a multiple of the clip's; '-': the clip does not move, travel or go down)")
         lines.append(f"  videos: {len(self.videos)} in {self.out}" if self.videos else "  videos: none")
         if self.sheet:
             lines.append(f"  sheet:  {self.sheet} (reference and policy frames per clip)")
         lines.append(f"  report: {self.out / 'eval_info.json'}")
         return "\n".join(lines)
+
+
+def ratio(x: float | None) -> str:
+    """A fidelity ratio for the table: x1.00, or '-' where it is not defined."""
+    return "-" if x is None else f"x{x:.2f}"
 
 
 def safe_name(name: str) -> str:
@@ -76,17 +88,13 @@ def library_and_out(cfg: PlayLLCConfig, saved: dict[str, Any], ckpt: Path) -> tu
     return motions, lib, out
 
 
-def write_sheet(lib: Any, rollouts: Any, dt: float, path: Path, clips: int) -> Path:
-    """Contact sheet: per clip, a row of the reference motion and a row of the policy under its latent."""
-    import numpy as np
-
-    from anyskill_cli.envs.observations import qpos_qvel_from_state
+def write_sheet(lib: Any, references: list[Any], rollouts: Any, dt: float, path: Path, clips: int) -> Path:
+    """Contact sheet: per clip, a row of the reference motion (qpos) and a row of the policy under its latent."""
     from anyskill_cli.render.playback import render_sheet
 
     rows, labels = [], []
     for k in range(clips):
-        times = np.arange(0.0, float(lib.durations[k]) + 1e-9, dt)
-        rows.append(qpos_qvel_from_state(lib.state(np.full(len(times), k), times))[0])
+        rows.append(references[k])
         rows.append(rollouts[:, k])
         labels += [f"reference {lib.names[k]}", f"policy z({lib.names[k]})"]
     return render_sheet(rows, 1.0 / dt, path, frames=8, size=200, labels=labels)
@@ -98,6 +106,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
 
     from anyskill_cli.envs.interface import ENC_FRAMES
     from anyskill_cli.envs.observations import AMP_HANDS
+    from anyskill_cli.eval.fidelity import clip_fidelity, clip_qpos
     from anyskill_cli.eval.rollout import latent_policy, rollout
     from anyskill_cli.llc.evaluation import Retrieval, clip_encodings, clip_hand_speeds, clip_latents, hand_speed
     from anyskill_cli.llc.policy import FrozenLLC
@@ -125,13 +134,14 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
 
     try:
         with Progress(cfg.steps, "play-llc", "steps") as bar:
-            traj = rollout(env, latent_policy(policy, z), cfg.steps, record_qpos=cfg.video, on_step=encode, progress=bar)
+            traj = rollout(env, latent_policy(policy, z), cfg.steps, on_step=encode, progress=bar)
     finally:
         env.close()
 
     videos: list[Path] = []
     sheet: Path | None = None
     dt = float(env.control_dt)
+    references = clip_qpos(lib, dt)  # (T_k, 35) per clip at the control rate
     if cfg.video:
         from anyskill_cli.render.playback import HumanoidRenderer
         from anyskill_cli.render.video import VideoWriter
@@ -153,7 +163,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
                     videos.append(path)
         finally:
             renderer.close()
-        sheet = write_sheet(lib, firsts, dt, out / "sheet.png", min(k_clips, cfg.max_videos))
+        sheet = write_sheet(lib, references, firsts, dt, out / "sheet.png", min(k_clips, cfg.max_videos))
 
     per_clip = retrieval.per_clip(lib.names)
     hands = traj.amp[..., AMP_HANDS]  # (T, N, 6)
@@ -164,6 +174,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
         per_clip[name]["falls"] = int(fell[mine].sum())
         per_clip[name]["hand_speed"] = hand_speed(hands[:, mine], dt)
         per_clip[name]["hand_speed_clip"] = clip_speed[k]
+        per_clip[name].update(clip_fidelity(traj.qpos[:, mine], references[k], dt))
     info = {
         "checkpoint": str(ckpt), "motions": str(motions), "clips": k_clips, "steps": cfg.steps,
         "envs_per_clip": per, "counters": policy.meta.get("counters", {}),
