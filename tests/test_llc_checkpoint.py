@@ -231,3 +231,27 @@ def test_discriminator_negatives_take_latents_from_the_current_encoder():
         bank = trainer.encode_sources(clips, ends)
     assert (z @ bank.T).max(1).values.min() > 1 - 1e-5  # the current encoding of a stored source
     assert (z @ batch["z"].T).max(1).values.mean() < 0.999  # not the rollout's (now stale) latent
+
+
+def test_tracking_distance_is_zero_inside_the_latents_source_window_and_rewards_it():
+    """A demo stretch from the 2-s window a latent was encoded from is at distance 0; the same
+    stretch frozen (a held pose, velocities zero) or a stretch of another clip is not; with
+    track_reward_weight > 0 the rollout logs the term."""
+    from anyskill_cli.envs.observations import AMP_VELOCITIES
+    from anyskill_cli.llc.trainer import Trainer
+
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, track_reward_weight=1.0))
+    table = _table()
+    trainer = Trainer(cfg, FakeEnv(4), table)
+    trainer.amp_norm.update(table.data)
+    clips, ends = torch.tensor([0, 0, 0, 1]), torch.tensor([70, 70, 70, 39])
+    inside = table.windows(torch.tensor([0]), torch.tensor([45]), 10)[0]  # ends 25 frames before 70
+    held = inside[-1:].repeat(10, 1).clone()
+    for sl in AMP_VELOCITIES:
+        held[:, sl] = 0.0
+    other = table.windows(torch.tensor([1]), torch.tensor([30]), 10)[0]
+    d = trainer.track_distances(torch.stack([inside, held, other, other]), clips, ends)
+    assert d[0] == pytest.approx(0.0, abs=1e-5) and d[3] == pytest.approx(0.0, abs=1e-5)
+    assert d[1] > 0.3 and d[2] > 0.3
+    row = trainer.update()
+    assert 0.0 < row["reward/track"] <= 1.0 and row["reward/total"] > row["reward/disc"]

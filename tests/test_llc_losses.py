@@ -66,3 +66,24 @@ def test_disc_reward_floor_and_scale():
     assert r[0].item() == pytest.approx(2 * math.log(2))
     assert r[1].item() == pytest.approx(-2 * math.log(1e-4))  # clamped
     assert r[2].item() == pytest.approx(0.0, abs=1e-6)
+
+
+def test_window_match_distance_is_zero_on_a_candidate_and_picks_the_nearest():
+    gen = torch.Generator().manual_seed(0)
+    cands = torch.randn(2, 5, 3, 4, generator=gen)  # 2 sources, 5 candidate windows of 3 frames
+    agent = torch.stack([cands[0, 2], cands[1, 4], cands[1, 0] + 0.1])
+    inverse = torch.tensor([0, 1, 1])
+    d = L.window_match_distance(agent, cands, inverse)
+    assert d[0] == pytest.approx(0.0, abs=1e-5) and d[1] == pytest.approx(0.0, abs=1e-5)
+    assert d[2] == pytest.approx(0.01, rel=1e-3)  # 0.1 on every feature of its nearest candidate
+    # Matched against the other source's windows only, it is far.
+    assert float(L.window_match_distance(agent[:1], cands, torch.tensor([1]))) > 0.1
+
+
+def test_feature_weights_average_one_and_split_between_pose_and_velocity():
+    vel = torch.zeros(10, dtype=torch.bool)
+    vel[:2] = True
+    w = L.feature_weights(vel, 0.5)
+    assert float(w.mean()) == pytest.approx(1.0)
+    assert float(w[vel].sum()) == pytest.approx(float(w[~vel].sum()))
+    assert L.tracking_reward(torch.tensor([0.0]), 2.0).item() == 1.0

@@ -30,6 +30,7 @@ OBS_DIM = 223
 AMP_DIM = 125
 AMP_KEY_POS = slice(113, 125)  # motion-frame dims: hands then feet (spec.KEY_BODIES) relative to the root
 AMP_HANDS = slice(113, 119)  # ... the two hands only
+AMP_VELOCITIES = (slice(7, 13), slice(85, 113))  # root linear and angular velocity, DoF velocities
 NQ = 7 + spec.NUM_DOFS
 NV = 6 + spec.NUM_DOFS
 

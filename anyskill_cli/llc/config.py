@@ -67,6 +67,12 @@ class TrainLLCConfig:
                                          "is above 2x this, multiply it by 1.5 below half of it; critic and discriminator keep `lr`")
     actor_lr_bounds: list[float] = field([1e-6, 1e-3], "limits of the adaptive policy learning rate")
     task_reward_weight: float = field(0.0, "weight of the env's own task reward (0: pure imitation)")
+    track_reward_weight: float = field(0.0, "weight of the optional tracking reward (0: off, the paper's method): how "
+                                            "close the agent's last 10 motion frames are to the nearest 10-frame stretch "
+                                            "of the 2-s demo window its latent was encoded from")
+    track_reward_scale: float = field(2.0, "tracking reward = exp(-scale * distance), distance the weighted mean squared "
+                                           "difference of normalised motion features")
+    track_velocity_share: float = field(0.5, "share of the tracking distance given to velocity features (the rest: pose)")
     # discriminator
     disc_loss: str = field("ternary", "'ternary' (paper eq. 1, mismatched-latent negatives) or 'binary' (published code)")
     disc_coef: float = field(5.0, "discriminator loss coefficient (multiplies the BCE terms and the three regularisers below)")
@@ -109,6 +115,8 @@ class TrainLLCConfig:
         need(0.0 <= self.replay_fraction <= 1.0, "replay_fraction must be in [0, 1]")
         need(self.lr > 0 and self.epochs >= 1, "lr > 0 and epochs >= 1")
         need(self.disc_lr >= 0, "disc_lr must be >= 0 (0: the same as lr)")
+        need(self.track_reward_weight >= 0 and self.track_reward_scale > 0 and 0 <= self.track_velocity_share <= 1,
+             "track_reward_weight >= 0, track_reward_scale > 0 and track_velocity_share in [0, 1]")
         need(self.actor_desired_kl >= 0, "actor_desired_kl must be >= 0 (0: fixed learning rate)")
         need(len(self.actor_lr_bounds) == 2 and 0 < self.actor_lr_bounds[0] <= self.actor_lr_bounds[1],
              "actor_lr_bounds must be [low, high] with 0 < low <= high")

@@ -84,3 +84,48 @@ def uniformity_loss(e: torch.Tensor, t: float = 2.0) -> torch.Tensor:
     sq = torch.cdist(e, e).pow(2)
     off = ~torch.eye(b, dtype=torch.bool)
     return torch.logsumexp(-t * sq[off], dim=0) - math.log(b * (b - 1))
+
+
+# ---------------------------------------------------------------- optional tracking reward
+
+def window_match_distance(agent: torch.Tensor, candidates: torch.Tensor, inverse: torch.Tensor) -> torch.Tensor:
+    """Distance of each agent window to the closest of its source's candidate demo windows.
+
+    agent (B, K, A): the agent's last K motion frames (normalised, and scaled by the square root
+    of each feature's weight, see `feature_weights`); candidates (U, C, K, A): for each distinct
+    latent source, the C demo windows of K frames it may be matched to, scaled alike; inverse (B,):
+    the source of each agent window. Returns (B,): min over candidates of the mean squared
+    difference per feature.
+    """
+    b = agent.shape[0]
+    flat_a = agent.reshape(b, -1)
+    flat_c = candidates.reshape(candidates.shape[0], candidates.shape[1], -1)
+    out = agent.new_empty(b)
+    order = torch.argsort(inverse)
+    counts = torch.bincount(inverse, minlength=candidates.shape[0]).tolist()
+    start = 0
+    for u, c in enumerate(counts):
+        if c == 0:
+            continue
+        rows = order[start:start + c]
+        start += c
+        d = torch.cdist(flat_a[rows], flat_c[u]).pow(2)  # (c, C)
+        out[rows] = d.min(dim=1).values / flat_a.shape[1]
+    return out
+
+
+def feature_weights(velocity_dims: torch.Tensor, velocity_share: float = 0.5) -> torch.Tensor:
+    """Per-feature weights (A,) averaging to 1: the velocity features (bool mask `velocity_dims`)
+    share `velocity_share` of the total, the pose features (heights, rotations, end-effector
+    positions) the rest. With plain equal weights the 34 velocity features of a motion frame are a
+    quarter of the distance and a held pose scores nearly as well as the moving clip."""
+    a = velocity_dims.numel()
+    n_vel = int(velocity_dims.sum())
+    w = torch.full((a,), (1.0 - velocity_share) * a / max(a - n_vel, 1))
+    w[velocity_dims] = velocity_share * a / max(n_vel, 1)
+    return w
+
+
+def tracking_reward(distance: torch.Tensor, scale: float) -> torch.Tensor:
+    """exp(-scale * distance): 1 on the demo, towards 0 far from it. (B,) -> (B,)."""
+    return torch.exp(-scale * distance)

@@ -22,6 +22,7 @@ import numpy as np
 import torch
 
 from anyskill_cli.envs.interface import DISC_FRAMES, ENC_FRAMES
+from anyskill_cli.envs.observations import AMP_VELOCITIES
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import losses as L
@@ -34,7 +35,7 @@ from anyskill_cli.rl.storage import PPO_FIELDS, Rollout
 from anyskill_cli.rl.timer import Timer
 
 PANELS = (
-    "reward/disc", "episode/length", "episode/length_deterministic", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent",
+    "reward/disc", "reward/track", "episode/length", "episode/length_deterministic", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent",
     "disc/acc_mismatch", "loss/disc", "loss/critic", "loss/actor", "loss/enc_alignment",
     "loss/enc_uniformity", "ppo/clip_fraction", "ppo/actor_lr", "time/steps_per_s",
 )
@@ -101,6 +102,10 @@ class Trainer:
         self.timer = Timer()
         self.steps_per_update = cfg.horizon * n
         self.ppo = ppo.PPOSettings.from_config(cfg)
+        velocity = torch.zeros(amp, dtype=torch.bool)
+        for sl in AMP_VELOCITIES:
+            velocity[sl] = True
+        self.track_sqrt_w = L.feature_weights(velocity, cfg.track_velocity_share).sqrt()
 
     def networks(self) -> dict[str, torch.nn.Module]:
         return {"encoder": self.encoder, "actor": self.actor, "critic": self.critic, "discriminator": self.disc}
@@ -128,6 +133,21 @@ class Trainer:
         self.z[ids] = self.encode_sources(clips, ends)
         self.latent_left[ids] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
                                               (ids.numel(),), generator=self.gen)
+
+    @torch.no_grad()
+    def track_distances(self, amp10: torch.Tensor, clips: torch.Tensor, ends: torch.Tensor) -> torch.Tensor:
+        """Tracking distance (B,) of agent windows amp10 (B, 10, A) (raw) to the demo windows their
+        latents came from: the nearest 10-frame stretch inside each (clip, end) 2-s source window."""
+        span = int(self.table.lengths.max()) + 1
+        uniq, inverse = torch.unique(clips * span + ends, return_inverse=True)
+        u_clips, u_ends = uniq // span, uniq % span
+        offsets = torch.arange(0, ENC_FRAMES - DISC_FRAMES + 1)
+        lo = torch.clamp(torch.full_like(u_clips, DISC_FRAMES - 1), max=self.table.lengths[u_clips] - 1)
+        cand_ends = torch.maximum(u_ends[:, None] - offsets[None, :], lo[:, None])
+        cands = self.table.windows(u_clips.repeat_interleave(offsets.numel()), cand_ends.reshape(-1), DISC_FRAMES)
+        w = self.track_sqrt_w
+        cands = (self.amp_norm(cands) * w).view(uniq.numel(), offsets.numel(), DISC_FRAMES, -1)
+        return L.window_match_distance(self.amp_norm(amp10) * w, cands, inverse)
 
     # ------------------------------------------------------------ rollout
 
@@ -237,6 +257,12 @@ class Trainer:
         logits = self.disc(self.amp_norm(amp10), z)
         r_disc = L.disc_reward(logits, cfg.disc_reward_scale)
         rewards = r_disc + cfg.task_reward_weight * flat(ro.task_reward)
+        if cfg.track_reward_weight > 0:
+            dist = self.track_distances(amp10, src_clip, src_end)
+            r_track = L.tracking_reward(dist, cfg.track_reward_scale)
+            rewards = rewards + cfg.track_reward_weight * r_track
+            metrics["reward/track"] = float(r_track.mean())
+            metrics["track/distance"] = float(dist.mean())
         values = self.value_norm.denormalize(self.critic(obs_n, z))
         next_values = self.value_norm.denormalize(self.critic(next_n, z))
         shape = (t_max, n)
