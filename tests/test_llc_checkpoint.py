@@ -255,3 +255,25 @@ def test_tracking_distance_is_zero_inside_the_latents_source_window_and_rewards_
     assert d[1] > 0.3 and d[2] > 0.3
     row = trainer.update()
     assert 0.0 < row["reward/track"] <= 1.0 and row["reward/total"] > row["reward/disc"]
+
+
+def test_reference_starts_take_the_latent_of_the_motion_they_start_in():
+    """With ref_start_latent, an env whose episode starts at clip c, time t holds E(c's window from t)."""
+    from anyskill_cli.llc.trainer import Trainer
+
+    class RefStartEnv(FakeEnv):
+        def _reset(self, ids):
+            super()._reset(ids)
+            if not hasattr(self, "start_clip"):
+                self.start_clip, self.start_time = np.full(self.num_envs, -1), np.zeros(self.num_envs)
+            ids = np.asarray(ids)
+            self.start_clip[ids] = np.where(ids % 2 == 0, ids % 2, -1)  # even envs: clip 0; odd: standing
+            self.start_time[ids] = 0.5  # frame 15
+
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, ref_start_latent=True, latent_steps_min=50, latent_steps_max=51))
+    trainer = Trainer(cfg, RefStartEnv(4), _table())
+    assert trainer.src_clip[[0, 2]].tolist() == [0, 0] and trainer.src_end[[0, 2]].tolist() == [15 + 59] * 2
+    with torch.no_grad():
+        want = trainer.encode_sources(trainer.src_clip[[0, 2]], trainer.src_end[[0, 2]])
+    assert torch.allclose(trainer.z[[0, 2]], want)
+    assert (trainer.latent_left[[1, 3]] == 0).all()  # standing starts draw a random latent at the first step

@@ -98,6 +98,9 @@ class HumanoidVecEnv:
         self.progress = np.zeros(n, dtype=np.int64)
         self.recovery = np.zeros(n, dtype=np.int64)
         self._had_recovery = np.zeros(n, dtype=bool)
+        # Where each env's current episode started: the clip and time of a reference start, or -1.
+        self.start_clip = np.full(n, -1, dtype=np.int64)
+        self.start_time = np.zeros(n)
         self._obs = np.zeros((n, OBS_DIM), np.float32)
         self._amp = np.zeros((n, AMP_DIM), np.float32)
         self._hist = np.zeros((n, ENC_FRAMES, AMP_DIM), np.float32)
@@ -196,6 +199,7 @@ class HumanoidVecEnv:
             r = np.flatnonzero(is_ref)
             qp, qv, clips, times = resets.reference_states(self.motion_lib, len(r), self.rng)
             qpos[r], qvel[r] = qp, qv
+            self.start_clip[ids[r]], self.start_time[ids[r]] = clips, times
             hist = np.empty((k, ENC_FRAMES, AMP_DIM), np.float32)
             hist[r] = O.demo_windows(self.motion_lib, clips, times, ENC_FRAMES, dt=self.control_dt)
         if is_fall.any():
@@ -204,6 +208,7 @@ class HumanoidVecEnv:
             qp, qv = self.fall_states[0][pick], self.fall_states[1][pick]
             yaw = self.rng.uniform(-np.pi, np.pi, len(f)) if self.cfg.random_heading else np.zeros(len(f))
             qpos[f], qvel[f] = resets.rotate_about_z(qp, qv, yaw)
+        self.start_clip[ids[~is_ref]] = -1
         self.backend.set_state(ids, qpos, qvel)
         self.progress[ids] = 0
         self.recovery[ids] = np.where(is_fall, self.cfg.recovery_steps, 0)

@@ -32,12 +32,15 @@ class DemoTable:
     def amp_dim(self) -> int:
         return int(self.data.shape[1])
 
-    def windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int) -> torch.Tensor:
-        """Windows of k frames ending at frame `ends` of `clips`, oldest first: (B, k, A)."""
+    def windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int, data: torch.Tensor | None = None) -> torch.Tensor:
+        """Windows of k frames ending at frame `ends` of `clips`, oldest first: (B, k, A).
+
+        `data`: frames to gather from instead of `self.data` (the same frames transformed, e.g.
+        normalised once for many windows)."""
         offs = torch.arange(-(k - 1), 1)
         idx = (ends[:, None] + offs[None, :]).clamp(min=0)
         idx = torch.minimum(idx, self.lengths[clips][:, None] - 1)
-        return self.data[self.starts[clips][:, None] + idx]
+        return (self.data if data is None else data)[self.starts[clips][:, None] + idx]
 
     def sample_clips(self, n: int, gen: torch.Generator) -> torch.Tensor:
         return torch.multinomial(self.weights, n, replacement=True, generator=gen)

@@ -92,6 +92,8 @@ class TrainLLCConfig:
     # latents and exploration
     latent_steps_min: int = field(10, "hold each latent at least this many control steps")
     latent_steps_max: int = field(150, "... and fewer than this many")
+    ref_start_latent: bool = field(False, "an episode started from a reference state (clip c at time t) begins with the "
+                                          "latent of c's 2-s window from t, not a random one")
     explore_k: float = field(10.0, "env i stochastic with probability 1 - exp(k (i/(N-1) - 1)); 0: all stochastic")
     # output
     log_every: int = field(1, "write a metrics line every this many updates")

@@ -98,6 +98,8 @@ class Trainer:
         self.src_clip = torch.zeros(n, dtype=torch.long)
         self.src_end = torch.zeros(n, dtype=torch.long)
         self.latent_left = torch.zeros(n, dtype=torch.long)  # 0: draw a new latent before the next step
+        self._demo_norm, self._demo_norm_count = self.table.data, -1.0  # see demo_windows
+        self._match_reference_starts(np.arange(n))
         self.ep_steps = torch.zeros(n, dtype=torch.long)
         self.timer = Timer()
         self.steps_per_update = cfg.horizon * n
@@ -120,8 +122,18 @@ class Trainer:
         key = clips * (int(self.table.lengths.max()) + 1) + ends
         uniq, inverse = torch.unique(key, return_inverse=True)
         first = torch.zeros(uniq.shape[0], dtype=torch.long).scatter_(0, inverse, torch.arange(key.shape[0]))
-        w = self.table.windows(clips[first], ends[first], ENC_FRAMES)
-        return self.encoder(self.amp_norm(w))[inverse]
+        return self.encoder(self.demo_windows(clips[first], ends[first], ENC_FRAMES))[inverse]
+
+    def demo_windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int) -> torch.Tensor:
+        """Normalised demo windows (B, k, A), gathered from the demo table normalised once per
+        normaliser state: the same numbers as normalising each gathered window, without repeating
+        the work for every frame of every overlapping window (a fifth of an update's time)."""
+        count = float(self.amp_norm.count)
+        if count != self._demo_norm_count:
+            with torch.no_grad():
+                self._demo_norm = self.amp_norm(self.table.data)
+            self._demo_norm_count = count
+        return self.table.windows(clips, ends, k, data=self._demo_norm)
 
     @torch.no_grad()
     def _resample_latents(self, mask: torch.Tensor) -> None:
@@ -135,6 +147,25 @@ class Trainer:
                                               (ids.numel(),), generator=self.gen)
 
     @torch.no_grad()
+    def _match_reference_starts(self, ids: np.ndarray) -> None:
+        """Envs `ids` that just started an episode from a reference state (clip c at time t) take the
+        latent of the 2-s window of c that starts at t (`ref_start_latent`): the motion they are in."""
+        start_clip = getattr(self.env, "start_clip", None)
+        if not self.cfg.ref_start_latent or start_clip is None or len(ids) == 0:
+            return
+        ids = ids[start_clip[ids] >= 0]
+        if len(ids) == 0:
+            return
+        clips = torch.from_numpy(start_clip[ids].copy())
+        frames = torch.from_numpy(np.rint(self.env.start_time[ids] / self.dt).astype(np.int64))
+        ends = torch.minimum(frames + ENC_FRAMES - 1, self.table.lengths[clips] - 1)
+        t = torch.from_numpy(ids)
+        self.src_clip[t], self.src_end[t] = clips, ends
+        self.z[t] = self.encode_sources(clips, ends)
+        self.latent_left[t] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
+                                            (len(ids),), generator=self.gen)
+
+    @torch.no_grad()
     def track_distances(self, amp10: torch.Tensor, clips: torch.Tensor, ends: torch.Tensor) -> torch.Tensor:
         """Tracking distance (B,) of agent windows amp10 (B, 10, A) (raw) to the demo windows their
         latents came from: the nearest 10-frame stretch inside each (clip, end) 2-s source window."""
@@ -144,9 +175,9 @@ class Trainer:
         offsets = torch.arange(0, ENC_FRAMES - DISC_FRAMES + 1)
         lo = torch.clamp(torch.full_like(u_clips, DISC_FRAMES - 1), max=self.table.lengths[u_clips] - 1)
         cand_ends = torch.maximum(u_ends[:, None] - offsets[None, :], lo[:, None])
-        cands = self.table.windows(u_clips.repeat_interleave(offsets.numel()), cand_ends.reshape(-1), DISC_FRAMES)
+        cands = self.demo_windows(u_clips.repeat_interleave(offsets.numel()), cand_ends.reshape(-1), DISC_FRAMES)
         w = self.track_sqrt_w
-        cands = (self.amp_norm(cands) * w).view(uniq.numel(), offsets.numel(), DISC_FRAMES, -1)
+        cands = (cands * w).view(uniq.numel(), offsets.numel(), DISC_FRAMES, -1)
         return L.window_match_distance(self.amp_norm(amp10) * w, cands, inverse)
 
     # ------------------------------------------------------------ rollout
@@ -197,6 +228,7 @@ class Trainer:
             self.ep_steps[done_t] = 0
             self.latent_left -= 1
             self.latent_left[done_t] = 0  # a new episode gets a new latent
+            self._match_reference_starts(np.flatnonzero(done_t.numpy()))
             self.obs = nxt
         n_done = int(ro.done.sum())
         n_fall = int(ro.terminated.sum())
@@ -311,8 +343,8 @@ class Trainer:
         cfg = self.cfg
         nd = cfg.disc_minibatch
         clips, end60, end10 = self.demo.sample(nd, self.gen)
-        w10 = self.amp_norm(self.table.windows(clips, end10, DISC_FRAMES)).requires_grad_(True)
-        z_demo = self.encoder(self.amp_norm(self.table.windows(clips, end60, ENC_FRAMES)))
+        w10 = self.demo_windows(clips, end10, DISC_FRAMES).requires_grad_(True)
+        z_demo = self.encoder(self.demo_windows(clips, end60, ENC_FRAMES))
         pos = self.disc(w10, z_demo)
         agent_w, agent_z = self._agent_negatives(batch, idx, z_idx, nd)
         agent = self.disc(self.amp_norm(agent_w), agent_z)
@@ -330,7 +362,7 @@ class Trainer:
         # Encoder regularisers on the same demo windows: alignment with a window up to 0.5 s away.
         shift = max(1, int(round(cfg.enc_align_max_dt / self.dt)))
         end_b = self.table.shift_ends(clips, end60, shift, ENC_FRAMES, self.gen)
-        z_b = self.encoder(self.amp_norm(self.table.windows(clips, end_b, ENC_FRAMES)))
+        z_b = self.encoder(self.demo_windows(clips, end_b, ENC_FRAMES))
         align = L.alignment_loss(z_demo, z_b)
         unif = L.uniformity_loss(z_demo)
         disc_loss = d["loss"] + cfg.disc_logit_reg * logit_l2 + cfg.disc_grad_penalty * gp + cfg.disc_weight_decay * wd
@@ -396,6 +428,7 @@ class Trainer:
         self.obs = self.env.reset()
         self.latent_left.zero_()
         self.ep_steps.zero_()
+        self._match_reference_starts(np.arange(self.env.num_envs))
         return False
 
     def arch(self) -> dict[str, dict[str, Any]]:
