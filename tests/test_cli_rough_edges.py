@@ -73,3 +73,10 @@ def test_bench_sim_warns_when_the_machine_is_busy(capsys, monkeypatch):
 def test_bench_sim_quiet_machine_gets_no_warning(capsys, monkeypatch):
     figures, text = bench_sim(capsys, monkeypatch, (0.1, 0.2, 0.3))
     assert figures["busy"] is False and "warning" not in text
+
+
+def test_bench_llc_compare_with_an_unknown_revision_says_so(bundled_library, capsys):
+    code = cli.main(["bench", "llc", "--motions", str(bundled_library), "--configs", "tiny",
+                     "--compare", "no-such-revision-xyz"])
+    err = capsys.readouterr().err
+    assert code != 0 and "--compare no-such-revision-xyz" in err and "commit of this repository" in err

@@ -30,6 +30,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--paper-set", action="append", default=["epochs=1"], metavar="KEY=VALUE",
                    help="overrides for the paper config (default epochs=1)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="overrides for every config")
+    p.add_argument("--compare", metavar="REV", help="also run the code of git revision REV (its own pipelines/"
+                   "llc_<name>.toml) side by side, alternating, and print new / old throughput ratios")
+    p.add_argument("--rounds", type=int, default=2, help="with --compare: old/new alternations (the median counts)")
 
 
 def _library(args: argparse.Namespace, tmp: str) -> str:
@@ -71,6 +74,7 @@ def bench_config(name: str, motions: str, updates: int, overrides: dict) -> dict
         for _ in range(updates):
             m = trainer.update()
             walls.append(m["time/update_s"])
+        env_only = env_only_rate(env, cfg.horizon)
     finally:
         env.close()
     totals = dict(trainer.timer.totals)
@@ -85,10 +89,91 @@ def bench_config(name: str, motions: str, updates: int, overrides: dict) -> dict
         "wall_s": round(wall, 2), "steps_per_s": round(steps / wall, 1),
         "steps_per_s_after_first": round(cfg.horizon * cfg.num_envs * (updates - 1) / sum(walls[1:]), 1) if updates > 1 else None,
         "sim_steps_per_s": round(steps / totals.get("simulation", float("nan")), 1),
+        "env_only_steps_per_s": round(env_only, 1),
         "s_per_minibatch": round((totals.get("update/ppo_forward", 0) + totals.get("update/disc_encoder_forward", 0)
                                   + totals.get("update/backward_step", 0)) / (mb * updates), 4),
         "share": {k: round(v, 3) for k, v in shares.items()},
     }
+
+
+def env_only_rate(env, steps: int) -> float:
+    """Control steps/s of the same envs stepped with a trivial policy (the rest pose): the physics
+    and observation limit that end-to-end training approaches."""
+    import numpy as np
+
+    from anyskill_cli.humanoid import spec
+
+    act = np.tile(spec.pose_action(np.zeros(env.num_actions)), (env.num_envs, 1))
+    env.step(act)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        env.step(act)
+    return steps * env.num_envs / (time.perf_counter() - t0)
+
+
+def _worktree(rev: str, tmp: str) -> str:
+    """A checkout of `rev` (any git revision) in tmp, for --compare."""
+    import subprocess
+
+    from anyskill_cli.errors import AnyskillError
+
+    tree = str(Path(tmp) / "old")
+    done = subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", tree, rev],
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        raise AnyskillError(f"--compare {rev}: git cannot check it out ({done.stderr.strip().splitlines()[-1:]}); "
+                            "pass a commit of this repository")
+    return tree
+
+
+def _bench_in(tree: str, name: str, motions: str, updates: int, overrides: dict) -> dict:
+    """bench_config of the code in `tree`, in a fresh interpreter (that tree's modules only)."""
+    import json
+    import subprocess
+    import sys
+
+    from anyskill_cli.errors import AnyskillError
+
+    code = ("import json, sys; sys.path.insert(0, sys.argv[1]); from anyskill_cli.bench.llc import bench_config; "
+            "print('@@' + json.dumps(bench_config(sys.argv[2], sys.argv[3], int(sys.argv[4]), json.loads(sys.argv[5]))))")
+    done = subprocess.run([sys.executable, "-c", code, tree, name, motions, str(updates), json.dumps(overrides)],
+                          capture_output=True, text=True, cwd=tree)
+    lines = [ln for ln in done.stdout.splitlines() if ln.startswith("@@")]
+    if done.returncode != 0 or not lines:
+        raise AnyskillError(f"bench llc in {tree} failed: {(done.stderr.strip().splitlines() or ['no output'])[-1]}")
+    return json.loads(lines[-1][2:])
+
+
+def compare(args: argparse.Namespace, motions: str, tmp: str, names: list[str], common: dict) -> list[dict]:
+    """Old (REV) and new code alternately, `rounds` times per config; median steps/s of each."""
+    import statistics
+
+    old_tree = _worktree(args.compare, tmp)
+    out = []
+    try:
+        for name in names:
+            over = dict(common, **(parse_paper(args) if name == "paper" else {}))
+            updates = args.paper_updates if name == "paper" else args.updates
+            runs: dict[str, list[dict]] = {"old": [], "new": []}
+            for _ in range(max(1, args.rounds)):
+                runs["old"].append(_bench_in(old_tree, name, motions, updates, over))
+                runs["new"].append(_bench_in(str(ROOT), name, motions, updates, over))
+            med = {k: statistics.median(r["steps_per_s_after_first"] or r["steps_per_s"] for r in v) for k, v in runs.items()}
+            env_only = statistics.median(r.get("env_only_steps_per_s") or float("nan") for r in runs["new"])
+            out.append({"config": name, "rev": args.compare, "old_steps_per_s": med["old"], "new_steps_per_s": med["new"],
+                        "ratio": med["new"] / med["old"], "env_only_steps_per_s": env_only,
+                        "new_over_env_only": med["new"] / env_only, "runs": runs})
+    finally:
+        import subprocess
+
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", old_tree], capture_output=True)
+    return out
+
+
+def parse_paper(args: argparse.Namespace) -> dict:
+    from anyskill_cli.config import parse_set
+
+    return parse_set(args.paper_set)
 
 
 def run(args: argparse.Namespace) -> dict:
@@ -98,9 +183,19 @@ def run(args: argparse.Namespace) -> dict:
 
     common = parse_set(args.set)
     rows = []
+    names = [c.strip() for c in args.configs.split(",") if c.strip()]
     with tempfile.TemporaryDirectory() as tmp:
         motions = _library(args, tmp)
-        for name in [c.strip() for c in args.configs.split(",") if c.strip()]:
+        if args.compare:
+            result = compare(args, str(Path(motions).resolve()), tmp, names, common)
+            print(f"train-llc throughput, this code against {args.compare}, {args.rounds} alternations each "
+                  f"(median control steps/s after the first update; {os.cpu_count()} cpus)")
+            print(f"{'config':8s} {'old':>8s} {'new':>8s} {'new/old':>8s} {'env-only':>9s} {'new/env':>8s}")
+            for r in result:
+                print(f"{r['config']:8s} {r['old_steps_per_s']:8.1f} {r['new_steps_per_s']:8.1f} {r['ratio']:8.2f} "
+                      f"{r['env_only_steps_per_s']:9.1f} {r['new_over_env_only']:8.2f}")
+            return {"llc_compare": result}
+        for name in names:
             over = dict(common)
             updates = args.updates
             if name == "paper":
