@@ -59,3 +59,25 @@ def test_play_llc_writes_what_help_names_and_shows_video_progress(tiny_run, bund
     bars = terminal.getvalue()
     assert "play-llc [" in bars  # the rollout
     assert re.search(r"videos \[#+\] 100\.0%", bars), bars  # the rendering, which is most of the time
+
+
+def test_export_writes_a_self_contained_controller_that_acts_like_the_run(tiny_run, bundled_library, tmp_path, capsys):
+    import numpy as np
+    import torch
+
+    from anyskill_cli.llc.policy import FrozenLLC
+
+    pkg = tmp_path / "pkg"
+    assert cli.main(["play-llc", str(tiny_run), "--out", str(tmp_path / "play"), "--steps", "4", "--envs-per-clip", "1",
+                     "--no-video", "--export", str(pkg)]) == 0
+    assert sorted(p.name for p in pkg.iterdir()) == ["README.md", "motions", "policy.json", "policy.pt"]
+    card = (pkg / "README.md").read_text()
+    assert "pose error" in card and "| squat |" in card and "Updates 1," in card
+    a, b = FrozenLLC.load(tiny_run), FrozenLLC.load(pkg)
+    assert Path(b.motions) == pkg / "motions" and (pkg / "motions" / "library.toml").is_file()
+    obs = np.random.default_rng(0).normal(size=(3, 223)).astype(np.float32)
+    z = torch.nn.functional.normalize(torch.randn(3, a.latent_dim), dim=-1)
+    assert np.array_equal(a.act(obs, z), b.act(obs, z))
+    capsys.readouterr()
+    assert cli.main(["train-llc", "--resume", str(pkg / "policy.pt")]) != 0
+    assert "exported controller" in capsys.readouterr().err

@@ -24,7 +24,8 @@ DEFAULT_DIR = Path(__file__).resolve().parent.parent / "data" / "llc_default"
 
 
 def resolve_llc(path: str | Path) -> Path:
-    """'default' -> the shipped controller's checkpoint; anything else -> its .pt path."""
+    """'default' -> the shipped controller's checkpoint; an exported controller's folder -> its
+    policy.pt; anything else (a run directory, a checkpoint) -> its .pt path."""
     from anyskill_cli.runs.checkpoint import resolve
 
     if str(path) == "default":
@@ -33,7 +34,36 @@ def resolve_llc(path: str | Path) -> Path:
             raise AnyskillError(f"'default': this installation has no shipped controller ({ckpt} is missing); "
                                 "train one with `anyskill train-llc` and pass its run directory")
         return ckpt
+    if Path(path).is_dir() and (Path(path) / "policy.pt").is_file() and not (Path(path) / "checkpoints").is_dir():
+        return Path(path) / "policy.pt"  # an exported controller (`export`)
     return resolve(path, "llc")
+
+
+def export(ckpt: str | Path, out: str | Path, motions: str | Path, card: str) -> Path:
+    """Write a controller as a self-contained package: `out`/policy.pt|json with the actor, encoder
+    and normalisers only (what `FrozenLLC` loads; not resumable), `out`/motions (a copy of its motion
+    library, which train-hlc's latent bank and play-llc read) and `out`/README.md (`card`)."""
+    import shutil
+
+    from anyskill_cli.runs.checkpoint import load, save
+
+    tensors, meta = load(resolve_llc(ckpt), "llc")
+    out = Path(out)
+    tmp = out.with_name(out.name + ".partial")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    keep = {"networks": {k: tensors["networks"][k] for k in ("actor", "encoder")},
+            "normalizers": {k: tensors["normalizers"][k] for k in ("obs", "amp")}}
+    meta = dict(meta, kind="policy", config=dict(meta["config"], motions="motions", out="", resume=""),
+                arch={k: meta["arch"][k] for k in ("actor", "encoder")},
+                exported_from={"checkpoint": str(ckpt), "motions": str(motions)})
+    save(tmp / "policy.pt", keep, meta, kind="llc")
+    shutil.copytree(motions, tmp / "motions", ignore=shutil.ignore_patterns("report.json"))
+    (tmp / "README.md").write_text(card)
+    if out.exists():
+        shutil.rmtree(out)
+    tmp.rename(out)
+    return out / "policy.pt"
 
 
 @dataclass
@@ -74,6 +104,18 @@ class FrozenLLC:
     def config(self) -> dict[str, Any]:
         """The saved train-llc config of the run."""
         return self.meta["config"]
+
+    @property
+    def motions(self) -> str:
+        """The motion library it was trained on: as recorded, or beside the checkpoint (an export's)."""
+        m = str(self.config.get("motions", ""))
+        if m and not Path(m).is_absolute() and self.path is not None and (self.path.parent / m).is_dir():
+            return str(self.path.parent / m)
+        return m
+
+    @property
+    def is_default(self) -> bool:
+        return self.path is not None and self.path.resolve().parent == DEFAULT_DIR.resolve()
 
     @torch.no_grad()
     def encode(self, windows: np.ndarray | torch.Tensor) -> torch.Tensor:

@@ -34,6 +34,9 @@ class PlayLLCConfig:
     width: int = field(480, "video width (even)")
     height: int = field(360, "video height (even)")
     seed: int = field(0, "env seed")
+    export: str = field("", "also write the controller as a package to this folder: actor, encoder and normalisers "
+                            "(policy.pt/json), its motion library (motions/) and a model card (README.md) with this "
+                            "play's metrics; anyskill_cli/data/llc_default is the one `--llc default` loads")
     snapshots: bool = field(False, "instead: judge every policy snapshot of the run with one discriminator, the "
                                    "given checkpoint's (a run directory: its last) (OUT/judge.jsonl, OUT/judge.png)")
 
@@ -82,7 +85,10 @@ def library_and_out(cfg: PlayLLCConfig, saved: dict[str, Any], ckpt: Path) -> tu
     motions = cfg.motions or saved.get("motions", "")
     if not motions:
         raise AnyskillError("--motions DIR is required (the run does not name its motion library)")
-    out = Path(cfg.out) if cfg.out else ckpt.parent.parent / "play"
+    from anyskill_cli.llc.policy import DEFAULT_DIR
+
+    shipped = ckpt.resolve().parent == DEFAULT_DIR.resolve()
+    out = Path(cfg.out) if cfg.out else Path("runs/play_llc_default") if shipped else ckpt.parent.parent / "play"
     lib = MotionLibrary.load(motions)
     out.mkdir(parents=True, exist_ok=True)
     return motions, lib, out
@@ -120,7 +126,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     policy = FrozenLLC.load(cfg.run)
     ckpt = policy.path
     saved = policy.config
-    motions, lib, out = library_and_out(cfg, saved, ckpt)
+    motions, lib, out = library_and_out(cfg, dict(saved, motions=policy.motions), ckpt)
     k_clips, per = lib.num_clips, max(1, cfg.envs_per_clip)
     env = make_play_env(saved, lib, k_clips * per, cfg.steps, cfg.seed)
     table = build_demo_table(lib, float(env.control_dt))
@@ -183,4 +189,51 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
         "sheet": str(sheet) if sheet else None, "config": dataclasses.asdict(cfg),
     }
     (out / "eval_info.json").write_text(json.dumps(info, indent=2))
-    return PlayLLCResult(out, info, videos, sheet)
+    result = PlayLLCResult(out, info, videos, sheet)
+    if cfg.export:
+        from anyskill_cli.llc.policy import export
+
+        info["export"] = str(export(ckpt, cfg.export, motions, model_card(policy, lib, result)))
+    return result
+
+
+def model_card(policy: Any, lib: Any, result: PlayLLCResult) -> str:
+    """The README of an exported controller: what it was trained on and how, and what play-llc measured."""
+    meta, cfg = policy.meta, policy.config
+    c = meta.get("counters", {})
+    run_dir = policy.path.parent.parent if policy.path is not None else None
+    command = (run_dir / "command.txt").read_text().strip() if run_dir and (run_dir / "command.txt").is_file() else "(not recorded)"
+    clips = "\n".join(f"| {n} | {lib.entries[k].get('primary', '')} | {float(lib.durations[k]):.1f} s "
+                       f"| {float(lib.weights[k]):.3f} |" for k, n in enumerate(lib.names))
+    settings = ", ".join(f"{k} = {cfg[k]}" for k in ("num_envs", "horizon", "lr", "actor_lr_bounds", "track_reward_weight",
+                                                     "ref_start_latent", "disc_loss", "log_std") if k in cfg)
+    return f"""# Low-level controller `default`: model card
+
+The controller `--llc default` loads (train-hlc, play-llc, eval, crosscheck). Files: `policy.pt`
+(actor, encoder and normalisers as tensors; `torch.load(weights_only=True)`), `policy.json`
+(architecture and the training config), `motions/` (the motion library it was trained on, which
+train-hlc's latent bank reads), this card. It is not resumable (no critic, discriminator or optimiser).
+
+## Training
+
+- Clips: the toolkit's own procedural clips (`motions/default`, made by `motions/generate_default.py`;
+  no third-party motion data), retargeted with `anyskill retarget motions/default`:
+
+| clip | category | duration | weight |
+|---|---|---|---|
+{clips}
+
+- Updates {c.get('update', '?')}, control steps {c.get('steps', '?'):,}, {float(c.get('seconds', 0)) / 3600:.2f} h of training
+  on a 2-core CPU (the time of the updates; resumed across sessions).
+- Settings: {settings}.
+- Command (the last session's; see the run's config.json for every setting):
+  `{command.splitlines()[-1] if command else ''}`
+
+## Measured by play-llc (deterministic actions, standing starts, each clip's mean latent held)
+
+```
+{result.summary()}
+```
+
+Licence: the clips and this model are the project's own, under the project's licence.
+"""

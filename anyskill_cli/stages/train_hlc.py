@@ -105,7 +105,7 @@ def latent_bank(llc: Any, cfg: TrainHLCConfig, control_dt: float, gen: torch.Gen
     from anyskill_cli.llc.setup import build_demo_table
     from anyskill_cli.motion.library import MotionLibrary
 
-    motions = cfg.motions or llc.config.get("motions", "")
+    motions = cfg.motions or llc.motions
     if not motions or not Path(motions, "library.toml").is_file():
         raise AnyskillError(f"--motions: the controller's motion library {motions or '(none recorded)'} is not here; "
                             "pass --motions DIR (the library it was trained on) for the latent bank")

@@ -39,7 +39,12 @@ def build_config(config: str | None = None, overrides: dict[str, Any] | None = N
             raise AnyskillError(f"--resume {resume}: {meta} is missing; pass a train-llc run directory")
         if config:
             raise AnyskillError("--resume uses the run's saved config; change settings with --set instead of --config")
-        saved = json.loads(meta.read_text())["config"]
+        record = json.loads(meta.read_text())
+        if record.get("kind") != "resumable":
+            raise AnyskillError(f"--resume {resume}: {meta.with_suffix('.pt').name} is a policy snapshot or an exported "
+                                "controller (no optimiser, buffers or critic); pass the run directory (its "
+                                "checkpoints/latest.pt) to continue training")
+        saved = record["config"]
         known = {f.name for f in dataclasses.fields(TrainLLCConfig)}
         return load_config(TrainLLCConfig, None, {**{k: v for k, v in saved.items() if k in known},
                                                   **overrides, "resume": resume})
