@@ -56,10 +56,59 @@ def test_bad_inputs_are_one_line(bundled_library, tmp_path, capsys):
     out = tmp_path / "eval"
     for argv, expect in (
         (["eval", str(arms), "--reward-model", RANDOM, "--out", str(out)], "has no instruction; pass --text"),
-        (["eval", str(tmp_path), "--text", "x", "--reward-model", RANDOM, "--out", str(out)], "not a train-hlc run"),
+        (["eval", str(tmp_path), "--text", "x", "--reward-model", RANDOM, "--out", str(out)], "not one of train-hlc or train-llc run folders"),
         (["eval", str(arms), "--text", "x", "--reward-model", "nope:x", "--out", str(out)], "none of the scorers"),
     ):
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert expect in err and len(err.strip().splitlines()) == 1, err
         assert not out.exists()
+
+
+def test_a_suite_with_a_controller_and_clips_is_one_table(bundled_library, tmp_path, capsys):
+    """`eval suite FILE --out`: a low-level controller (one row per clip, with its fidelity to the
+    clip, rolled out once for both texts) and a motion file per text; mean rows; --plot draws."""
+    from conftest import REPO
+
+    llc = tmp_path / "llc"
+    assert main(["train-llc", "--motions", str(bundled_library), "--config", str(REPO / "pipelines" / "llc_tiny.toml"),
+                 "--out", str(llc), "--set", "max_updates=1", "--quiet"]) == 0
+    clips = tmp_path / "clips"
+    clips.mkdir()
+    for name, text_id in (("raise_arms", "arms"), ("squat", "squat")):
+        (clips / f"{text_id}.npz").write_bytes((bundled_library / "clips" / f"{name}.npz").read_bytes())
+    suite = tmp_path / "suite.toml"
+    suite.write_text(f'''format = "anyskill-eval-suite"
+version = 1
+[texts]
+list = ["raise both arms above the head", "squat down low"]
+[settings]
+episodes = 1
+llc_steps = 12
+eval_texts = ""
+reward_models = ["{RANDOM}"]
+[[methods]]
+name = "controller"
+kind = "llc"
+inputs = ["{llc}"]
+[[methods]]
+name = "reference"
+inputs = ["clips/{{index}}.npz"]
+''')
+    for i, t in ((1, "arms"), (2, "squat")):
+        (clips / f"{i}.npz").write_bytes((clips / f"{t}.npz").read_bytes())
+    out = tmp_path / "table"
+    capsys.readouterr()
+    assert main(["eval", "suite", str(suite), "--out", str(out), "--plot"]) == 0
+    info = json.loads((out / "eval_info.json").read_text())
+    rows = info["methods"]
+    ctrl = [r for r in rows if r["method"].startswith("controller")]
+    assert len(ctrl) == 2 * 6 and {r["method"] for r in ctrl} == {f"controller:{c}" for c in
+                                                                  ("idle", "jump", "raise_arms", "squat", "walk", "wave")}
+    assert all(r["frames"] == 12 and r["fidelity"]["pose_error"] >= 0 for r in ctrl)
+    ref = [r for r in rows if r["method"] == "reference"]
+    assert [r["text"] for r in ref] == ["raise both arms above the head", "squat down low"]
+    assert ref[0]["checks"]["hands_above_head"] > 0.3 > ref[1]["checks"]["hands_above_head"]
+    table = (out / "summary.md").read_text()
+    assert "**reference** (mean of 2)" in table and "pose error m" in table
+    assert (out / "summary.png").stat().st_size > 5000 and info["plot"].endswith("summary.png")

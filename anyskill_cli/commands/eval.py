@@ -77,14 +77,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 def add_rollout_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """`anyskill eval [run] INPUT... --out DIR`: roll out and score policies and motion files."""
     run = sub.add_parser("run", help="(the default) roll out and score INPUT...: CLIP_S, retrieval, physics, videos",
-                         description="Roll out train-hlc runs (their own text) or replay motion files (--text) with "
+                         description="Roll out train-hlc runs (their own text), train-llc runs or exported controllers "
+                         "(one row per clip, under its latent, with the fidelity to the clip; --text) or replay motion "
+                         "files (--text) with "
                          "the evaluation camera; CLIP_S per scorer with 95%% bootstrap intervals, text retrieval "
                          "against the evaluation set, physics and motion metrics, state checks. Writes "
                          "OUT/eval_info.json, OUT/summary.md and OUT/summary.csv (one row per method); "
                          "--export-videos DIR writes captioned H.264 videos for `eval study make`.")
-    run.add_argument("inputs", metavar="INPUT", nargs="+", help="train-hlc run folders or motion files (.npz)")
+    run.add_argument("inputs", metavar="INPUT", nargs="+",
+                     help="train-hlc or train-llc run folders, exported controllers, or motion files (.npz)")
     run.add_argument("--text", dest="texts", action="append", metavar="TEXT",
-                     help="instruction of the motion-file inputs (one for all, or repeat once per motion file)")
+                     help="instruction of the motion-file and controller inputs (one for all, or repeat once per input)")
     run.add_argument("--reward-model", dest="reward_models", action="append", metavar="NAME",
                      help="scorer for CLIP_S (repeatable; without it: the offline humanoid-clip model and OpenCLIP ViT-B-32 when "
                           "its weights are here)")
@@ -137,11 +140,17 @@ def add_study_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser
 
 
 def add_suite_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    parser = sub.add_parser("suite", help="parse and validate a suite file and list what it evaluates",
+    parser = sub.add_parser("suite", help="evaluate a whole table from a suite file (with --out), or list it",
                             description="Parse and validate a suite file (eval/README.md) and list its methods, "
-                                        "texts and inputs.")
+                                        "texts and inputs; with --out, evaluate every method on its texts as "
+                                        "`anyskill eval` does (the suite's [settings], then --set) and write one "
+                                        "table: a row per method and text, and a mean row per method.")
     parser.add_argument("file", metavar="SUITE.toml")
     parser.add_argument("--check-inputs", action="store_true", help="also require every input to exist")
+    parser.add_argument("--out", metavar="DIR", help="evaluate the suite into DIR (eval_info.json, summary.md/csv)")
+    parser.add_argument("--export-videos", metavar="DIR", help="with --out: captioned videos for `eval study make`")
+    parser.add_argument("--plot", action="store_true", help="with --out: also draw DIR/summary.png")
+    parser.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one `anyskill eval` setting")
     parser.set_defaults(func=cmd_suite)
     return parser
 
@@ -150,8 +159,17 @@ def cmd_suite(args: argparse.Namespace) -> int:
     from anyskill_cli.eval.suite import check_inputs, load_suite
 
     suite = load_suite(args.file)
-    if args.check_inputs:
+    if args.check_inputs or args.out:
         check_inputs(suite)
+    if args.out:
+        from anyskill_cli.stages.evaluate import EvalConfig, run, suite_methods
+
+        overrides = {**suite.settings, **parse_set(args.set), "out": args.out, "inputs": [],
+                     "export_videos": args.export_videos or suite.settings.get("export_videos", ""),
+                     "plot": bool(args.plot or suite.settings.get("plot", False))}
+        res = run(load_config(EvalConfig, None, overrides), suite_methods(suite))
+        print(res.summary())
+        return 0
     print(f"{suite.name}: {len(suite.methods)} methods x {len(suite.texts)} texts"
           + (f" - {suite.description}" if suite.description else ""))
     if suite.settings:

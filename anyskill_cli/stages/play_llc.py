@@ -36,7 +36,7 @@ class PlayLLCConfig:
     seed: int = field(0, "env seed")
     export: str = field("", "also write the controller as a package to this folder: actor, encoder and normalisers "
                             "(policy.pt/json), its motion library (motions/) and a model card (README.md) with this "
-                            "play's metrics; anyskill_cli/data/llc_default is the one `--llc default` loads")
+                            "play's metrics (the shipped controller that `--llc default` loads is one, in anyskill_cli/data/)")
     snapshots: bool = field(False, "instead: judge every policy snapshot of the run with one discriminator, the "
                                    "given checkpoint's (a run directory: its last) (OUT/judge.jsonl, OUT/judge.png)")
 
