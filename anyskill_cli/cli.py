@@ -24,6 +24,8 @@ COMMANDS = [
     "play_llc",
     "train_hlc",
     "play_hlc",
+    "collect_states",
+    "finetune_projection",
     "prompts",
     "eval",
     "bench",

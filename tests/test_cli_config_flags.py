@@ -26,6 +26,7 @@ from conftest import BUNDLED, REPO
 # becomes reachable from the command line fails the test, so this list cannot go stale.
 PYTHON_ONLY: dict[tuple[str, str], str] = {
     ("MakeDataConfig", "progress"): "reward-model make-data --quiet turns it off",
+    ("CollectStatesConfig", "progress"): "collect-states --quiet turns it off",
 }
 
 # Config dataclasses that are not the config of a command, with where their fields are reached.

@@ -49,6 +49,9 @@ class TrainHLCConfig:
     image_size: int = field(0, "rendered frame side in pixels (0: the scorer's input size)")
     render_every_llc_step: bool = field(False, "render and score after every low-level step (published), "
                                               "else once per high-level step (5x less rendering)")
+    projection_drift_every: int = field(0, "with --reward-model projection:RUN (no rendering): every this many "
+                                        "high-level steps, also render and score the frames with the projection's own "
+                                        "scorer and log drift/* (predicted vs true similarity to the text); 0: never")
     reward: str = field("cosine", "reward variant: cosine (paper eq. 3) | published | vlmrm | clip-s | avgpool")
     velocity_weight: float = field(0.0, "weight of an added root-velocity reward (the '+velocity' ablation; 0: off)")
     target_speed: float = field(1.0, "velocity reward: target speed (m/s) along the character's heading")
@@ -106,6 +109,7 @@ class TrainHLCConfig:
              "action_std > 0, lr > 0, epochs >= 1, minibatch >= 1")
         need(0.0 <= self.vlmrm_alpha <= 1.0, "vlmrm_alpha must be in [0, 1]")
         need(self.avgpool_frames >= 1 and self.latent_bank >= 1, "avgpool_frames and latent_bank must be >= 1")
+        need(self.projection_drift_every >= 0, "projection_drift_every must be >= 0")
 
     @classmethod
     def from_saved(cls, saved: dict[str, Any]) -> "TrainHLCConfig":

@@ -4,7 +4,11 @@ low-level controller, rewarded by the image-text similarity of rendered frames (
 One high-level step: the policy's latent (tanh mean + N(0, 0.1), normalised) is held for
 `llc_steps` low-level control steps, in which the frozen controller acts deterministically; the
 characters are rendered with the training camera (after every low-level step, or once at the end)
-and the scorer's frame features are compared with each env's text (`hlc.rewards`). Episodes end
+and the scorer's frame features are compared with each env's text (`hlc.rewards`). A state
+projection (`scorer.from_states`, docs/method.md section 6) predicts the features from the states
+instead, without rendering; every `projection_drift_every`-th high-level step those frames are
+also rendered and scored by the projection's own scorer, and drift/* says how far the prediction
+is from the truth. Episodes end
 after `episode_steps` (timeout, bootstrapped), or early (terminated): head below `head_height`,
 or, with probability `decrease_prob`, after `decrease_patience` consecutive decreases of the
 similarity. The update is `rl.ppo.ppo_update` with no extra terms.
@@ -68,6 +72,8 @@ class HLCTrainer:
         self.fresh = torch.ones(n, dtype=torch.bool)  # first step of an episode: no previous similarity
         self.hist = torch.zeros(cfg.avgpool_frames, n, self.feat_dim)  # recent frame features (avgpool)
         self.hist_n = torch.zeros(n, dtype=torch.long)
+        self.from_states = bool(getattr(scorer, "from_states", False))
+        self._drift: list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]] = []  # (pred sim, true sim, cosine)
 
     # ------------------------------------------------------------ pieces
 
@@ -86,14 +92,45 @@ class HLCTrainer:
         self.text_left[ids] = torch.randint(self.cfg.text_steps_min, self.cfg.text_steps_max, (ids.numel(),),
                                             generator=self.gen)
 
-    def _frames_features(self, frames: list[np.ndarray]) -> torch.Tensor:
-        """qpos of F renders (each (N, 35)) -> unit features (F, N, D)."""
+    def _frames_features(self, frames: list[np.ndarray], step: int = 0) -> torch.Tensor:
+        """qpos of F frames (each (N, 35)) -> unit features (F, N, D): rendered and scored, or, with a
+        state projection, predicted from the states (`step`: the run's high-level step, for drift checks)."""
         q = np.concatenate(frames)
+        if self.from_states:
+            with self.timer.section("project"):
+                feats = self.scorer.encode_states(q, np.asarray(self.camera.eye, dtype=np.float64)).float()
+            every = self.cfg.projection_drift_every
+            if every and step % every == 0:
+                self._check_drift(q, feats.view(len(frames), self.env.num_envs, -1))
+        else:
+            with self.timer.section("render"):
+                images = self.renderer.render(q, self.camera)
+            with self.timer.section("score"):
+                feats = self.scorer.encode_images(images).float()
+        return feats.view(len(frames), self.env.num_envs, -1)
+
+    def _check_drift(self, q: np.ndarray, pred: torch.Tensor) -> None:
+        """Render the frames the projection just scored, score them with its own scorer, keep both similarities."""
         with self.timer.section("render"):
             images = self.renderer.render(q, self.camera)
         with self.timer.section("score"):
-            feats = self.scorer.encode_images(images).float()
-        return feats.view(len(frames), self.env.num_envs, -1)
+            true = self.scorer.encode_images(images).float().view_as(pred)
+        text = self.text_feat[self.text_id]
+        self._drift.append((R.similarity(pred, text).flatten(), R.similarity(true, text).flatten(),
+                            (pred * true).sum(-1).flatten()))
+
+    def _drift_stats(self) -> dict[str, float]:
+        """drift/*: predicted and true similarity to the text of the frames checked in this rollout."""
+        if not self._drift:
+            return {}
+        pred, true, cos = (torch.cat(x) for x in zip(*self._drift))
+        self._drift = []
+        out = {"drift/sim_pred": float(pred.mean()), "drift/sim_true": float(true.mean()),
+               "drift/sim_gap": float((pred - true).mean()), "drift/sim_abs_error": float((pred - true).abs().mean()),
+               "drift/feature_cosine": float(cos.mean()), "drift/frames": float(len(pred))}
+        if len(pred) >= 3 and float(pred.std()) > 0 and float(true.std()) > 0:
+            out["drift/sim_corr"] = float(torch.corrcoef(torch.stack([pred, true]))[0, 1])
+        return out
 
     def _reward(self, feats: torch.Tensor, z: torch.Tensor, body: Any) -> tuple[torch.Tensor, dict[str, torch.Tensor], torch.Tensor]:
         """Total reward (N,), its terms by name, and the raw mean similarity (N,) for early termination."""
@@ -158,7 +195,7 @@ class HLCTrainer:
                     self.obs, _, _, _ = env.step(a)
                 if cfg.render_every_llc_step or k == cfg.llc_steps - 1:
                     frames.append(env.qpos())
-            feats = self._frames_features(frames)
+            feats = self._frames_features(frames, self.counters["hlc_steps"] + t)
             body = env.body_states
             reward, terms, sim = self._reward(feats, z, body)
             self.ep_steps += 1
@@ -206,6 +243,7 @@ class HLCTrainer:
             "et/head_rate": head_stops / n_done if n_done else 0.0,
             "et/decrease_rate": dec_stops / n_done if n_done else 0.0,
             "et/terminated_per_step": float(ro.terminated.float().mean()),
+            **self._drift_stats(),
         }
         return ro, stats
 
@@ -230,7 +268,7 @@ class HLCTrainer:
         metrics.update({"time/update_s": dt, "time/steps_per_s": self.steps_per_update / dt,
                         "time/hlc_steps_per_s": self.cfg.horizon * self.env.num_envs / dt,
                         "update": self.counters["update"], "steps": self.counters["steps"]})
-        for name in ("render", "score", "simulation", "inference"):
+        for name in ("render", "score", "project", "simulation", "inference"):
             metrics[f"time/{name}_s"] = self.timer.totals.get(name, 0.0)
         return metrics
 

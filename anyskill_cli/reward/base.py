@@ -45,6 +45,7 @@ SCORERS: dict[str, str] = {
     "openclip": "anyskill_cli.reward.openclip:load",
     "openclip-random": "anyskill_cli.reward.openclip:load_random",
     "humanoid-clip": "anyskill_cli.reward.humanoid_clip:load",
+    "projection": "anyskill_cli.projection:load",  # features from states (`from_states`), no rendering
 }
 
 DEFAULT_SCORER = "openclip:ViT-B-32/laion2b_s34b_b79k"

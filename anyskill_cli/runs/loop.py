@@ -62,6 +62,7 @@ class TrainResult:
     time_limited: bool = False  # stopped by max_minutes (resumable, not an error)
     summary_keys: tuple[str, ...] = ()
     extra: dict[str, Any] = field(default_factory=dict)  # stage-specific outputs (videos, reports)
+    step_unit: str = "control steps"  # what `steps` counts
 
     def summary(self) -> str:
         tail = ""
@@ -69,7 +70,7 @@ class TrainResult:
             tail = f" (interrupted; resume with --resume {self.run_dir})"
         elif self.time_limited:
             tail = f" (max_minutes reached; continue with --resume {self.run_dir})"
-        lines = [f"{self.stage}: {self.updates} updates, {self.steps} control steps in {self.seconds:.0f} s{tail}"]
+        lines = [f"{self.stage}: {self.updates} updates, {self.steps} {self.step_unit} in {self.seconds:.0f} s{tail}"]
         shown = [f"{k}={self.last[k]:.3g}" for k in self.summary_keys if isinstance(self.last.get(k), (int, float))]
         if shown:
             lines.append("  last update: " + ", ".join(shown))

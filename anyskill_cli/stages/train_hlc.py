@@ -5,7 +5,10 @@ checkpoint, the texts and their token counts, the reward model and its weights, 
 controller and scorer), plans the run directory, builds the env (standing starts facing the
 training camera, falls reported but handled by the high-level episode rules), the latent bank
 (`latent_bank` encoded demo windows) and the renderer, then trains through `runs.loop.train_loop`.
-Checkpoints (kind `hlc`) record the controller and the scorer by path and content hash. The best
+Checkpoints (kind `hlc`) record the controller and the scorer by path and content hash. With
+`--reward-model projection:RUN` (a state projection, docs/method.md section 6) nothing is rendered
+unless `projection_drift_every` asks for drift checks; a projection made for another camera or
+frame size than this run's is refused (`check_projection`). The best
 policy by mean similarity is kept as checkpoints/best; at the end play-hlc rolls out the final and
 best policies (`stages.play_hlc`).
 """
@@ -128,6 +131,22 @@ def make_hlc_env(llc: Any, cfg: TrainHLCConfig, num_envs: int | None = None, see
     return make_llc_env(tcfg, None, num_envs=num_envs or cfg.num_envs, terminate=False, random_heading=False)
 
 
+def check_projection(scorer: Any, cfg: TrainHLCConfig, camera: Any) -> None:
+    """A state projection fits the camera and frame size its data were rendered with: one line otherwise."""
+    from anyskill_cli.projection.dataset import camera_key
+
+    where = scorer.path.with_suffix(".json")
+    ours = {"kind": "hlc", "eye": list(camera.eye), "fovy": camera.fovy}
+    if camera_key(scorer.camera) != camera_key(ours):
+        raise AnyskillError(f"{where}: the projection was trained for the camera {scorer.camera.get('kind')} eye "
+                            f"{scorer.camera.get('eye')} fovy {scorer.camera.get('fovy')}, and train-hlc renders with eye "
+                            f"{list(camera.eye)} fovy {camera.fovy}; collect data with the training camera and fine-tune")
+    if cfg.image_size and cfg.image_size != scorer.image_size:
+        raise AnyskillError(f"{where}: the projection was trained on {scorer.image_size} px frames of "
+                            f"{scorer.base.name}, not the image_size {cfg.image_size} asked for; drop image_size or "
+                            "collect data at that size")
+
+
 def provenance(llc: Any, scorer: Any, texts: list[str], weights: list[float], image_size: int) -> dict[str, Any]:
     """What a checkpoint records about how it was trained: texts, controller and scorer (hashed once)."""
     return {"texts": texts, "text_weights": weights,
@@ -207,6 +226,9 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
     llc = load_llc(cfg.llc, device)
     scorer = load_reward_model(cfg, device)
     check_texts(scorer, texts)
+    from_states = bool(getattr(scorer, "from_states", False))
+    if from_states:
+        check_projection(scorer, cfg, Camera.hlc())
     size = cfg.image_size or scorer.image_size
     made_with = provenance(llc, scorer, texts, weights, size)
     if resume_meta is not None:
@@ -219,7 +241,8 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
     try:
         bank = resume_state["latent_bank"] if resume_state is not None else \
             latent_bank(llc, cfg, float(env.control_dt), torch.Generator().manual_seed(cfg.seed))
-        renderer = BatchRenderer(size, size)
+        if not from_states or cfg.projection_drift_every > 0:
+            renderer = BatchRenderer(size, size)
         trainer = HLCTrainer(cfg, env, llc, scorer, texts, weights, bank, renderer, Camera.hlc(), device)
         exact = True
         if resume_state is not None:
@@ -234,7 +257,8 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
         if renderer is not None:
             renderer.close()
         env.close()
-    extra: dict[str, Any] = {"reward model": scorer.name + (" (RANDOM weights: test only)" if scorer.is_random else "")}
+    extra: dict[str, Any] = {"reward model": scorer.name + (" (RANDOM weights: test only)" if scorer.is_random else "")
+                             + (f" (from states, no rendering; texts by {scorer.base.name})" if from_states else "")}
     if cfg.play and not outcome.interrupted and trainer.counters["update"] > 0:
         from anyskill_cli.stages.play_hlc import PlayHLCConfig, run as play
 

@@ -44,7 +44,7 @@ class HumanoidClipScorer:
     def __init__(self, name: str, weights: Path, meta: dict, device: str = "cpu"):
         import torch
 
-        from anyskill_cli.reward.humanoid_clip.model import HumanoidClip, TextTower
+        from anyskill_cli.reward.humanoid_clip.model import HumanoidClip
 
         self.name = name
         self.meta = meta
@@ -57,9 +57,20 @@ class HumanoidClipScorer:
         self.version = hashlib.sha256(weights.read_bytes()).hexdigest()[:16]
         self.image_size = int(meta["arch"]["size"])
         self.feature_dim = int(meta["arch"]["embed_dim"])
-        self.text = TextTower(device)
-        self.max_tokens = self.text.max_tokens
-        self._text_cache: dict[str, np.ndarray] = {}
+        self._text = None  # loaded on first use: image-only users (collect-states) skip its ~15 s import
+
+    @property
+    def text(self):
+        """The frozen sentence encoder (loaded once, on first use)."""
+        if self._text is None:
+            from anyskill_cli.reward.humanoid_clip.model import TextTower
+
+            self._text = TextTower(self.device)
+        return self._text
+
+    @property
+    def max_tokens(self) -> int:
+        return self.text.max_tokens
 
     def encode_images(self, images: np.ndarray):
         import torch

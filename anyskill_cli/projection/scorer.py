@@ -1,0 +1,88 @@
+"""`projection:RUN_DIR` as a scorer (anyskill_cli.reward.base): image features predicted from states.
+
+    s = load_scorer("projection:runs/finetune_projection/x")
+    f = s.encode_states(qpos, eye)     # (N, 35) qpos, (N, 3) or (3,) eye -> (N, D) unit rows, no rendering
+    t = s.encode_texts([...])          # the text tower of the scorer it was trained for
+    f_true = s.encode_images(images)   # that scorer's own image features (drift checks, play-hlc)
+
+`from_states` tells train-hlc to skip rendering. The projection records the scorer it was
+trained for (name and version) and loads it for texts and images; when that scorer is not the
+same any more (other weights: another version), loading is refused with one line.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from anyskill_cli.errors import AnyskillError
+
+
+class ProjectionScorer:
+    from_states = True
+
+    def __init__(self, name: str, version: str, net: Any, meta: dict[str, Any], base: Any, path: Path, device: str):
+        self.name, self.version, self.net, self.meta, self.base, self.path = name, version, net, meta, base, path
+        self.device = device
+        self.input = net.arch["input"]
+        self.camera = dict(meta["camera"])
+        self.image_size = int(meta["scorer"]["image_size"])
+        self.feature_dim = int(net.arch["out_dim"])
+        self.max_tokens = base.max_tokens
+        self.is_random = bool(base.is_random)
+
+    @torch.no_grad()
+    def encode_states(self, qpos: np.ndarray, eye: np.ndarray) -> torch.Tensor:
+        """(N, 35) qpos seen from `eye` ((N, 3) or (3,)) -> (N, D) unit predicted image features (CPU float32)."""
+        from anyskill_cli.projection.inputs import state_inputs
+        from anyskill_cli.projection.model import unit
+
+        x = torch.from_numpy(state_inputs(self.input, qpos, eye)).to(self.device)
+        return unit(self.net(x)).float().cpu()
+
+    def encode_images(self, images: np.ndarray) -> torch.Tensor:
+        return self.base.encode_images(images)
+
+    def encode_texts(self, texts: list[str]) -> torch.Tensor:
+        return self.base.encode_texts(texts)
+
+    def count_tokens(self, text: str) -> int:
+        return self.base.count_tokens(text)
+
+
+def load_net(tensors: dict[str, Any], meta: dict[str, Any], device: str = "cpu") -> Any:
+    """The network of a projection checkpoint, rebuilt from its JSON description (eval mode)."""
+    from anyskill_cli.projection.model import ProjectionNet
+
+    net = ProjectionNet(meta["arch"])
+    net.load_state_dict(tensors["networks"]["projection"])
+    return net.to(device).eval().requires_grad_(False)
+
+
+def load_projection(spec: str, device: str = "cpu") -> ProjectionScorer:
+    from anyskill_cli.reward.base import load_scorer
+    from anyskill_cli.runs import checkpoint
+    from anyskill_cli.stages.train_hlc import file_hash
+
+    if not spec:
+        raise AnyskillError("--reward-model projection:RUN_DIR: name the finetune-projection run, e.g. "
+                            "projection:runs/finetune_projection/x")
+    try:
+        tensors, meta = checkpoint.load(spec, "projection")
+    except AnyskillError as exc:
+        raise AnyskillError(f"--reward-model projection:{spec}: {exc}") from None
+    path = checkpoint.resolve(spec, "projection")
+    want = meta["scorer"]
+    if str(want.get("name", "")).startswith("projection:"):
+        raise AnyskillError(f"{path.with_suffix('.json')}: a projection of a projection; train it on data of an image scorer")
+    base = load_scorer(want["name"], device)
+    if base.version != want.get("version"):
+        raise AnyskillError(f"{path.with_suffix('.json')}: the projection was trained for {want['name']} version "
+                            f"{want.get('version')}, but {base.name} is version {base.version} here; use the scorer "
+                            "it was trained for, or collect data with this one and fine-tune (--init) on it")
+    net = load_net(tensors, meta, device)
+    version = f"{file_hash(path)}+{base.version}"
+    return ProjectionScorer(f"projection:{spec}", version, net, meta, base, path, device)
