@@ -13,6 +13,7 @@ BENCHES = {
     "llc": "end-to-end train-llc throughput and time shares",
     "render": "batched offscreen rendering, frames per second at 224 x 224",
     "hlc": "train-hlc: render and scorer rates, end-to-end control steps per second",
+    "projection": "train-hlc with render + scorer against a state projection: control steps per second, ratio",
 }
 
 
