@@ -214,3 +214,17 @@ def test_a_projection_used_with_another_scorer_camera_or_size_is_refused(llc_run
     assert hlc(tmp_path / "nowhere") == 2
     _one_line_error(capsys, "projection:", "finetune-projection")
     assert not out.exists()
+
+
+def test_resume_continues_bit_for_bit(hc_data, tmp_path):
+    import torch
+
+    common = ["--prompts", "none", "--shuffle-buffer", "50", *FAST]
+    assert main(["finetune-projection", str(hc_data), "--out", str(tmp_path / "full"), "--max-updates", "24", *common]) == 0
+    assert main(["finetune-projection", str(hc_data), "--out", str(tmp_path / "half"), "--max-updates", "9", *common]) == 0
+    assert main(["finetune-projection", "--resume", str(tmp_path / "half"), "--set", "max_updates=24", "--quiet"]) == 0
+    a = torch.load(tmp_path / "full" / "checkpoints" / "latest.pt", weights_only=True)
+    b = torch.load(tmp_path / "half" / "checkpoints" / "latest.pt", weights_only=True)
+    for k, v in a["networks"]["projection"].items():
+        assert torch.equal(v, b["networks"]["projection"][k]), k
+    assert a["counters"]["epoch_records"] == b["counters"]["epoch_records"] and a["counters"]["steps"] == 24 * 32

@@ -38,6 +38,7 @@ def build_config(args: argparse.Namespace):
 
     overrides = {**flags_to_overrides(args, FinetuneProjectionConfig), **parse_set(args.set)}
     overrides.pop("resume", None)
+    overrides.pop("data", None)  # an empty DATA... keeps a resumed run's data
     if args.data:
         overrides["data"] = args.data
     if args.quiet:

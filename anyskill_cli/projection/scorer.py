@@ -63,9 +63,10 @@ def load_net(tensors: dict[str, Any], meta: dict[str, Any], device: str = "cpu")
 
 
 def load_projection(spec: str, device: str = "cpu") -> ProjectionScorer:
+    import hashlib
+
     from anyskill_cli.reward.base import load_scorer
     from anyskill_cli.runs import checkpoint
-    from anyskill_cli.stages.train_hlc import file_hash
 
     if not spec:
         raise AnyskillError("--reward-model projection:RUN_DIR: name the finetune-projection run, e.g. "
@@ -84,5 +85,5 @@ def load_projection(spec: str, device: str = "cpu") -> ProjectionScorer:
                             f"{want.get('version')}, but {base.name} is version {base.version} here; use the scorer "
                             "it was trained for, or collect data with this one and fine-tune (--init) on it")
     net = load_net(tensors, meta, device)
-    version = f"{file_hash(path)}+{base.version}"
+    version = f"{hashlib.sha256(path.read_bytes()).hexdigest()[:16]}+{base.version}"
     return ProjectionScorer(f"projection:{spec}", version, net, meta, base, path, device)
