@@ -318,8 +318,8 @@ def test_eval_command_dispatch(capsys):
     assert main(["eval"]) == 0 and "anyskill eval study make" in capsys.readouterr().out
     assert main(["eval", "study"]) == 0 and "make" in capsys.readouterr().out
     assert main(["eval", "runs/hlc", "--out", "x"]) == 2  # an unknown first word is an INPUT of `eval run`
-    assert "runs/hlc: not a train-hlc run folder or a motion file" in capsys.readouterr().err
+    assert "runs/hlc: not one of train-hlc or train-llc run folders" in capsys.readouterr().err
     assert main(["eval", "run", "study", "--out", "x"]) == 2  # `eval run study`: an INPUT named study
-    assert "study: not a train-hlc run folder or a motion file" in capsys.readouterr().err
+    assert "study: not one of train-hlc or train-llc run folders" in capsys.readouterr().err
     with pytest.raises(SystemExit):  # argparse: a missing required flag
         main(["eval", "study", "make", "a.mp4"])

@@ -42,6 +42,6 @@ def main(args: argparse.Namespace) -> int:
     cfg = load_config(PlayLLCConfig, None, overrides)
     res = judge_snapshots(cfg) if cfg.snapshots else run(cfg)
     print(res.summary())
-    if res.info.get("export"):
+    if getattr(res, "info", {}).get("export"):
         print(f"exported the controller to {res.info['export']} (model card: README.md beside it)")
     return 0
