@@ -22,7 +22,8 @@ FAST = ["--batch-size", "32", "--eval-every", "20", "--log-every", "10", "--thre
 
 
 def _one_line_error(capsys, *expect: str) -> str:
-    err = capsys.readouterr().err
+    """The error is one line (beside the notices that a random test scorer is in use)."""
+    err = "\n".join(x for x in capsys.readouterr().err.splitlines() if "RANDOM weights" not in x)
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
     for e in expect:
         assert e in err, (e, err)
@@ -228,3 +229,29 @@ def test_resume_continues_bit_for_bit(hc_data, tmp_path):
     for k, v in a["networks"]["projection"].items():
         assert torch.equal(v, b["networks"]["projection"][k]), k
     assert a["counters"]["epoch_records"] == b["counters"]["epoch_records"] and a["counters"]["steps"] == 24 * 32
+
+
+def test_train_hlc_records_states_that_finetune_projection_reads(llc_run, rnd_data, rnd_projection, hc_data, tmp_path,
+                                                               capsys):
+    from anyskill_cli.projection import dataset as D
+
+    states = tmp_path / "states"
+    assert main(["train-hlc", "--llc", str(llc_run), "--text", TEXT, "--reward-model", RANDOM, "--config", HLC_TINY,
+                 "--out", str(tmp_path / "hlc"), "--record-states", str(states)]) == 0
+    assert f"24 records in {states}" in capsys.readouterr().out  # 4 envs x 3 high-level steps x 2 updates
+    ds = D.open_dataset(states)
+    recs = list(D.iter_records(ds.shards, D.DamageLog()))
+    assert len(recs) == 24 and {r.text_id for r in recs} == {0} and {r.source for r in recs} == {"train-hlc"}
+    assert sorted(ds.groups.values()) == [2] * 4 + [4] * 4  # episodes of 4 high-level steps: 4 + 2 per env
+    assert {r.frame for r in recs} == {5, 10, 15, 20}  # the control step each frame was rendered after
+    assert json.loads((states / "dataset.json").read_text())["texts"] == [TEXT]
+    out = tmp_path / "proj"
+    assert main(["finetune-projection", str(rnd_data), str(states), "--out", str(out), "--max-updates", "5", *FAST]) == 0
+    assert json.loads((out / "heldout.json").read_text())["train_records"] > 24
+    assert main(["train-hlc", "--llc", str(llc_run), "--text", TEXT, "--reward-model", RANDOM, "--config", HLC_TINY,
+                 "--out", str(tmp_path / "never"), "--record-states", str(hc_data)]) == 2
+    _one_line_error(capsys, f"--record-states {hc_data}: holds states scored by {HC}")
+    assert main(["train-hlc", "--llc", str(llc_run), "--text", TEXT, "--reward-model", f"projection:{rnd_projection}",
+                 "--config", HLC_TINY, "--out", str(tmp_path / "never"), "--record-states", str(tmp_path / "s2")]) == 2
+    _one_line_error(capsys, "renders none")
+    assert not (tmp_path / "never").exists() and not (tmp_path / "s2").exists()

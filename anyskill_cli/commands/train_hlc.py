@@ -26,6 +26,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--reward-model", metavar="NAME", help="image-text scorer: openclip:ViT-B-32/laion2b_s34b_b79k "
                    "(as in the paper), humanoid-clip:default (offline), openclip-random:MODEL (tests only)")
     p.add_argument("--clip-weights", metavar="PATH", help="OpenCLIP weights file for --reward-model openclip:...")
+    p.add_argument("--record-states", metavar="DIR", help="also record each rendered frame's state and image feature "
+                   "in DIR (data for finetune-projection)")
     p.add_argument("--motions", metavar="DIR", help="the controller's motion library (default: the one it names)")
     p.add_argument("--general", action="store_true", default=None, help="general multi-text policy (text feature in the observation)")
     p.add_argument("--device", metavar="DEV", help="auto (default) | cpu | cuda")
@@ -45,7 +47,7 @@ def build_config(args: argparse.Namespace):
 
     overrides: dict = dict(parse_set(args.set))
     for key in ("llc", "texts", "text_file", "reward_model", "clip_weights", "motions", "general", "device", "out",
-                "overwrite"):
+                "overwrite", "record_states"):
         if getattr(args, key, None) is not None:
             overrides[key] = getattr(args, key)
     if args.quiet:

@@ -49,6 +49,8 @@ class TrainHLCConfig:
     image_size: int = field(0, "rendered frame side in pixels (0: the scorer's input size)")
     render_every_llc_step: bool = field(False, "render and score after every low-level step (published), "
                                               "else once per high-level step (5x less rendering)")
+    record_states: str = field("", "folder: also record every rendered frame's state and image feature there "
+                               "(the collect-states format, one group per episode) for finetune-projection")
     projection_drift_every: int = field(0, "with --reward-model projection:RUN (no rendering): every this many "
                                         "high-level steps, also render and score the frames with the projection's own "
                                         "scorer and log drift/* (predicted vs true similarity to the text); 0: never")

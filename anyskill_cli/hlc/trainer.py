@@ -74,6 +74,7 @@ class HLCTrainer:
         self.hist_n = torch.zeros(n, dtype=torch.long)
         self.from_states = bool(getattr(scorer, "from_states", False))
         self._drift: list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]] = []  # (pred sim, true sim, cosine)
+        self.recorder: Any = None  # set by the stage for --record-states: a projection.recorder.StateRecorder
 
     # ------------------------------------------------------------ pieces
 
@@ -107,7 +108,17 @@ class HLCTrainer:
                 images = self.renderer.render(q, self.camera)
             with self.timer.section("score"):
                 feats = self.scorer.encode_images(images).float()
+            if self.recorder is not None:
+                with self.timer.section("record"):
+                    self._record(q, feats, len(frames))
         return feats.view(len(frames), self.env.num_envs, -1)
+
+    def _record(self, q: np.ndarray, feats: torch.Tensor, n_frames: int) -> None:
+        """Hand the rendered frames and their features to the recorder; frames numbered by control step."""
+        k = self.cfg.llc_steps
+        after = np.arange(1, k + 1) if n_frames == k and self.cfg.render_every_llc_step else np.array([k])
+        frames = self.ep_steps.numpy()[None, :] * k + after[:, None]  # (F, N)
+        self.recorder.add_frames(q, self.camera.eye, feats.numpy(), self.text_id.numpy(), frames)
 
     def _check_drift(self, q: np.ndarray, pred: torch.Tensor) -> None:
         """Render the frames the projection just scored, score them with its own scorer, keep both similarities."""
@@ -222,6 +233,8 @@ class HLCTrainer:
             ids = torch.nonzero(done).squeeze(-1)
             if ids.numel():
                 env.reset_idx(ids.numpy())
+                if self.recorder is not None:
+                    self.recorder.episodes_ended(ids.numpy())
                 self.obs = env.observe()
                 self.ep_steps[ids] = 0
                 self.dec_count[ids] = 0
@@ -268,7 +281,7 @@ class HLCTrainer:
         metrics.update({"time/update_s": dt, "time/steps_per_s": self.steps_per_update / dt,
                         "time/hlc_steps_per_s": self.cfg.horizon * self.env.num_envs / dt,
                         "update": self.counters["update"], "steps": self.counters["steps"]})
-        for name in ("render", "score", "project", "simulation", "inference"):
+        for name in ("render", "score", "project", "record", "simulation", "inference"):
             metrics[f"time/{name}_s"] = self.timer.totals.get(name, 0.0)
         return metrics
 

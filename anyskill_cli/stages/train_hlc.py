@@ -229,6 +229,9 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
     from_states = bool(getattr(scorer, "from_states", False))
     if from_states:
         check_projection(scorer, cfg, Camera.hlc())
+        if cfg.record_states:
+            raise AnyskillError(f"--record-states {cfg.record_states}: records rendered frames and their features, and "
+                                f"{scorer.name} renders none; record with the scorer the projection was trained for")
     size = cfg.image_size or scorer.image_size
     made_with = provenance(llc, scorer, texts, weights, size)
     if resume_meta is not None:
@@ -237,7 +240,7 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
         print(f"train-hlc: {scorer.name} has RANDOM weights (tests and benchmarks only): its rewards mean nothing",
               file=sys.stderr)
     env = make_hlc_env(llc, cfg)
-    renderer = None
+    renderer = recorder = None
     try:
         bank = resume_state["latent_bank"] if resume_state is not None else \
             latent_bank(llc, cfg, float(env.control_dt), torch.Generator().manual_seed(cfg.seed))
@@ -247,6 +250,13 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
         exact = True
         if resume_state is not None:
             exact = trainer.load_state_dict(resume_state)
+        if cfg.record_states:
+            from anyskill_cli.projection.recorder import StateRecorder
+
+            cam = Camera.hlc()
+            recorder = StateRecorder.open(cfg.record_states, scorer, {"kind": "hlc", "eye": list(cam.eye), "fovy": cam.fovy},
+                                          texts, "train-hlc", str(run_dir), size, env.num_envs)
+            trainer.recorder = recorder
         rundir.create(run_dir, cfg.overwrite, resume_dir is not None and run_dir.resolve() == resume_dir.resolve())
         rundir.write_run_files(run_dir, dataclasses.asdict(cfg), argv, cfg.seed)
         save = lambda name, full: save_checkpoint(trainer, run_dir, name, full, made_with)  # noqa: E731
@@ -254,11 +264,15 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
         outcome = train_loop("train-hlc", keeper, run_dir, LoopSettings.from_config(cfg), save, PANELS,
                              lambda m: f"upd {trainer.counters['update']} sim {m.get('similarity/mean', 0):.3f}")
     finally:
+        if recorder is not None:
+            recorder.close()
         if renderer is not None:
             renderer.close()
         env.close()
     extra: dict[str, Any] = {"reward model": scorer.name + (" (RANDOM weights: test only)" if scorer.is_random else "")
                              + (f" (from states, no rendering; texts by {scorer.base.name})" if from_states else "")}
+    if recorder is not None:
+        extra["states"] = f"{recorder.records} records in {cfg.record_states} (finetune-projection {cfg.record_states})"
     if cfg.play and not outcome.interrupted and trainer.counters["update"] > 0:
         from anyskill_cli.stages.play_hlc import PlayHLCConfig, run as play
 
