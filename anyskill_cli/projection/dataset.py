@@ -1,6 +1,6 @@
 """State-projection datasets: (state, image feature) records in chunked, compressed MCAP shards.
 
-A dataset folder (made by `anyskill collect-states`):
+A dataset folder (made by `anyskill collect-states`, or by `train-hlc --record-states`, `projection.recorder`):
 
     DATA/dataset.json             manifest: schema, the scorer (name, version, feature and image size),
                                   the camera, the settings it was made with, and the finished shards
@@ -51,7 +51,7 @@ STATE_SCHEMA = {
     "type": "object",
     "properties": {
         "index": {"type": "integer", "description": "record number within the dataset"},
-        "group": {"type": "string", "description": "split unit: LIBRARY/CLIP, or RUN/rollout"},
+        "group": {"type": "string", "description": "split unit: LIBRARY/CLIP, llc/ROLLOUT or RUN/epEPISODE"},
         "source": {"enum": ["motion", "llc", "train-hlc", "eval"]},
         "frame": {"type": "integer", "description": "frame of the clip or control step of the rollout"},
         "text_id": {"type": "integer", "description": "index into the shard's texts; -1: none"},
@@ -431,12 +431,13 @@ def batches(records: Iterator[Record], size: int, drop_last: bool = False) -> It
     for r in records:
         buf.append(r)
         if len(buf) == size:
-            yield _stack(buf)
+            yield stack(buf)
             buf = []
     if buf and not drop_last:
-        yield _stack(buf)
+        yield stack(buf)
 
 
-def _stack(rs: list[Record]) -> Batch:
+def stack(rs: list[Record]) -> Batch:
+    """Records -> one `Batch` of arrays."""
     return Batch(np.stack([r.qpos for r in rs]), np.stack([r.eye for r in rs]), np.stack([r.feature for r in rs]),
                  np.array([r.text_id for r in rs]), [r.group for r in rs])

@@ -190,7 +190,7 @@ class ProjectionTrainer:
             e, skip = e + 1, 0
 
     def next_batch(self) -> Any:
-        from anyskill_cli.projection.dataset import _stack
+        from anyskill_cli.projection.dataset import stack
 
         if self._stream is None:
             self._stream = self._records()
@@ -200,7 +200,7 @@ class ProjectionTrainer:
             if len(rows) == self.cfg.batch_size:
                 break
         self.counters["epoch"], self.counters["epoch_records"] = e, pos + 1
-        return _stack(rows)
+        return stack(rows)
 
     def inputs(self, batch: Any) -> Any:
         import torch
