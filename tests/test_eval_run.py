@@ -106,9 +106,11 @@ inputs = ["clips/{{index}}.npz"]
     assert len(ctrl) == 2 * 6 and {r["method"] for r in ctrl} == {f"controller:{c}" for c in
                                                                   ("idle", "jump", "raise_arms", "squat", "walk", "wave")}
     assert all(r["frames"] == 12 and r["fidelity"]["pose_error"] >= 0 for r in ctrl)
+    assert all(0.0 < r["motion"]["torque_effort"] <= 1.0 for r in ctrl)  # torques recorded in the rollouts
     ref = [r for r in rows if r["method"] == "reference"]
     assert [r["text"] for r in ref] == ["raise both arms above the head", "squat down low"]
     assert ref[0]["checks"]["hands_above_head"] > 0.3 > ref[1]["checks"]["hands_above_head"]
+    assert ref[0]["motion"]["torque_effort"] is None  # a motion file has no torques
     table = (out / "summary.md").read_text()
     assert "**reference** (mean of 2)" in table and "pose error m" in table
     assert (out / "summary.png").stat().st_size > 5000 and info["plot"].endswith("summary.png")

@@ -11,7 +11,8 @@ files (`anyskill.motion/1`, replayed as they are; their text comes from --text).
 - text retrieval: the share of frames whose best-matching instruction, among the evaluation set's
   (the inputs' texts plus the held-out set `eval_texts`), is the method's own;
 - physics and motion quality (`eval.metrics.motion_metrics`): falls, foot skating, ground and
-  self penetration, joint-limit hits, jerk; and the state checks of `eval.pose_checks`.
+  self penetration, joint-limit hits, jerk, torque effort (rollouts only: mean |torque| / limit);
+  and the state checks of `eval.pose_checks`.
 A scorer whose weights are missing is skipped and named as absent in every table. Writes
 OUT/eval_info.json (config, code version, scorers with versions, every metric, videos in the
 layout `eval study make` reads), OUT/summary.md and OUT/summary.csv (one row per method, the
@@ -176,7 +177,8 @@ def _llc_trajectories(path: Path, cfg: EvalConfig) -> list[tuple[str, np.ndarray
     out = []
     for k, name in enumerate(lib.names):
         q, f = traj.qpos[:, k * per:(k + 1) * per], traj.fallen[:, k * per:(k + 1) * per]
-        out.append((name, q, f, 1.0 / dt, clip_fidelity(q, refs[k], dt)))
+        tau = traj.torques[:, k * per:(k + 1) * per] if traj.torques is not None else None
+        out.append((name, q, f, 1.0 / dt, {"fidelity": clip_fidelity(q, refs[k], dt), "torques": tau}))
     return out
 
 
@@ -184,8 +186,8 @@ def _trajectories(m: Method, cfg: EvalConfig) -> list[tuple[str, np.ndarray, np.
     """(row label, qpos (T, E, 35), fallen (T, E), fps, extra metrics) of each row a method makes."""
     if m.kind == "llc":
         return [(f"{m.label}:{clip}", q, f, fps, fid) for clip, q, f, fps, fid in _llc_trajectories(m.path, cfg)]
-    qpos, fallen, fps = _trajectory(m.path, m.kind, cfg)
-    return [(m.label, qpos, fallen, fps, {})]
+    qpos, fallen, fps, torques = _trajectory(m.path, m.kind, cfg)
+    return [(m.label, qpos, fallen, fps, {"torques": torques})]
 
 
 def suite_methods(suite: Any) -> list[Method]:
@@ -202,8 +204,8 @@ def suite_methods(suite: Any) -> list[Method]:
     return out
 
 
-def _trajectory(path: Path, kind: str, cfg: EvalConfig) -> tuple[np.ndarray, np.ndarray, float]:
-    """qpos (T, E, 35), fallen (T, E) and fps of a method's episodes."""
+def _trajectory(path: Path, kind: str, cfg: EvalConfig) -> tuple[np.ndarray, np.ndarray, float, np.ndarray | None]:
+    """qpos (T, E, 35), fallen (T, E), fps and torques (T, E, 28; None for a motion file) of a method's episodes."""
     if kind == "motion":
         from anyskill_cli.eval.metrics import fallen_frames
         from anyskill_cli.geometry.rotations import quat_to_matrix
@@ -212,7 +214,7 @@ def _trajectory(path: Path, kind: str, cfg: EvalConfig) -> tuple[np.ndarray, np.
 
         clip = load_clip(path)
         fallen = fallen_frames(clip.body_pos.astype(np.float64), quat_to_matrix(clip.body_quat.astype(np.float64)))
-        return clip_qpos(clip)[:, None], np.asarray(fallen)[:, None], float(clip.fps)
+        return clip_qpos(clip)[:, None], np.asarray(fallen)[:, None], float(clip.fps), None
     from anyskill_cli.hlc.config import TrainHLCConfig
     from anyskill_cli.hlc.policy import FrozenHLC
     from anyskill_cli.llc.policy import FrozenLLC
@@ -227,7 +229,7 @@ def _trajectory(path: Path, kind: str, cfg: EvalConfig) -> tuple[np.ndarray, np.
         traj = rollout_hlc(hlc, llc, env, tcfg.episode_steps, tcfg.llc_steps, 0)
     finally:
         env.close()
-    return traj.qpos, traj.fallen, 1.0 / traj.dt
+    return traj.qpos, traj.fallen, 1.0 / traj.dt, traj.torques
 
 
 def run(cfg: EvalConfig, methods: list[Method] | None = None) -> EvalResult:
@@ -277,16 +279,18 @@ def run(cfg: EvalConfig, methods: list[Method] | None = None) -> EvalResult:
             t, e = qpos.shape[:2]
             flat = qpos.reshape(t * e, 35)
             st = body_state(flat, np.zeros((t * e, 34)))
+            tau = extra.get("torques")
             per_ep = [M.motion_metrics(st.body_pos.reshape(t, e, 15, 3)[:, i], st.body_rot.reshape(t, e, 15, 3, 3)[:, i],
-                                       qpos[:, i, 7:], fps, fallen=fallen[:, i]) for i in range(e)]
+                                       qpos[:, i, 7:], fps, torques=None if tau is None else tau[:, i],
+                                       fallen=fallen[:, i]) for i in range(e)]
             row: dict[str, Any] = {"method": name, "input": str(path), "kind": kind, "text": text, "episodes": e,
                                    "frames": t, "checks": pose_checks(qpos, fallen, 1.0 / fps), "motion": {}}
             for key in per_ep[0]:
                 vals = [m[key] for m in per_ep if isinstance(m[key], (int, float)) and not isinstance(m[key], bool)]
                 row["motion"][key] = float(np.mean(vals)) if vals else None
             row["motion"]["fell_episodes"] = int(sum(m["fell"] for m in per_ep))
-            if extra:
-                row["fidelity"] = extra
+            if extra.get("fidelity"):
+                row["fidelity"] = extra["fidelity"]
             sel = qpos[::cfg.frame_stride]
             groups = np.broadcast_to(np.arange(e), sel.shape[:2]).reshape(-1)
             row["scores"] = {}
@@ -330,8 +334,8 @@ def run(cfg: EvalConfig, methods: list[Method] | None = None) -> EvalResult:
 
 def _write_tables(out: Path, rows: list[dict], scorers: list[str], absent: dict[str, str]) -> None:
     cols = ["method", "text"] + [f"CLIP_S {s}" for s in scorers] + [f"retrieval {s}" for s in scorers] + \
-        ["fell", "foot skating m/s", "ground pen. max m", "self pen. frames", "jerk m/s^3", "hands above head",
-         "pelvis m"]
+        ["fell", "foot skating m/s", "ground pen. max m", "self pen. frames", "jerk m/s^3", "torque effort",
+         "hands above head", "pelvis m"]
     table = []
     fmt = lambda v, f="{:.3f}": "-" if v is None else f.format(v)  # noqa: E731
     for r in rows:
@@ -341,7 +345,7 @@ def _write_tables(out: Path, rows: list[dict], scorers: list[str], absent: dict[
                         for s in scorers]
                      + [f"{r['scores'][s]['retrieval']:.2f} (chance {r['scores'][s]['retrieval_chance']:.2f})" for s in scorers]
                      + [f"{m['fell_episodes']}/{r['episodes']}", fmt(m["foot_skating_mps"]), fmt(m["ground_penetration_max_m"]),
-                        fmt(m["self_penetration_frames"]), fmt(m["mean_jerk_mps3"], "{:.1f}"),
+                        fmt(m["self_penetration_frames"]), fmt(m["mean_jerk_mps3"], "{:.1f}"), fmt(m.get("torque_effort")),
                         fmt(c["hands_above_head"], "{:.2f}"), fmt(c["pelvis_height_m"], "{:.2f}")])
     if any(r.get("fidelity") for r in rows):  # low-level controller rows: fidelity to their clip
         cols += ["pose error m", "joint speed x"]
