@@ -114,3 +114,16 @@ inputs = ["clips/{{index}}.npz"]
     table = (out / "summary.md").read_text()
     assert "**reference** (mean of 2)" in table and "pose error m" in table
     assert (out / "summary.png").stat().st_size > 5000 and info["plot"].endswith("summary.png")
+
+
+def test_text_file_gives_the_instructions(bundled_library, tmp_path):
+    arms, squat = bundled_library / "clips" / "raise_arms.npz", bundled_library / "clips" / "squat.npz"
+    texts = tmp_path / "t.yaml"
+    texts.write_text("format: anyskill-prompts\nversion: 1\nname: t\ntexts:\n"
+                     "- {id: a, weight: 1.0, text: raise both arms above the head}\n"
+                     "- {id: b, weight: 1.0, text: squat down low}\n")
+    out = tmp_path / "eval"
+    assert main(["eval", str(arms), str(squat), "--text-file", str(texts), "--reward-model", RANDOM,
+                 "--out", str(out), "--eval-texts", "", "--frame-stride", "20"]) == 0
+    info = json.loads((out / "eval_info.json").read_text())
+    assert [m["text"] for m in info["methods"]] == ["raise both arms above the head", "squat down low"]

@@ -43,6 +43,7 @@ class EvalConfig:
     inputs: list[str] = field([], "train-hlc or train-llc run folders, exported controllers, or motion files (.npz)")
     out: str = field("", "evaluation folder to write")
     texts: list[str] = field([], "instruction for the motion-file and controller inputs (--text; one, or one per input)")
+    text_file: str = field("", "prompt file (prompts/ format) whose texts are appended to --text")
     reward_models: list[str] = field(["humanoid-clip:default", "openclip:ViT-B-32/laion2b_s34b_b79k"],
                                      "scorers for CLIP_S (those whose weights are missing are reported absent)")
     eval_texts: str = field("prompts/eval.yaml", "instructions that compete with each method's own in text retrieval")
@@ -104,6 +105,10 @@ def _check(cfg: EvalConfig) -> list[tuple[Path, str, str]]:
     if not cfg.out:
         raise AnyskillError("--out DIR is required")
     kinds = [(Path(p), _input_kind(Path(p))) for p in cfg.inputs]
+    if cfg.text_file:
+        from anyskill_cli.prompts.format import read_prompts
+
+        cfg = dataclasses.replace(cfg, texts=list(cfg.texts) + [p.text for p in read_prompts(cfg.text_file) if p.weight > 0])
     untexted = [(p, k) for p, k in kinds if k != "hlc"]
     if untexted and not cfg.texts:
         what = "a motion file" if untexted[0][1] == "motion" else "a low-level controller"
