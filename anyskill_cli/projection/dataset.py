@@ -39,6 +39,7 @@ from typing import Any, Iterator
 import numpy as np
 
 from anyskill_cli.errors import AnyskillError, InputFileError
+from anyskill_cli.mcap_shard import AtomicShard
 
 SCHEMA = "anyskill.projection.states/1"
 PROFILE = "anyskill.projection"
@@ -84,19 +85,13 @@ def shard_name(k: int) -> str:
     return f"shards/shard-{k:05d}.mcap"
 
 
-class ShardWriter:
+class ShardWriter(AtomicShard):
     """Write one shard atomically: `with ShardWriter(path, meta, chunk_bytes) as w: w.add(record)`;
     the file appears under its name only when closed without an error."""
 
     def __init__(self, path: Path, meta: dict[str, Any], chunk_bytes: int = 1 << 20):
-        from mcap.writer import CompressionType, Writer
-
-        self.path = Path(path)
-        self.tmp = self.path.with_name(self.path.name + ".partial")
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._fh = open(self.tmp, "wb")
-        self._w = Writer(self._fh, chunk_size=int(chunk_bytes), compression=CompressionType.ZSTD)
-        self._w.start(profile=PROFILE, library="anyskill")
+        super().__init__(path, PROFILE, chunk_bytes)
+        self._w = self.writer
         schema = self._w.register_schema("anyskill.projection.State", "jsonschema", json.dumps(STATE_SCHEMA).encode())
         ids = (self._w.register_channel(STATE_TOPIC, "json", schema), self._w.register_channel(FEATURE_TOPIC, "anyskill.f32le", 0))
         assert ids == (1, 2), ids  # the documented fixed ids
@@ -115,20 +110,8 @@ class ShardWriter:
         self.groups[r.group] = self.groups.get(r.group, 0) + 1
         self.count += 1
 
-    def __enter__(self) -> "ShardWriter":
-        return self
-
-    def __exit__(self, exc_type, exc, tb) -> None:
-        try:
-            if exc_type is None:
-                self._w.add_metadata(GROUPS_META, {g: str(n) for g, n in self.groups.items()})
-                self._w.finish()
-            self._fh.close()
-            if exc_type is None:
-                os.replace(self.tmp, self.path)
-        finally:
-            if self.tmp.exists():
-                self.tmp.unlink()
+    def before_finish(self) -> None:
+        self._w.add_metadata(GROUPS_META, {g: str(n) for g, n in self.groups.items()})
 
 
 class DamageLog:

@@ -29,6 +29,7 @@ from typing import Iterator
 import numpy as np
 
 from anyskill_cli.errors import AnyskillError, InputFileError
+from anyskill_cli.mcap_shard import AtomicShard
 
 SCHEMA = "anyskill.humanoid_clip.frames/1"
 PROFILE = "anyskill.humanoid_clip"
@@ -85,19 +86,13 @@ def decode_image(data: bytes) -> np.ndarray:
     return img[..., ::-1].copy()
 
 
-class ShardWriter:
+class ShardWriter(AtomicShard):
     """Write one shard atomically: `with ShardWriter(path, meta) as w: w.add(frame)`; the file
     appears under its name only when closed without an error."""
 
     def __init__(self, path: Path, meta: dict[str, str], image_format: str):
-        from mcap.writer import CompressionType, Writer
-
-        self.path = Path(path)
-        self.tmp = self.path.with_name(self.path.name + ".partial")
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._fh = open(self.tmp, "wb")
-        self._w = Writer(self._fh, chunk_size=1 << 20, compression=CompressionType.ZSTD)
-        self._w.start(profile=PROFILE, library="anyskill")
+        super().__init__(path, PROFILE)
+        self._w = self.writer
         schema = self._w.register_schema("anyskill.humanoid_clip.Frame", "jsonschema", json.dumps(FRAME_SCHEMA).encode())
         self._frame = self._w.register_channel("/frame", "json", schema)
         self._image = self._w.register_channel("/image", f"image/{image_format}", 0)
@@ -111,20 +106,6 @@ class ShardWriter:
         self._w.add_message(self._frame, log_time=t, publish_time=t, sequence=t, data=json.dumps(head).encode())
         self._w.add_message(self._image, log_time=t, publish_time=t, sequence=t, data=frame.image_bytes)
         self.count += 1
-
-    def __enter__(self) -> "ShardWriter":
-        return self
-
-    def __exit__(self, exc_type, exc, tb) -> None:
-        try:
-            if exc_type is None:
-                self._w.finish()
-            self._fh.close()
-            if exc_type is None:
-                os.replace(self.tmp, self.path)
-        finally:
-            if self.tmp.exists():
-                self.tmp.unlink()
 
 
 def read_shard(path: str | Path) -> tuple[dict[str, str], Iterator[Frame]]:
