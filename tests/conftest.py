@@ -100,3 +100,15 @@ def bundled_library(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("bundled_library")
     run(RetargetConfig(inputs=[str(BUNDLED)], out=str(out), jobs=1), progress=False)
     return out
+
+
+@pytest.fixture(scope="session")
+def llc_run(bundled_library, tmp_path_factory) -> Path:
+    """A one-update train-llc run on the bundled clips (llc_tiny.toml), for the stages built on a
+    controller; tests only read it."""
+    from anyskill_cli.cli import main
+
+    out = tmp_path_factory.mktemp("llc") / "run"
+    assert main(["train-llc", "--motions", str(bundled_library), "--config", str(REPO / "pipelines" / "llc_tiny.toml"),
+                 "--out", str(out), "--set", "max_updates=1", "--quiet"]) == 0
+    return out

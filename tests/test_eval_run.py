@@ -65,14 +65,10 @@ def test_bad_inputs_are_one_line(bundled_library, tmp_path, capsys):
         assert not out.exists()
 
 
-def test_a_suite_with_a_controller_and_clips_is_one_table(bundled_library, tmp_path, capsys):
+def test_a_suite_with_a_controller_and_clips_is_one_table(bundled_library, llc_run, tmp_path, capsys):
     """`eval suite FILE --out`: a low-level controller (one row per clip, with its fidelity to the
     clip, rolled out once for both texts) and a motion file per text; mean rows; --plot draws."""
-    from conftest import REPO
-
-    llc = tmp_path / "llc"
-    assert main(["train-llc", "--motions", str(bundled_library), "--config", str(REPO / "pipelines" / "llc_tiny.toml"),
-                 "--out", str(llc), "--set", "max_updates=1", "--quiet"]) == 0
+    llc = llc_run
     clips = tmp_path / "clips"
     clips.mkdir()
     for name, text_id in (("raise_arms", "arms"), ("squat", "squat")):

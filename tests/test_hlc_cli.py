@@ -6,24 +6,14 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import pytest
 import torch
 
 from anyskill_cli.cli import main
 
 REPO = Path(__file__).resolve().parents[1]
-LLC_TINY = str(REPO / "pipelines" / "llc_tiny.toml")
 HLC_TINY = str(REPO / "pipelines" / "hlc_tiny.toml")
 RANDOM = "openclip-random:anyskill-tiny"
 TEXT = "raise both arms above the head"
-
-
-@pytest.fixture(scope="module")
-def llc_run(bundled_library, tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("llc") / "run"
-    assert main(["train-llc", "--motions", str(bundled_library), "--config", LLC_TINY, "--out", str(out),
-                 "--set", "max_updates=1", "--quiet"]) == 0
-    return out
 
 
 def _hlc(llc_run, out, *extra):

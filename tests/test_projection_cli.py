@@ -13,7 +13,6 @@ import pytest
 from anyskill_cli.cli import main
 
 REPO = Path(__file__).resolve().parents[1]
-LLC_TINY = str(REPO / "pipelines" / "llc_tiny.toml")
 HLC_TINY = str(REPO / "pipelines" / "hlc_tiny.toml")
 HC = "humanoid-clip:default"
 RANDOM = "openclip-random:anyskill-tiny"
@@ -37,14 +36,6 @@ def hc_data(bundled_library, tmp_path_factory) -> Path:
     assert main(["collect-states", "--motions", str(bundled_library), "--reward-model", HC, "--out", str(out),
                  "--frame-stride", "4", "--variants", "2", "--shard-records", "120", "--chunk-bytes", "16384",
                  "--quiet"]) == 0
-    return out
-
-
-@pytest.fixture(scope="module")
-def llc_run(bundled_library, tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("llc") / "run"
-    assert main(["train-llc", "--motions", str(bundled_library), "--config", LLC_TINY, "--out", str(out),
-                 "--set", "max_updates=1", "--quiet"]) == 0
     return out
 
 
