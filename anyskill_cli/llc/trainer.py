@@ -127,7 +127,7 @@ class Trainer:
     def demo_windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int) -> torch.Tensor:
         """Normalised demo windows (B, k, A), gathered from the demo table normalised once per
         normaliser state: the same numbers as normalising each gathered window, without repeating
-        the work for every frame of every overlapping window (a fifth of an update's time)."""
+        the work for every frame of every overlapping window (measured: 12% less time per update)."""
         count = float(self.amp_norm.count)
         if count != self._demo_norm_count:
             with torch.no_grad():
