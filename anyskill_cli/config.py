@@ -1,7 +1,9 @@
 """Typed stage configs: a dataclass per stage whose fields carry their help text.
 
-`field(default, "help")` declares a field; `add_dataclass_flags` turns a config class into argparse
-flags; `load_config` merges defaults < TOML file < `--set key=value` overrides and validates types.
+`field(default, "help")` declares a field; `nested(Cls, "help")` a whole config of another part
+(the environment inside a trainer), written as its own TOML table (`[env]`) and reached with
+`--set env.key=value`; `add_dataclass_flags` turns a config class into argparse flags;
+`load_config` merges defaults < TOML file < `--set key=value` overrides and validates types.
 """
 
 from __future__ import annotations
@@ -25,6 +27,17 @@ def field(default: Any, help: str, **kw: Any) -> Any:
     if isinstance(default, (list, dict)):
         return dataclasses.field(default_factory=lambda d=default: json.loads(json.dumps(d)), metadata={"help": help}, **kw)
     return dataclasses.field(default=default, metadata={"help": help}, **kw)
+
+
+def nested(cls: type, help: str, exclude: tuple[str, ...] = ()) -> Any:
+    """A field holding a whole `cls` config. `exclude`: its fields the outer config sets itself
+    (a trainer's num_envs and seed); they cannot be set inside the table and are not saved with it."""
+    return dataclasses.field(default_factory=cls, metadata={"help": help, "nested": cls, "exclude": tuple(exclude)})
+
+
+def nested_fields(cls: type) -> dict[str, tuple[type, tuple[str, ...]]]:
+    """{field name: (its config class, excluded keys)} for the nested fields of `cls`."""
+    return {f.name: (f.metadata["nested"], f.metadata["exclude"]) for f in dataclasses.fields(cls) if "nested" in f.metadata}
 
 
 def _field_types(cls: type) -> dict[str, Any]:
@@ -113,29 +126,76 @@ def load_config(cls: type[T], path: str | Path | None = None, overrides: dict[st
                 validate: bool = True) -> T:
     """Build a `cls` from its defaults, an optional TOML file, then overrides; unknown keys are errors.
 
-    `validate=False` skips the class's own `validate()` (the tests of flag plumbing use it)."""
+    A nested config (see `nested`) is its own TOML table and `--set name.key=value`; an override
+    may also give it whole as a dict (a saved config). `validate=False` skips the classes' own
+    `validate()` (the tests of flag plumbing use it)."""
     known = _field_types(cls)
+    subs = nested_fields(cls)
     values: dict[str, Any] = {}
+    inner: dict[str, dict[str, Any]] = {name: {} for name in subs}
     if path is not None:
         p = Path(path)
-        data = read_toml(p, "--config")
+        data = dict(read_toml(p, "--config"))
+        for name in subs:
+            table = data.pop(name, {})
+            if not isinstance(table, dict):
+                raise AnyskillError(f"{p}: '{name}' must be a table ([{name}]), got {table!r}")
+            for key, value in table.items():
+                inner[name][key] = _nested_value(cls, name, key, value, f"{p}: [{name}]")
         try:
             flat = _flatten(data)
         except AnyskillError as exc:
             raise AnyskillError(f"{p}: {exc}") from None
         for key, value in flat.items():
-            if key not in known:
-                raise AnyskillError(f"{p}: unknown key '{key}' (known: {', '.join(sorted(known))})")
+            if key not in known or key in subs:
+                raise AnyskillError(f"{p}: unknown key '{key}' {_hint(cls, key)}")
             values[key] = _coerce(key, value, known[key], str(p))
     for key, value in (overrides or {}).items():
-        if key not in known:
-            raise AnyskillError(f"--set {key}=...: unknown key '{key}' (known: {', '.join(sorted(known))})")
-        values[key] = _coerce(key, value, known[key], f"--set {key}")
+        name, dot, sub = key.partition(".")
+        if dot and name in subs:
+            inner[name][sub] = _nested_value(cls, name, sub, value, f"--set {key}")
+        elif key in subs and isinstance(value, dict):
+            for k, v in value.items():
+                if k not in subs[key][1]:  # a saved table may hold keys the outer config sets
+                    inner[key][k] = _nested_value(cls, key, k, v, f"'{key}'")
+        elif key in known and key not in subs:
+            values[key] = _coerce(key, value, known[key], f"--set {key}")
+        else:
+            raise AnyskillError(f"--set {key}=...: unknown key '{key}' {_hint(cls, key)}")
+    for name, (sub_cls, _) in subs.items():
+        values[name] = sub_cls(**inner[name])
     cfg = cls(**values)
-    check = getattr(cfg, "validate", None)
-    if validate and callable(check):
-        check()
+    if validate:
+        for name in subs:
+            check = getattr(values[name], "validate", None)
+            if callable(check):
+                check()
+        check = getattr(cfg, "validate", None)
+        if callable(check):
+            check()
     return cfg
+
+
+def _nested_value(cls: type, name: str, key: str, value: Any, source: str) -> Any:
+    sub_cls, exclude = nested_fields(cls)[name]
+    types_ = _field_types(sub_cls)
+    if key in exclude:
+        raise AnyskillError(f"{source}: '{key}' is set at the top level of this config, not in [{name}]")
+    if key not in types_:
+        allowed = sorted(k for k in types_ if k not in exclude)
+        raise AnyskillError(f"{source}: unknown key '{key}' (known in [{name}]: {', '.join(allowed)})")
+    return _coerce(f"{name}.{key}", value, types_[key], source)
+
+
+def _hint(cls: type, key: str) -> str:
+    """'(known: ...)', or where a key of a nested config lives when `key` names one as `name_key`."""
+    for name, (sub_cls, exclude) in nested_fields(cls).items():
+        rest = key[len(name) + 1:] if key.startswith(name + "_") else ""
+        if rest and rest in _field_types(sub_cls) and rest not in exclude:
+            return f"(it is '{rest}' in the [{name}] table: --set {name}.{rest}=...)"
+    names = [k for k in _field_types(cls) if k not in nested_fields(cls)]
+    names += [f"{n}.KEY" for n in nested_fields(cls)]
+    return f"(known: {', '.join(sorted(names))})"
 
 
 def _flatten(data: dict[str, Any], prefix: str = "", where: dict[str, str] | None = None) -> dict[str, Any]:
@@ -157,7 +217,11 @@ def _flatten(data: dict[str, Any], prefix: str = "", where: dict[str, str] | Non
 
 
 def config_to_dict(cfg: Any) -> dict[str, Any]:
-    return dataclasses.asdict(cfg)
+    """The config as JSON-able data; a nested config is a dict without its excluded keys."""
+    out = dataclasses.asdict(cfg)
+    for name, (_, exclude) in nested_fields(type(cfg)).items():
+        out[name] = {k: v for k, v in out[name].items() if k not in exclude}
+    return out
 
 
 def _flag_help(help_: str, default: Any) -> str:
@@ -178,7 +242,7 @@ def add_dataclass_flags(parser: argparse.ArgumentParser, cls: type, skip: tuple[
     """
     types_ = _field_types(cls)
     for f in dataclasses.fields(cls):
-        if f.name in skip:
+        if f.name in skip or "nested" in f.metadata:  # a nested config: --set name.key=value
             continue
         tp = _unwrap_optional(types_[f.name])
         origin = typing.get_origin(tp) or tp
@@ -213,4 +277,5 @@ def config_class(spec: str | type) -> type:
 
 
 def flags_to_overrides(args: argparse.Namespace, cls: type) -> dict[str, Any]:
-    return {f.name: getattr(args, f.name) for f in dataclasses.fields(cls) if getattr(args, f.name, None) is not None}
+    return {f.name: getattr(args, f.name) for f in dataclasses.fields(cls)
+            if "nested" not in f.metadata and getattr(args, f.name, None) is not None}

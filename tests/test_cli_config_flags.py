@@ -18,7 +18,8 @@ from typing import Any, Optional
 import pytest
 
 from anyskill_cli import cli
-from anyskill_cli.config import _unwrap_optional, add_dataclass_flags, config_class, flags_to_overrides, load_config, parse_set
+from anyskill_cli.config import (_unwrap_optional, add_dataclass_flags, config_class, flags_to_overrides, load_config,
+                                 nested_fields, parse_set)
 
 from conftest import BUNDLED, REPO
 
@@ -31,8 +32,8 @@ PYTHON_ONLY: dict[tuple[str, str], str] = {
 
 # Config dataclasses that are not the config of a command, with where their fields are reached.
 NESTED: dict[str, str] = {
-    # train-llc passes its env_* keys (prefix removed) and env_extra to EnvConfig.
-    "EnvConfig": "train-llc --set env_<key>=... / --set env_extra={...}",
+    # train-llc's [env] table (config.nested): each key is checked below as --set env.<key>=...
+    "EnvConfig": "train-llc --set env.<key>=...",
 }
 
 
@@ -138,11 +139,32 @@ def test_stage_commands_are_found():
     assert {"retarget", "play-llc", "prompts enhance"} <= names, names
 
 
+def _reach_nested(path, parser, cls, name, sub_cls, exclude) -> list[str]:
+    """Keys of a nested config that `--set name.key=value` does not set; [] when all are reached."""
+    hints = typing.get_type_hints(sub_cls)
+    missing = []
+    for f in dataclasses.fields(sub_cls):
+        if f.name in exclude:
+            continue
+        value, tokens = _sample(hints[f.name], _default(f))
+        argv = _fill(parser, None, []) + ["--set", f"{name}.{f.name}={tokens[0] if tokens else str(value).lower()}"]
+        args = cli.build_parser().parse_args([*path, *argv])
+        cfg = load_config(cls, None, parse_set(args.set), validate=False)
+        if getattr(getattr(cfg, name), f.name) != value:
+            missing.append(f"{name}.{f.name}")
+    return missing
+
+
 @pytest.mark.parametrize("path,parser,cls", STAGES, ids=[" ".join(p) for p, _, _ in STAGES])
 def test_every_config_field_reaches_the_command_line(path, parser, cls):
     hints = typing.get_type_hints(cls)
     missing, stale = [], []
+    subs = nested_fields(cls)
+    for name, (sub_cls, exclude) in subs.items():
+        missing += _reach_nested(path, parser, cls, name, sub_cls, exclude)
     for f in dataclasses.fields(cls):
+        if f.name in subs:
+            continue
         got = _reach(path, parser, cls, f, hints[f.name])
         key = (cls.__name__, f.name)
         if got is None:
@@ -253,3 +275,28 @@ def test_retarget_categories_through_the_cli(tmp_path):
                      "--quiet", "--categories", str(cats)]) == 0
     by_name = {c["name"]: c for c in tomllib.loads((out / "library.toml").read_text())["clips"]}
     assert by_name["walk"]["secondary"] == "dance"
+
+
+def test_env_table_is_the_environments_config(tmp_path):
+    """train-llc's [env] table reaches EnvConfig; misplaced, unknown and old-style keys are one-line errors."""
+    from anyskill_cli.errors import AnyskillError
+    from anyskill_cli.llc.config import TrainLLCConfig
+    from anyskill_cli.llc.setup import llc_env_config
+
+    cfg = load_config(TrainLLCConfig, REPO / "pipelines" / "llc_cpu.toml", {"env.init_fall_prob": "0", "seed": "7"})
+    env = llc_env_config(cfg)
+    assert (env.init_fall_prob, env.recovery_steps, env.num_envs, env.seed) == (0.0, 60, cfg.num_envs, 7)
+    bad = tmp_path / "bad.toml"
+    for text, match in [("[env]\nnum_envs = 3\n", "set at the top level"),
+                        ("[env]\nfall_prob = 0.5\n", r"\[env\].*unknown key 'fall_prob'"),
+                        ("[ppo]\nenv_init_fall_prob = 0.5\n", r"--set env.init_fall_prob")]:
+        bad.write_text(text)
+        with pytest.raises(AnyskillError, match=match):
+            load_config(TrainLLCConfig, bad)
+    with pytest.raises(AnyskillError, match=r"--set env_num_threads.*env.num_threads"):
+        load_config(TrainLLCConfig, None, {"env_num_threads": "1"})
+    # Runs saved before the table (flat env_* keys, env_extra) still load, keys and all.
+    old = dict(vars(TrainLLCConfig()), env_init_fall_prob=0.0, env_extra={"random_heading": False})
+    old.pop("env")
+    env = TrainLLCConfig.from_saved(old).env
+    assert (env.init_fall_prob, env.random_heading) == (0.0, False)

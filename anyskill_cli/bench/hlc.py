@@ -42,7 +42,7 @@ def _untrained_llc(tmp: Path) -> str:
     from anyskill_cli.stages.train_llc import save_checkpoint
 
     root = Path(__file__).resolve().parents[2]
-    cfg = load_config(TrainLLCConfig, root / "pipelines" / "llc_cpu.toml", {"num_envs": 2, "env_num_threads": 1})
+    cfg = load_config(TrainLLCConfig, root / "pipelines" / "llc_cpu.toml", {"num_envs": 2, "env.num_threads": 1})
     env = make_env(EnvConfig(num_envs=2, num_threads=1, init_ref_prob=0.0, init_fall_prob=0.0))
     table = DemoTable([torch.zeros(90, env.amp_dim)], torch.ones(1), ["none"])
     trainer = Trainer(dataclasses.replace(cfg, demo_buffer_size=64, replay_buffer_size=64), env, table)
@@ -88,7 +88,7 @@ def _e2e(llc: str, scorer: str, n: int, every: bool, updates: int, tmp: Path, mo
 
     cfg = TrainHLCConfig(llc=llc, texts=["raise both arms above the head"], reward_model=scorer, num_envs=n, motions=motions,
                          horizon=4, epochs=2, minibatch=max(8, n), max_updates=updates, play=False, progress=False,
-                         render_every_llc_step=every, out=str(tmp / f"hlc_{n}_{int(every)}"), env_num_threads=0,
+                         render_every_llc_step=every, out=str(tmp / f"hlc_{n}_{int(every)}"), physics_threads=0,
                          latent_bank=16, actor_hidden=[1024, 512], critic_hidden=[1024, 512], checkpoint_every=1000)
     res = run(cfg, argv=["bench"])
     import json

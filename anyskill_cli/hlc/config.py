@@ -44,7 +44,7 @@ class TrainHLCConfig:
     episode_steps: int = field(50, "high-level steps per episode")
     text_steps_min: int = field(32, "with several texts: hold each env's text at least this many high-level steps")
     text_steps_max: int = field(96, "... and fewer than this many")
-    env_num_threads: int = field(0, "physics threads (0: one per core)")
+    physics_threads: int = field(0, "physics threads (0: one per core); the rest of the environment is the controller run's")
     # rendering and reward
     image_size: int = field(0, "rendered frame side in pixels (0: the scorer's input size)")
     render_every_llc_step: bool = field(False, "render and score after every low-level step (published), "

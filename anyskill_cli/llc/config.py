@@ -2,7 +2,8 @@
 
 Defaults are the published values (docs/method.md section 4); `pipelines/llc_paper.toml` spells them
 out, `pipelines/llc_cpu.toml` shrinks them for a 2-core CPU, `pipelines/llc_tiny.toml` for tests.
-Keys prefixed `env_` are passed to the environment's EnvConfig with the prefix removed.
+The environment's settings are the nested `env` config (an `[env]` table in TOML, `--set
+env.init_fall_prob=0` on the command line); num_envs, seed and backend are the trainer's own.
 """
 
 from __future__ import annotations
@@ -11,8 +12,12 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
-from anyskill_cli.config import field
+from anyskill_cli.config import field, nested
+from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.errors import AnyskillError
+
+# EnvConfig fields the trainer sets from its own (they are not part of its [env] table).
+TRAINER_OWNED = ("backend", "num_envs", "seed")
 
 
 ACTOR_INITS = ("zero", "standing", "motion_mean")
@@ -30,16 +35,12 @@ class TrainLLCConfig:
     max_minutes: float = field(0.0, "stop (with a checkpoint, resumable) after this many minutes of this session; 0: no limit")
     threads: int = field(0, "torch CPU threads (0: leave torch's default)")
     backend: str = field("mujoco", "simulation backend passed to make_env")
-    # environment (handed to EnvConfig without the env_ prefix, when it has that field)
+    # rollouts and the environment
     num_envs: int = field(1024, "parallel environments")
     horizon: int = field(32, "control steps per environment per update")
-    env_episode_length: int = field(300, "episode length in control steps")
-    env_init_ref_prob: float = field(0.5, "probability of reference-state init from a random motion time")
-    env_init_fall_prob: float = field(0.1, "probability of starting from a stored fall state (else standing)")
-    env_recovery_steps: int = field(60, "recovery window: steps a fallen env gets to stand up")
-    env_recovery_episode_prob: float = field(0.2, "probability that a fall opens a recovery window instead of ending the episode")
-    env_num_threads: int = field(0, "physics threads (0: one per core)")
-    env_extra: dict[str, Any] = field({}, 'further EnvConfig fields as JSON, e.g. --set env_extra=\'{"random_heading": false}\'')
+    env: EnvConfig = nested(EnvConfig, "the simulated environment ([env] table; --set env.KEY=VALUE): episode "
+                                       "length, resets, fall states, recovery windows, physics threads and solver",
+                            exclude=TRAINER_OWNED)
     # networks
     latent_dim: int = field(64, "latent size (unit sphere S^{d-1})")
     enc_hidden: list[int] = field([1024, 1024, 512], "encoder hidden layers (60-frame window -> latent)")
@@ -126,13 +127,16 @@ class TrainLLCConfig:
 
     @classmethod
     def from_saved(cls, saved: dict[str, Any]) -> "TrainLLCConfig":
-        """The config a run saved (config.json or a checkpoint's record); keys this version lacks are dropped."""
+        """The config a run saved (config.json or a checkpoint's record); keys this version lacks are
+        dropped. Runs saved before the [env] table (flat env_* keys and env_extra) are read too."""
         known = {f.name for f in dataclasses.fields(cls)}
-        return cls(**{k: v for k, v in saved.items() if k in known})
+        env_known = {f.name for f in dataclasses.fields(EnvConfig)} - set(TRAINER_OWNED)
+        env = {k[4:]: v for k, v in saved.items() if k.startswith("env_") and k[4:] in env_known}
+        env.update({k: v for k, v in (saved.get("env_extra") or {}).items() if k in env_known})
+        env.update({k: v for k, v in (saved.get("env") or {}).items() if k in env_known})
+        out = {k: v for k, v in saved.items() if k in known and k != "env"}
+        return cls(**out, env=EnvConfig(**env))
 
-    def env_fields(self) -> dict[str, Any]:
-        """The env_ settings without their prefix (plus env_extra)."""
-        out = {f.name[4:]: getattr(self, f.name) for f in dataclasses.fields(self)
-               if f.name.startswith("env_") and f.name != "env_extra"}
-        out.update(self.env_extra)
-        return out
+    def with_env(self, **changes: Any) -> "TrainLLCConfig":
+        """A copy whose environment settings have `changes`."""
+        return dataclasses.replace(self, env=dataclasses.replace(self.env, **changes))

@@ -14,7 +14,6 @@ from typing import Any
 import numpy as np
 import torch
 
-from anyskill_cli.errors import AnyskillError
 from anyskill_cli.llc.buffers import DemoTable
 from anyskill_cli.llc.config import TrainLLCConfig
 
@@ -32,16 +31,9 @@ def build_demo_table(lib: Any, control_dt: float) -> DemoTable:
 
 
 def llc_env_config(cfg: TrainLLCConfig, num_envs: int | None = None, **overrides: Any) -> Any:
-    """The run's EnvConfig: env_ settings go to EnvConfig fields of the same name; `overrides` last."""
-    from anyskill_cli.envs import EnvConfig
-
-    names = {f.name for f in dataclasses.fields(EnvConfig)}
-    unknown = sorted(k for k in cfg.env_extra if k not in names)
-    if unknown:
-        raise AnyskillError(f"env_extra: unknown environment settings {unknown} (known: {', '.join(sorted(names))})")
-    wanted = dict(cfg.env_fields(), num_envs=num_envs or cfg.num_envs, seed=cfg.seed, backend=cfg.backend)
-    wanted.update(overrides)
-    return EnvConfig(**{k: v for k, v in wanted.items() if k in names})
+    """The run's EnvConfig: its [env] settings, the trainer's num_envs, seed and backend, `overrides` last."""
+    return dataclasses.replace(cfg.env, num_envs=num_envs or cfg.num_envs, seed=cfg.seed, backend=cfg.backend,
+                               **overrides)
 
 
 def make_llc_env(cfg: TrainLLCConfig, lib: Any, num_envs: int | None = None, **overrides: Any) -> Any:
@@ -56,6 +48,6 @@ def make_play_env(saved: dict[str, Any], lib: Any, num_envs: int, steps: int, se
     a rollout: a fallen character keeps moving (and keeps being encoded), and the env reports each
     step's falls by its termination rule in info["fallen"] without ending the episode."""
     tcfg = TrainLLCConfig.from_saved(saved)
-    tcfg = dataclasses.replace(tcfg, seed=seed, env_init_ref_prob=0.0, env_init_fall_prob=0.0,
-                               env_episode_length=steps + 1, env_recovery_episode_prob=0.0)
+    tcfg = dataclasses.replace(tcfg, seed=seed).with_env(init_ref_prob=0.0, init_fall_prob=0.0,
+                                                         episode_length=steps + 1, recovery_episode_prob=0.0)
     return make_llc_env(tcfg, lib, num_envs=num_envs, terminate=False, **overrides)

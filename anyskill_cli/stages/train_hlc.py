@@ -124,10 +124,9 @@ def make_hlc_env(llc: Any, cfg: TrainHLCConfig, num_envs: int | None = None, see
     from anyskill_cli.llc.setup import make_llc_env
 
     tcfg = TrainLLCConfig.from_saved(llc.config)
-    tcfg = dataclasses.replace(tcfg, seed=cfg.seed if seed is None else seed, backend=cfg.backend,
-                               env_init_ref_prob=0.0, env_init_fall_prob=0.0, env_recovery_episode_prob=0.0,
-                               env_episode_length=cfg.episode_steps * cfg.llc_steps + 1,
-                               env_num_threads=cfg.env_num_threads)
+    tcfg = dataclasses.replace(tcfg, seed=cfg.seed if seed is None else seed, backend=cfg.backend).with_env(
+        init_ref_prob=0.0, init_fall_prob=0.0, recovery_episode_prob=0.0,
+        episode_length=cfg.episode_steps * cfg.llc_steps + 1, num_threads=cfg.physics_threads)
     return make_llc_env(tcfg, None, num_envs=num_envs or cfg.num_envs, terminate=False, random_heading=False)
 
 

@@ -16,6 +16,7 @@ from typing import Any
 
 import torch
 
+from anyskill_cli.config import config_to_dict
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.llc.buffers import DemoTable
 from anyskill_cli.llc.config import TrainLLCConfig
@@ -44,10 +45,8 @@ def build_config(config: str | None = None, overrides: dict[str, Any] | None = N
             raise AnyskillError(f"--resume {resume}: {meta.with_suffix('.pt').name} is a policy snapshot or an exported "
                                 "controller (no optimiser, buffers or critic); pass the run directory (its "
                                 "checkpoints/latest.pt) to continue training")
-        saved = record["config"]
-        known = {f.name for f in dataclasses.fields(TrainLLCConfig)}
-        return load_config(TrainLLCConfig, None, {**{k: v for k, v in saved.items() if k in known},
-                                                  **overrides, "resume": resume})
+        saved = config_to_dict(TrainLLCConfig.from_saved(record["config"]))
+        return load_config(TrainLLCConfig, None, {**saved, **overrides, "resume": resume})
     if not overrides.get("motions"):
         raise AnyskillError("--motions DIR is required (a motion library made by `anyskill retarget CLIPS --out DIR`)")
     return load_config(TrainLLCConfig, config, overrides)
@@ -62,7 +61,7 @@ def save_checkpoint(trainer: Trainer, run_dir: Path, name: str = "latest", full:
     else:
         tensors = {"networks": {k: m.state_dict() for k, m in trainer.networks().items()},
                    "normalizers": {k: m.state_dict() for k, m in trainer.normalizers().items()}}
-    meta = {"kind": "resumable" if full else "policy", "arch": trainer.arch(), "config": dataclasses.asdict(trainer.cfg),
+    meta = {"kind": "resumable" if full else "policy", "arch": trainer.arch(), "config": config_to_dict(trainer.cfg),
             "counters": dict(trainer.counters), "code_version": code_version(),
             "env": {"obs_dim": trainer.env.obs_dim, "amp_dim": trainer.env.amp_dim,
                     "num_actions": trainer.env.num_actions, "control_dt": trainer.dt},
@@ -104,7 +103,7 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
                 print("train-llc: this env cannot save its state; resuming from freshly reset envs "
                       "(not bit-for-bit)", file=sys.stderr)
         rundir.create(run_dir, cfg.overwrite, resume_dir is not None and run_dir.resolve() == resume_dir.resolve())
-        rundir.write_run_files(run_dir, dataclasses.asdict(cfg), argv, cfg.seed)
+        rundir.write_run_files(run_dir, config_to_dict(cfg), argv, cfg.seed)
         outcome = train_loop(
             "train-llc", trainer, run_dir, LoopSettings.from_config(cfg),
             lambda name, full: save_checkpoint(trainer, run_dir, name, full), PANELS,
