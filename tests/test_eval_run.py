@@ -123,3 +123,32 @@ def test_text_file_gives_the_instructions(bundled_library, tmp_path):
                  "--out", str(out), "--eval-texts", "", "--frame-stride", "20"]) == 0
     info = json.loads((out / "eval_info.json").read_text())
     assert [m["text"] for m in info["methods"]] == ["raise both arms above the head", "squat down low"]
+
+
+def test_record_states_makes_a_projection_dataset(bundled_library, tmp_path, capsys):
+    """eval --record-states: every scored frame's state and feature, one group per rollout, readable by
+    finetune-projection's reader; an existing folder is refused before any work."""
+    import numpy as np
+
+    from anyskill_cli.motion.clipfile import load_clip
+    from anyskill_cli.projection import dataset as D
+    from anyskill_cli.render.playback import clip_qpos
+
+    arms, squat = bundled_library / "clips" / "raise_arms.npz", bundled_library / "clips" / "squat.npz"
+    states = tmp_path / "states"
+    assert main(["eval", str(arms), str(squat), "--text", "raise both arms above the head", "--text", "squat down low",
+                 "--reward-model", RANDOM, "--out", str(tmp_path / "eval"), "--eval-texts", "",
+                 "--record-states", str(states)]) == 0
+    ds = D.open_dataset(states)
+    assert ds.scorer["name"] == RANDOM and ds.camera["kind"] == "hlc"
+    n = [len(clip_qpos(load_clip(p))[::5]) for p in (arms, squat)]
+    assert sorted(ds.groups.values()) == sorted(n) and len(ds.groups) == 2
+    recs = list(D.iter_records(ds.shards, D.DamageLog()))
+    assert len(recs) == sum(n) and not list(states.parent.glob("states.partial-*"))
+    first = next(r for r in recs if "raise_arms" in r.group)
+    assert np.allclose(first.qpos, clip_qpos(load_clip(arms))[0]) and abs(np.linalg.norm(first.feature) - 1) < 1e-4
+    assert {r.text_id for r in recs} == {0, 1}
+    capsys.readouterr()
+    assert main(["eval", str(arms), "--text", "x", "--reward-model", RANDOM, "--out", str(tmp_path / "eval2"),
+                 "--record-states", str(states)]) == 2
+    assert "already exists" in capsys.readouterr().err and not (tmp_path / "eval2").exists()

@@ -55,6 +55,9 @@ class EvalConfig:
     max_videos: int = field(8, "at most this many videos in all")
     overwrite: bool = field(False, "replace an existing evaluation in --out / --export-videos")
     seed: int = field(1, "env seed of the rollouts")
+    record_states: str = field("", "new folder: also record every scored frame's state and image feature there "
+                               "(the collect-states format, one group per rollout) for finetune-projection; the "
+                               "features are those of the first scorer of --reward-model")
 
 
 @dataclass
@@ -128,7 +131,11 @@ def _check(cfg: EvalConfig) -> list[tuple[Path, str, str]]:
 
 
 def check_folders(cfg: EvalConfig) -> None:
-    """--out and --export-videos must not hold another evaluation (unless --overwrite)."""
+    """--out and --export-videos must not hold another evaluation (unless --overwrite);
+    --record-states must be a new folder (a state dataset is never overwritten)."""
+    if cfg.record_states and Path(cfg.record_states).exists():
+        raise AnyskillError(f"--record-states {cfg.record_states}: already exists; pass a new folder (state datasets "
+                            "are kept, never overwritten)")
     for folder, flag in ((Path(cfg.out), "--out"), (Path(cfg.export_videos) if cfg.export_videos else None, "--export-videos")):
         if folder is None or not folder.exists():
             continue
@@ -270,6 +277,7 @@ def run(cfg: EvalConfig, methods: list[Method] | None = None) -> EvalResult:
     writer = ThreadPoolExecutor(max_workers=1)  # videos are written off the scoring loop
     renderers = {s.image_size: BatchRenderer(s.image_size, s.image_size) for s in scorers}  # one GL context per size
     text_feats = {s.name: s.encode_texts(eval_set).numpy() for s in scorers}  # the same set for every method
+    recorder = _open_recorder(cfg, scorers[0], eval_set) if cfg.record_states else None
     try:
         rolled: dict[tuple[str, str], list] = {}  # an input a suite scores against several texts rolls out once
 
@@ -301,6 +309,11 @@ def run(cfg: EvalConfig, methods: list[Method] | None = None) -> EvalResult:
             row["scores"] = {}
             for s in scorers:
                 feats = s.encode_images(renderers[s.image_size].render(sel.reshape(-1, 35), Camera.hlc())).numpy()
+                if recorder is not None and s is scorers[0]:
+                    frames = np.broadcast_to(np.arange(0, t, cfg.frame_stride)[:, None], sel.shape[:2]).reshape(-1)
+                    recorder.add(sel.reshape(-1, 35), Camera.hlc().eye, feats,
+                                 [f"{recorder.meta['run_id']}/{name}/ep{i:03d}" for i in groups],
+                                 np.full(len(groups), eval_set.index(text)), frames)
                 cos = M.cosines(feats, text_feats[s.name][eval_set.index(text)])
                 lo, hi = M.bootstrap_ci(100.0 * cos, groups=groups, seed=cfg.seed)
                 row["scores"][s.name] = {
@@ -316,10 +329,17 @@ def run(cfg: EvalConfig, methods: list[Method] | None = None) -> EvalResult:
             rows.append(row)
         for j in jobs:
             j.result()
+        if recorder is not None:
+            recorder.close()
+            Path(recorder.out).rename(cfg.record_states)  # the dataset appears whole or not at all
     finally:
         writer.shutdown(wait=True)
         for r in renderers.values():
             r.close()
+        if recorder is not None and Path(recorder.out).exists():
+            import shutil
+
+            shutil.rmtree(recorder.out)
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     if video_dir is not None:
@@ -335,6 +355,21 @@ def run(cfg: EvalConfig, methods: list[Method] | None = None) -> EvalResult:
         info["plot"] = str(summary_chart(rows, [s.name for s in scorers], out / "summary.png"))
         (out / "eval_info.json").write_text(json.dumps(info, indent=2))
     return EvalResult(out, info)
+
+
+def _open_recorder(cfg: EvalConfig, scorer: Any, texts: list[str]) -> Any:
+    """A state recorder writing beside --record-states, renamed to it when the evaluation ends."""
+    import os
+
+    from anyskill_cli.projection.recorder import StateRecorder
+    from anyskill_cli.render.camera import Camera
+
+    final = Path(cfg.record_states)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    cam = Camera.hlc()
+    return StateRecorder.open(final.with_name(f"{final.name}.partial-{os.getpid()}"), scorer,
+                              {"kind": "hlc", "eye": list(cam.eye), "fovy": cam.fovy}, texts, "eval",
+                              str(Path(cfg.out).resolve()), scorer.image_size, 1)
 
 
 def _write_tables(out: Path, rows: list[dict], scorers: list[str], absent: dict[str, str]) -> None:
