@@ -257,6 +257,34 @@ def test_tracking_distance_is_zero_inside_the_latents_source_window_and_rewards_
     assert 0.0 < row["reward/track"] <= 1.0 and row["reward/total"] > row["reward/disc"]
 
 
+def test_timed_tracking_follows_the_clip_from_the_aligned_phase():
+    """track_mode 'timed': a newly drawn latent's phase is the end of the source-window stretch
+    nearest the agent's motion; the phase then advances a frame per step, so the stretch that
+    matched at the draw no longer matches a step later (a held pose is penalised), while the
+    next stretch of the clip does; rollouts and resumes carry the phase."""
+    from anyskill_cli.llc.trainer import Trainer
+
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, track_reward_weight=1.0, track_mode="timed",
+                                                 latent_steps_min=50, latent_steps_max=51))  # one latent per episode
+    table = _table()
+    trainer = Trainer(cfg, FakeEnv(4), table)
+    trainer.amp_norm.update(table.data)
+    clips, ends = torch.tensor([0, 0]), torch.tensor([70, 70])
+    agent = table.windows(torch.tensor([0, 0]), torch.tensor([45, 60]), 10)
+    assert trainer._align_phase(agent, clips, ends).tolist() == [45, 60]
+    now = trainer.track_distances(agent, clips, ends, torch.tensor([45, 60]))
+    later = trainer.track_distances(agent, clips, ends, torch.tensor([46, 61]))
+    moved = trainer.track_distances(table.windows(clips, torch.tensor([46, 61]), 10), clips, ends, torch.tensor([46, 61]))
+    assert now.abs().max() < 1e-5 and moved.abs().max() < 1e-5 and later.min() > 0.05
+    ro, _ = trainer.rollout()
+    # Each step's phase is one frame on from the step before while the latent and episode last.
+    same = ~ro.done[:-1]
+    step = (ro.track_end[1:] - ro.track_end[:-1])[same]
+    cap = (table.lengths[ro.src_clip[1:]] - 1)[same]
+    assert same.any() and ((step == 1) | (ro.track_end[1:][same] == cap)).all()
+    assert "track_end" in trainer.state_dict()["envs"]
+
+
 def test_reference_starts_take_the_latent_of_the_motion_they_start_in():
     """With ref_start_latent, an env whose episode starts at clip c, time t holds E(c's window from t)."""
     from anyskill_cli.llc.trainer import Trainer

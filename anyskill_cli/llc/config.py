@@ -21,6 +21,7 @@ TRAINER_OWNED = ("backend", "num_envs", "seed")
 
 
 ACTOR_INITS = ("zero", "standing", "motion_mean")
+TRACK_MODES = ("nearest", "timed")
 
 
 @dataclass
@@ -74,6 +75,12 @@ class TrainLLCConfig:
     track_reward_scale: float = field(2.0, "tracking reward = exp(-scale * distance), distance the weighted mean squared "
                                            "difference of normalised motion features")
     track_velocity_share: float = field(0.5, "share of the tracking distance given to velocity features (the rest: pose)")
+    track_mode: str = field("nearest", "which demo stretch the tracking reward compares with: 'nearest' (the closest "
+                                       "10-frame stretch anywhere in the latent's 2-s source window) or 'timed' (the "
+                                       "stretch at the agent's phase: it starts where the agent's motion best matches "
+                                       "the window when the latent is drawn, or at the reference start, and advances one "
+                                       "frame per control step along the clip, so holding a pose no longer matches a "
+                                       "moving clip)")
     # discriminator
     disc_loss: str = field("ternary", "'ternary' (paper eq. 1, mismatched-latent negatives) or 'binary' (published code)")
     disc_coef: float = field(5.0, "discriminator loss coefficient (multiplies the BCE terms and the three regularisers below)")
@@ -120,6 +127,7 @@ class TrainLLCConfig:
         need(self.disc_lr >= 0, "disc_lr must be >= 0 (0: the same as lr)")
         need(self.track_reward_weight >= 0 and self.track_reward_scale > 0 and 0 <= self.track_velocity_share <= 1,
              "track_reward_weight >= 0, track_reward_scale > 0 and track_velocity_share in [0, 1]")
+        need(self.track_mode in TRACK_MODES, f"track_mode must be one of {', '.join(TRACK_MODES)}, got {self.track_mode!r}")
         need(self.actor_desired_kl >= 0, "actor_desired_kl must be >= 0 (0: fixed learning rate)")
         need(len(self.actor_lr_bounds) == 2 and 0 < self.actor_lr_bounds[0] <= self.actor_lr_bounds[1],
              "actor_lr_bounds must be [low, high] with 0 < low <= high")

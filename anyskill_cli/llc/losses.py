@@ -88,19 +88,21 @@ def uniformity_loss(e: torch.Tensor, t: float = 2.0) -> torch.Tensor:
 
 # ---------------------------------------------------------------- optional tracking reward
 
-def window_match_distance(agent: torch.Tensor, candidates: torch.Tensor, inverse: torch.Tensor) -> torch.Tensor:
+def window_match_distance(agent: torch.Tensor, candidates: torch.Tensor, inverse: torch.Tensor,
+                          return_index: bool = False) -> torch.Tensor | tuple[torch.Tensor, torch.Tensor]:
     """Distance of each agent window to the closest of its source's candidate demo windows.
 
     agent (B, K, A): the agent's last K motion frames (normalised, and scaled by the square root
     of each feature's weight, see `feature_weights`); candidates (U, C, K, A): for each distinct
     latent source, the C demo windows of K frames it may be matched to, scaled alike; inverse (B,):
     the source of each agent window. Returns (B,): min over candidates of the mean squared
-    difference per feature.
+    difference per feature; with `return_index`, also (B,) the index of that candidate.
     """
     b = agent.shape[0]
     flat_a = agent.reshape(b, -1)
     flat_c = candidates.reshape(candidates.shape[0], candidates.shape[1], -1)
     out = agent.new_empty(b)
+    best = torch.zeros(b, dtype=torch.long)
     order = torch.argsort(inverse)
     counts = torch.bincount(inverse, minlength=candidates.shape[0]).tolist()
     start = 0
@@ -110,8 +112,16 @@ def window_match_distance(agent: torch.Tensor, candidates: torch.Tensor, inverse
         rows = order[start:start + c]
         start += c
         d = torch.cdist(flat_a[rows], flat_c[u]).pow(2)  # (c, C)
-        out[rows] = d.min(dim=1).values / flat_a.shape[1]
-    return out
+        m = d.min(dim=1)
+        out[rows] = m.values / flat_a.shape[1]
+        best[rows] = m.indices
+    return (out, best) if return_index else out
+
+
+def timed_distance(agent: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    """Mean squared difference per feature (B,) between agent windows and demo windows (B, K, A),
+    both normalised and weighted as for `window_match_distance`: the 'timed' tracking distance."""
+    return (agent - target).pow(2).mean(dim=(1, 2))
 
 
 def feature_weights(velocity_dims: torch.Tensor, velocity_share: float = 0.5) -> torch.Tensor:

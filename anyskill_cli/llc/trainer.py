@@ -48,6 +48,7 @@ def rollout_fields(obs_dim: int, latent_dim: int, num_actions: int, frames: int,
         "obs": ((obs_dim,), f),  # observation the action was taken from
         "latents": ((latent_dim,), f),  # latent held at that step
         "src_clip": ((), i), "src_end": ((), i),  # the demo window the latent was encoded from
+        "track_end": ((), i),  # the clip frame the agent's phase is at after the step (track_mode 'timed')
         "actions": ((num_actions,), f),
         "stochastic": ((), b),  # sampled (True) or mean action (False)
         "amp10": ((frames, amp_dim), f),  # motion window after the step (pre-reset where done)
@@ -98,6 +99,7 @@ class Trainer:
         self.src_clip = torch.zeros(n, dtype=torch.long)
         self.src_end = torch.zeros(n, dtype=torch.long)
         self.latent_left = torch.zeros(n, dtype=torch.long)  # 0: draw a new latent before the next step
+        self.track_end = torch.zeros(n, dtype=torch.long)  # the phase of track_mode 'timed' (a frame of src_clip)
         self._demo_norm, self._demo_norm_count = self.table.data, -1.0  # see demo_windows
         self._match_reference_starts(np.arange(n))
         self.ep_steps = torch.zeros(n, dtype=torch.long)
@@ -143,6 +145,9 @@ class Trainer:
         clips, ends = self.table.sample_latent_sources(ids.numel(), ENC_FRAMES, self.gen)
         self.src_clip[ids], self.src_end[ids] = clips, ends
         self.z[ids] = self.encode_sources(clips, ends)
+        if self.cfg.track_mode == "timed":
+            amp10 = torch.from_numpy(np.asarray(self.obs["amp_hist10"], dtype=np.float32)[ids.numpy()])
+            self.track_end[ids] = self._align_phase(amp10, clips, ends)
         self.latent_left[ids] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
                                               (ids.numel(),), generator=self.gen)
 
@@ -161,14 +166,14 @@ class Trainer:
         ends = torch.minimum(frames + ENC_FRAMES - 1, self.table.lengths[clips] - 1)
         t = torch.from_numpy(ids)
         self.src_clip[t], self.src_end[t] = clips, ends
+        self.track_end[t] = torch.minimum(frames, self.table.lengths[clips] - 1)  # the motion it starts in
         self.z[t] = self.encode_sources(clips, ends)
         self.latent_left[t] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
                                             (len(ids),), generator=self.gen)
 
-    @torch.no_grad()
-    def track_distances(self, amp10: torch.Tensor, clips: torch.Tensor, ends: torch.Tensor) -> torch.Tensor:
-        """Tracking distance (B,) of agent windows amp10 (B, 10, A) (raw) to the demo windows their
-        latents came from: the nearest 10-frame stretch inside each (clip, end) 2-s source window."""
+    def _source_stretches(self, clips: torch.Tensor, ends: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Every 10-frame stretch inside each distinct (clip, end) 2-s source window: candidates
+        (U, C, 10, A) normalised and weighted, their end frames (U, C) and each input's source (B,)."""
         span = int(self.table.lengths.max()) + 1
         uniq, inverse = torch.unique(clips * span + ends, return_inverse=True)
         u_clips, u_ends = uniq // span, uniq % span
@@ -176,9 +181,29 @@ class Trainer:
         lo = torch.clamp(torch.full_like(u_clips, DISC_FRAMES - 1), max=self.table.lengths[u_clips] - 1)
         cand_ends = torch.maximum(u_ends[:, None] - offsets[None, :], lo[:, None])
         cands = self.demo_windows(u_clips.repeat_interleave(offsets.numel()), cand_ends.reshape(-1), DISC_FRAMES)
-        w = self.track_sqrt_w
-        cands = (cands * w).view(uniq.numel(), offsets.numel(), DISC_FRAMES, -1)
-        return L.window_match_distance(self.amp_norm(amp10) * w, cands, inverse)
+        cands = (cands * self.track_sqrt_w).view(uniq.numel(), offsets.numel(), DISC_FRAMES, -1)
+        return cands, cand_ends, inverse
+
+    @torch.no_grad()
+    def track_distances(self, amp10: torch.Tensor, clips: torch.Tensor, ends: torch.Tensor,
+                        track_end: torch.Tensor | None = None) -> torch.Tensor:
+        """Tracking distance (B,) of agent windows amp10 (B, 10, A) (raw) to the demo: with
+        track_mode 'nearest' the nearest 10-frame stretch inside each (clip, end) 2-s source
+        window; with 'timed' the stretch of the clip ending at the agent's phase `track_end`."""
+        agent = self.amp_norm(amp10) * self.track_sqrt_w
+        if self.cfg.track_mode == "timed":
+            target = self.demo_windows(clips, track_end, DISC_FRAMES) * self.track_sqrt_w
+            return L.timed_distance(agent, target)
+        cands, _, inverse = self._source_stretches(clips, ends)
+        return L.window_match_distance(agent, cands, inverse)
+
+    @torch.no_grad()
+    def _align_phase(self, amp10: torch.Tensor, clips: torch.Tensor, ends: torch.Tensor) -> torch.Tensor:
+        """The phase (B,) a newly drawn latent starts at: the end frame of the stretch of its source
+        window closest to the agent's last 10 motion frames amp10 (B, 10, A) (raw)."""
+        cands, cand_ends, inverse = self._source_stretches(clips, ends)
+        _, best = L.window_match_distance(self.amp_norm(amp10) * self.track_sqrt_w, cands, inverse, return_index=True)
+        return cand_ends[inverse, best]
 
     # ------------------------------------------------------------ rollout
 
@@ -217,6 +242,8 @@ class Trainer:
                 next_obs[d] = info["final_obs"]["obs"][d]
             ro.obs[t], ro.latents[t], ro.actions[t], ro.stochastic[t] = obs, self.z, act, stoch
             ro.src_clip[t], ro.src_end[t] = self.src_clip, self.src_end
+            self.track_end = torch.minimum(self.track_end + 1, self.table.lengths[self.src_clip] - 1)
+            ro.track_end[t] = self.track_end
             ro.amp10[t], ro.next_obs[t] = torch.from_numpy(amp10), torch.from_numpy(next_obs)
             ro.task_reward[t] = torch.from_numpy(np.asarray(reward, dtype=np.float32))
             ro.done[t] = done_t
@@ -290,7 +317,7 @@ class Trainer:
         r_disc = L.disc_reward(logits, cfg.disc_reward_scale)
         rewards = r_disc + cfg.task_reward_weight * flat(ro.task_reward)
         if cfg.track_reward_weight > 0:
-            dist = self.track_distances(amp10, src_clip, src_end)
+            dist = self.track_distances(amp10, src_clip, src_end, flat(ro.track_end))
             r_track = L.tracking_reward(dist, cfg.track_reward_scale)
             rewards = rewards + cfg.track_reward_weight * r_track
             metrics["reward/track"] = float(r_track.mean())
@@ -403,7 +430,7 @@ class Trainer:
         state = learner_state(self.networks(), self.normalizers(), self.opt, self.gen, self.counters, self.env)
         state["buffers"] = {"demo": self.demo.state_dict(), "replay": self.replay.state_dict()}
         state["envs"] = {"obs": to_saveable(self.obs), "z": self.z, "src_clip": self.src_clip, "src_end": self.src_end,
-                         "latent_left": self.latent_left, "ep_steps": self.ep_steps}
+                         "latent_left": self.latent_left, "ep_steps": self.ep_steps, "track_end": self.track_end}
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> bool:
@@ -422,6 +449,8 @@ class Trainer:
         envs = state["envs"]
         self.z, self.src_clip, self.src_end = envs["z"].clone(), envs["src_clip"].clone(), envs["src_end"].clone()
         self.latent_left, self.ep_steps = envs["latent_left"].clone(), envs["ep_steps"].clone()
+        if "track_end" in envs:  # runs saved before track_mode have none (and track 'nearest')
+            self.track_end = envs["track_end"].clone()
         if restore_env(self.env, state):
             self.obs = to_numpy(envs["obs"])
             return True
