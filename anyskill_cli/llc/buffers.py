@@ -112,9 +112,9 @@ class ReplayBuffer:
     were encoded from (clip, end frame), not the latents: a stored latent would be the output of
     an older encoder, which the discriminator can tell from the current encoder's demo latents."""
 
-    def __init__(self, capacity: int, frames: int, amp_dim: int):
+    def __init__(self, capacity: int, frames: int, amp_dim: int, device: str | torch.device = "cpu"):
         self.capacity = capacity
-        self.windows = torch.zeros(capacity, frames, amp_dim)
+        self.windows = torch.zeros(capacity, frames, amp_dim, device=device)  # indices stay on the CPU
         self.src_clip = torch.zeros(capacity, dtype=torch.long)
         self.src_end = torch.zeros(capacity, dtype=torch.long)
         self.pos = 0
@@ -138,7 +138,7 @@ class ReplayBuffer:
 
     def state_dict(self) -> dict:
         n = self.size
-        return {"windows": self.windows[:n].clone(), "src_clip": self.src_clip[:n].clone(),
+        return {"windows": self.windows[:n].cpu().clone(), "src_clip": self.src_clip[:n].clone(),
                 "src_end": self.src_end[:n].clone(), "pos": self.pos, "size": n}
 
     def load_state_dict(self, d: dict) -> None:

@@ -22,6 +22,7 @@ TRAINER_OWNED = ("backend", "num_envs", "seed")
 
 ACTOR_INITS = ("zero", "standing", "motion_mean")
 TRACK_MODES = ("nearest", "timed")
+DEVICES = ("auto", "cpu", "cuda")
 
 
 @dataclass
@@ -36,6 +37,7 @@ class TrainLLCConfig:
     max_minutes: float = field(0.0, "stop (with a checkpoint, resumable) after this many minutes of this session; 0: no limit")
     threads: int = field(0, "torch CPU threads (0: leave torch's default)")
     backend: str = field("mujoco", "simulation backend passed to make_env")
+    device: str = field("auto", "networks and learner: auto (CUDA when present) | cpu | cuda; the envs stay on the CPU")
     # rollouts and the environment
     num_envs: int = field(1024, "parallel environments")
     horizon: int = field(32, "control steps per environment per update")
@@ -127,6 +129,7 @@ class TrainLLCConfig:
         need(self.disc_lr >= 0, "disc_lr must be >= 0 (0: the same as lr)")
         need(self.track_reward_weight >= 0 and self.track_reward_scale > 0 and 0 <= self.track_velocity_share <= 1,
              "track_reward_weight >= 0, track_reward_scale > 0 and track_velocity_share in [0, 1]")
+        need(self.device in DEVICES, f"device must be one of {', '.join(DEVICES)}, got {self.device!r}")
         need(self.track_mode in TRACK_MODES, f"track_mode must be one of {', '.join(TRACK_MODES)}, got {self.track_mode!r}")
         need(self.actor_desired_kl >= 0, "actor_desired_kl must be >= 0 (0: fixed learning rate)")
         need(len(self.actor_lr_bounds) == 2 and 0 < self.actor_lr_bounds[0] <= self.actor_lr_bounds[1],
@@ -144,6 +147,17 @@ class TrainLLCConfig:
         env.update({k: v for k, v in (saved.get("env") or {}).items() if k in env_known})
         out = {k: v for k, v in saved.items() if k in known and k != "env"}
         return cls(**out, env=EnvConfig(**env))
+
+    def resolved_device(self) -> str:
+        """'auto' -> 'cuda' when torch sees a GPU, else 'cpu'; 'cuda' without one is an error."""
+        import torch
+
+        if self.device == "cuda" and not torch.cuda.is_available():
+            raise AnyskillError("train-llc: device 'cuda' but torch sees no GPU here (`anyskill info` shows the torch "
+                                "build); use --set device=auto or cpu")
+        if self.device != "auto":
+            return self.device
+        return "cuda" if torch.cuda.is_available() else "cpu"
 
     def with_env(self, **changes: Any) -> "TrainLLCConfig":
         """A copy whose environment settings have `changes`."""

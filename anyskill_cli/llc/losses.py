@@ -114,7 +114,7 @@ def window_match_distance(agent: torch.Tensor, candidates: torch.Tensor, inverse
         d = torch.cdist(flat_a[rows], flat_c[u]).pow(2)  # (c, C)
         m = d.min(dim=1)
         out[rows] = m.values / flat_a.shape[1]
-        best[rows] = m.indices
+        best[rows] = m.indices.cpu()
     return (out, best) if return_index else out
 
 

@@ -1,6 +1,6 @@
 """The train-llc learner: CALM-style adversarial latent imitation with PPO (docs/method.md section 4).
 
-`Trainer(cfg, env, table)` holds the networks, optimiser, buffers and per-env latent state and
+`Trainer(cfg, env, table, device)` holds the networks, optimiser, buffers and per-env latent state and
 runs `update()`: one rollout of `horizon` steps in `num_envs` envs, then `rl.ppo.ppo_update`'s
 epochs of minibatches, each minimising PPO's loss (the encoder gets its gradients) plus this
 learner's own terms (`_disc_terms`)
@@ -59,14 +59,17 @@ def rollout_fields(obs_dim: int, latent_dim: int, num_actions: int, frames: int,
 
 
 class Trainer:
-    def __init__(self, cfg: TrainLLCConfig, env: Any, table: DemoTable):
+    def __init__(self, cfg: TrainLLCConfig, env: Any, table: DemoTable, device: str = "cpu"):
         self.cfg = cfg
         self.env = env
         self.table = table
         n, o, a, amp = env.num_envs, env.obs_dim, env.num_actions, env.amp_dim
         self.dt = float(env.control_dt)
         torch.manual_seed(cfg.seed)
-        self.gen = torch.Generator().manual_seed(cfg.seed)
+        self.gen = torch.Generator().manual_seed(cfg.seed)  # on the CPU whatever the device: same draws
+        # Networks, normalisers and float data on `device`; indices, latents' sources, per-env
+        # counters and the rollout storage stay on the CPU (a CPU index gathers from a GPU tensor).
+        self.device = dev = torch.device(device)
         z = cfg.latent_dim
         self.encoder = Encoder(amp, ENC_FRAMES, cfg.enc_hidden, z)
         self.actor = Actor(o, z, cfg.style_hidden, cfg.style_dim, cfg.actor_hidden, a, cfg.log_std)
@@ -75,6 +78,9 @@ class Trainer:
         self.obs_norm = RunningNorm(o)
         self.amp_norm = RunningNorm(amp)
         self.value_norm = RunningNorm((), clip=0.0)
+        for m in (*self.networks().values(), *self.normalizers().values()):
+            m.to(dev)
+        table.data = table.data.to(dev)
         # Three parameter groups. 0: everything the actions depend on, the actor and the encoder
         # (z = E(window) is the actor's input; with the encoder at a fixed lr, its steps alone move
         # the actions by a KL of about 0.01 per update); its lr adapts when actor_desired_kl > 0.
@@ -86,11 +92,11 @@ class Trainer:
         ], lr=cfg.lr)
         self.demo = DemoBuffer(table, cfg.demo_buffer_size, ENC_FRAMES, DISC_FRAMES)
         self.demo.refresh(cfg.demo_buffer_size, self.gen)
-        self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp)
+        self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp, dev)
         if cfg.actor_init != "zero":
             a0 = spec.pose_action(np.zeros(env.num_actions)) if cfg.actor_init == "standing" else mean_pose_action(env)
             with torch.no_grad():
-                self.actor.net[-1].bias.copy_(torch.as_tensor(a0, dtype=torch.float32))
+                self.actor.net[-1].bias.copy_(torch.as_tensor(a0, dtype=torch.float32, device=dev))
         self.explore_p = ppo.exploration_probs(n, cfg.explore_k) if cfg.explore_k > 0 else torch.ones(n)
         self.counters = {"update": 0, "steps": 0, "episodes": 0, "falls": 0, "seconds": 0.0}
         # Per-env state carried across updates.
@@ -109,7 +115,7 @@ class Trainer:
         velocity = torch.zeros(amp, dtype=torch.bool)
         for sl in AMP_VELOCITIES:
             velocity[sl] = True
-        self.track_sqrt_w = L.feature_weights(velocity, cfg.track_velocity_share).sqrt()
+        self.track_sqrt_w = L.feature_weights(velocity, cfg.track_velocity_share).sqrt().to(dev)
 
     def networks(self) -> dict[str, torch.nn.Module]:
         return {"encoder": self.encoder, "actor": self.actor, "critic": self.critic, "discriminator": self.disc}
@@ -124,7 +130,7 @@ class Trainer:
         key = clips * (int(self.table.lengths.max()) + 1) + ends
         uniq, inverse = torch.unique(key, return_inverse=True)
         first = torch.zeros(uniq.shape[0], dtype=torch.long).scatter_(0, inverse, torch.arange(key.shape[0]))
-        return self.encoder(self.demo_windows(clips[first], ends[first], ENC_FRAMES))[inverse]
+        return self.encoder(self.demo_windows(clips[first], ends[first], ENC_FRAMES))[inverse.to(self.device)]
 
     def demo_windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int) -> torch.Tensor:
         """Normalised demo windows (B, k, A), gathered from the demo table normalised once per
@@ -144,9 +150,9 @@ class Trainer:
             return
         clips, ends = self.table.sample_latent_sources(ids.numel(), ENC_FRAMES, self.gen)
         self.src_clip[ids], self.src_end[ids] = clips, ends
-        self.z[ids] = self.encode_sources(clips, ends)
+        self.z[ids] = self.encode_sources(clips, ends).cpu()
         if self.cfg.track_mode == "timed":
-            amp10 = torch.from_numpy(np.asarray(self.obs["amp_hist10"], dtype=np.float32)[ids.numpy()])
+            amp10 = torch.from_numpy(np.asarray(self.obs["amp_hist10"], dtype=np.float32)[ids.numpy()]).to(self.device)
             self.track_end[ids] = self._align_phase(amp10, clips, ends)
         self.latent_left[ids] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
                                               (ids.numel(),), generator=self.gen)
@@ -167,7 +173,7 @@ class Trainer:
         t = torch.from_numpy(ids)
         self.src_clip[t], self.src_end[t] = clips, ends
         self.track_end[t] = torch.minimum(frames, self.table.lengths[clips] - 1)  # the motion it starts in
-        self.z[t] = self.encode_sources(clips, ends)
+        self.z[t] = self.encode_sources(clips, ends).cpu()
         self.latent_left[t] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
                                             (len(ids),), generator=self.gen)
 
@@ -212,7 +218,7 @@ class Trainer:
         cfg, env = self.cfg, self.env
         t_max, n = cfg.horizon, env.num_envs
         ro = Rollout.empty(t_max, n, rollout_fields(env.obs_dim, cfg.latent_dim, env.num_actions, DISC_FRAMES, env.amp_dim))
-        std = self.actor.log_std.exp()
+        std = self.actor.log_std.exp().cpu()
         lengths: list[int] = []
         det_lengths: list[int] = []  # episodes of the envs that act with the mean most of the time
         mostly_det = self.explore_p < 0.5
@@ -222,12 +228,12 @@ class Trainer:
             # the same z that the update's log-probabilities, values and rewards use.
             held = torch.nonzero(self.latent_left > 0).squeeze(-1)
             if held.numel():
-                self.z[held] = self.encode_sources(self.src_clip[held], self.src_end[held])
+                self.z[held] = self.encode_sources(self.src_clip[held], self.src_end[held]).cpu()
         for t in range(t_max):
             with self.timer.section("inference"):
                 self._resample_latents(self.latent_left <= 0)
                 obs = torch.from_numpy(np.asarray(self.obs["obs"], dtype=np.float32))
-                mean = self.actor(self.obs_norm(obs), self.z)
+                mean = self.actor(self.obs_norm(obs.to(self.device)), self.z.to(self.device)).cpu()
                 stoch = ppo.exploration_mask(self.explore_p, self.gen)
                 noise = torch.randn(mean.shape, generator=self.gen) * std
                 act = torch.where(stoch[:, None], mean + noise, mean)
@@ -302,14 +308,15 @@ class Trainer:
     @torch.no_grad()
     def _prepare(self, ro: Rollout, metrics: dict[str, float]) -> dict[str, torch.Tensor]:
         """Normaliser updates, fresh latents, rewards, values, GAE and old log-probs (flattened)."""
-        cfg = self.cfg
+        cfg, dev = self.cfg, self.device
         t_max, n = ro.done.shape
-        flat = lambda x: x.reshape(t_max * n, *x.shape[2:])  # noqa: E731
+        flat = lambda x: x.reshape(t_max * n, *x.shape[2:]).to(dev)  # noqa: E731
         obs, next_obs, amp10 = flat(ro.obs), flat(ro.next_obs), flat(ro.amp10)
         self.obs_norm.update(obs)
         demo_frames = self.table.data[torch.randint(0, self.table.data.shape[0], (obs.shape[0],), generator=self.gen)]
         self.amp_norm.update(torch.cat([amp10[:, -1], demo_frames]))
-        src_clip, src_end = flat(ro.src_clip), flat(ro.src_end)
+        src_clip = ro.src_clip.reshape(-1)  # indices: on the CPU
+        src_end = ro.src_end.reshape(-1)
         z = self.encode_sources(src_clip, src_end)
         metrics["encoder/latent_drift"] = float((z - flat(ro.latents)).norm(dim=-1).mean())
         obs_n, next_n = self.obs_norm(obs), self.obs_norm(next_obs)
@@ -317,7 +324,7 @@ class Trainer:
         r_disc = L.disc_reward(logits, cfg.disc_reward_scale)
         rewards = r_disc + cfg.task_reward_weight * flat(ro.task_reward)
         if cfg.track_reward_weight > 0:
-            dist = self.track_distances(amp10, src_clip, src_end, flat(ro.track_end))
+            dist = self.track_distances(amp10, src_clip, src_end, ro.track_end.reshape(-1))
             r_track = L.tracking_reward(dist, cfg.track_reward_scale)
             rewards = rewards + cfg.track_reward_weight * r_track
             metrics["reward/track"] = float(r_track.mean())
@@ -326,7 +333,7 @@ class Trainer:
         next_values = self.value_norm.denormalize(self.critic(next_n, z))
         shape = (t_max, n)
         adv, returns = ppo.gae(rewards.view(shape), values.view(shape), next_values.view(shape),
-                             ro.terminated, ro.done, cfg.gamma, cfg.gae_lambda)
+                             ro.terminated.to(dev), ro.done.to(dev), cfg.gamma, cfg.gae_lambda)
         adv, returns = adv.reshape(-1), returns.reshape(-1)
         self.value_norm.update(returns)
         old_mean = self.actor(obs_n, z)
@@ -377,8 +384,8 @@ class Trainer:
         agent = self.disc(self.amp_norm(agent_w), agent_z)
         if cfg.disc_loss == "ternary":
             perm = torch.randperm(nd, generator=self.gen)
-            other = clips[perm] != clips  # a latent from another clip: a mismatched pair
-            mis = self.disc(w10[other], z_demo[perm][other])
+            other = (clips[perm] != clips).to(self.device)  # a latent from another clip: a mismatched pair
+            mis = self.disc(w10[other], z_demo[perm.to(self.device)][other])
             d = L.ternary_disc_loss(pos, agent, mis)
         else:
             mis = pos.new_zeros(0)

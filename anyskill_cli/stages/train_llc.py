@@ -81,6 +81,7 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
     if cfg.threads > 0:
         torch.set_num_threads(cfg.threads)
     torch.set_flush_denormal(True)  # denormal floats slow CPU matmuls by orders of magnitude
+    device = cfg.resolved_device()  # before any work: 'cuda' without a GPU is a one-line error
     resume_state, resume_dir = None, None
     if cfg.resume:
         resume_state, _ = checkpoint.load(cfg.resume, "llc")
@@ -95,7 +96,7 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
         env = env or make_llc_env(cfg, lib)
         table = table or build_demo_table(lib, float(env.control_dt))
     try:
-        trainer = Trainer(cfg, env, table)
+        trainer = Trainer(cfg, env, table, device)
         exact = True
         if resume_state is not None:
             exact = trainer.load_state_dict(resume_state)
