@@ -305,3 +305,45 @@ def test_reference_starts_take_the_latent_of_the_motion_they_start_in():
         want = trainer.encode_sources(trainer.src_clip[[0, 2]], trainer.src_end[[0, 2]])
     assert torch.allclose(trainer.z[[0, 2]], want)
     assert (trainer.latent_left[[1, 3]] == 0).all()  # standing starts draw a random latent at the first step
+
+
+def test_imitation_init_makes_the_actions_depend_on_the_latent(bundled_library):
+    """actor_init 'imitate': fitted on states and windows drawn independently, the actor's action
+    under a latent becomes that window's mean pose: across latents the actions differ far more
+    than across states, and the fit's error falls."""
+    from anyskill_cli.llc.setup import build_demo_table
+    from anyskill_cli.llc.trainer import Trainer
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+
+    class LibEnv(FakeEnv):
+        motion_lib = lib
+
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, actor_init="imitate", actor_hidden=[64], style_hidden=[32]))
+    table = build_demo_table(lib, 1 / 30)
+    trainer = Trainer(cfg, LibEnv(4), table)
+    from anyskill_cli.envs import observations as O
+    from anyskill_cli.envs.resets import reference_states
+
+    qpos, qvel, _, _ = reference_states(lib, 6, np.random.default_rng(0))
+    obs = torch.as_tensor(O.frames_from_body_state(O.body_state(qpos, qvel))[0], dtype=torch.float32)
+    ends = torch.tensor([70, 90, 60, 75, 100, 70])
+    with torch.no_grad():
+        z = trainer.encode_sources(torch.arange(6), torch.minimum(ends, table.lengths[:6] - 1))
+        before = trainer.actor(trainer.obs_norm(obs[:1]).expand(6, -1), z).std(0).mean()
+    fit = trainer.imitate(400, 3e-3)
+    assert fit["imitate/mse_last"] < 0.5 * fit["imitate/mse_first"]
+    with torch.no_grad():
+        z = trainer.encode_sources(torch.arange(6), torch.minimum(ends, table.lengths[:6] - 1))
+        across_latents = trainer.actor(trainer.obs_norm(obs[:1]).expand(6, -1), z).std(0).mean()
+        across_states = trainer.actor(trainer.obs_norm(obs), z[:1].expand(6, -1)).std(0).mean()
+    assert across_latents > 3 * across_states and across_latents > 3 * before
+
+
+def test_actor_loss_stays_finite_for_huge_log_ratios():
+    from anyskill_cli.rl.ppo import ppo_actor_loss
+
+    logp, old = torch.tensor([200.0, 0.0]), torch.tensor([0.0, 0.0])
+    loss, frac = ppo_actor_loss(logp, old, torch.tensor([-1.0, 1.0]), 0.2, mask=torch.tensor([False, True]))
+    assert torch.isfinite(loss) and float(frac) == 0.0

@@ -20,7 +20,7 @@ from anyskill_cli.errors import AnyskillError
 TRAINER_OWNED = ("backend", "num_envs", "seed")
 
 
-ACTOR_INITS = ("zero", "standing", "motion_mean")
+ACTOR_INITS = ("zero", "standing", "motion_mean", "imitate")
 TRACK_MODES = ("nearest", "timed")
 DEVICES = ("auto", "cpu", "cuda")
 
@@ -54,7 +54,11 @@ class TrainLLCConfig:
     disc_hidden: list[int] = field([1024, 1024, 512], "discriminator hidden layers")
     log_std: float = field(-2.9, "fixed action log standard deviation")
     actor_init: str = field("zero", "initial action means: 'zero' (range centres, as published), 'standing' (PD targets "
-                                    "of the rest pose, which stands on its own) or 'motion_mean' (the library's mean pose)")
+                                    "of the rest pose, which stands on its own), 'motion_mean' (the library's mean pose) "
+                                    "or 'imitate' (standing, then actor and encoder fitted before the first update: under "
+                                    "the latent of a demo window, from any state, the PD targets of the window's mean pose)")
+    imitate_steps: int = field(2000, "actor_init 'imitate': minibatch steps of that fit (new runs only)")
+    imitate_lr: float = field(1e-3, "actor_init 'imitate': its Adam learning rate")
     # PPO
     lr: float = field(2e-5, "Adam learning rate (all networks; see actor_desired_kl and disc_lr)")
     gamma: float = field(0.99, "discount")
@@ -121,6 +125,7 @@ class TrainLLCConfig:
         need(self.disc_loss in ("ternary", "binary"), f"disc_loss must be 'ternary' or 'binary', got {self.disc_loss!r}")
         need(self.num_envs >= 1 and self.horizon >= 1, "num_envs and horizon must be at least 1")
         need(self.max_updates >= 0, "max_updates must be >= 0")
+        need(self.imitate_steps >= 0 and self.imitate_lr > 0, "imitate_steps >= 0 and imitate_lr > 0")
         need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")
         need(self.minibatch >= 1 and self.disc_minibatch >= 2, "minibatch >= 1 and disc_minibatch >= 2")
         need(1 <= self.latent_steps_min < self.latent_steps_max, "need 1 <= latent_steps_min < latent_steps_max")

@@ -85,16 +85,19 @@ class Trainer:
         # (z = E(window) is the actor's input; with the encoder at a fixed lr, its steps alone move
         # the actions by a KL of about 0.01 per update); its lr adapts when actor_desired_kl > 0.
         # 1: the critic, at `lr`. 2: the discriminator, at `disc_lr` (default `lr`).
+        actor_lr = cfg.lr
+        if cfg.actor_desired_kl > 0:  # the adaptive lr starts inside its bounds
+            actor_lr = min(max(cfg.lr, cfg.actor_lr_bounds[0]), cfg.actor_lr_bounds[1])
         self.opt = torch.optim.Adam([
-            {"params": [*self.actor.parameters(), *self.encoder.parameters()]},
+            {"params": [*self.actor.parameters(), *self.encoder.parameters()], "lr": actor_lr},
             {"params": list(self.critic.parameters())},
             {"params": list(self.disc.parameters()), "lr": cfg.disc_lr or cfg.lr},
         ], lr=cfg.lr)
         self.demo = DemoBuffer(table, cfg.demo_buffer_size, ENC_FRAMES, DISC_FRAMES)
         self.demo.refresh(cfg.demo_buffer_size, self.gen)
         self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp, dev)
-        if cfg.actor_init != "zero":
-            a0 = spec.pose_action(np.zeros(env.num_actions)) if cfg.actor_init == "standing" else mean_pose_action(env)
+        if cfg.actor_init != "zero":  # 'imitate' starts standing; the stage then calls imitate()
+            a0 = mean_pose_action(env) if cfg.actor_init == "motion_mean" else spec.pose_action(np.zeros(env.num_actions))
             with torch.no_grad():
                 self.actor.net[-1].bias.copy_(torch.as_tensor(a0, dtype=torch.float32, device=dev))
         self.explore_p = ppo.exploration_probs(n, cfg.explore_k) if cfg.explore_k > 0 else torch.ones(n)
@@ -110,6 +113,7 @@ class Trainer:
         self._match_reference_starts(np.arange(n))
         self.ep_steps = torch.zeros(n, dtype=torch.long)
         self.timer = Timer()
+        self._pending_metrics: dict[str, float] = {}
         self.steps_per_update = cfg.horizon * n
         self.ppo = ppo.PPOSettings.from_config(cfg)
         velocity = torch.zeros(amp, dtype=torch.bool)
@@ -211,6 +215,62 @@ class Trainer:
         _, best = L.window_match_distance(self.amp_norm(amp10) * self.track_sqrt_w, cands, inverse, return_index=True)
         return cand_ends[inverse, best]
 
+    # ------------------------------------------------------------ imitation init
+
+    def imitate(self, steps: int, lr: float, batch: int = 256) -> dict[str, float]:
+        """Fit actor and encoder before the first update (actor_init 'imitate'): under the latent
+        z = E(w) of a demo window w, whatever state the character is in, the actor's mean is
+        regressed onto the action whose PD targets are w's mean pose.
+
+        States (a random reference state of any clip, or standing; observations by forward
+        kinematics) and windows are drawn independently, so the pose must come from z: fitted on
+        matched pairs (a clip's state, its own window), the actor learns to hold the pose it is in
+        and ignores z. Under a fixed small action std PPO moves each action mean by under 0.01 per
+        update, and raising the arms is an action change of about 1; this starts each latent at its
+        window's pose, and the updates then add balance and the motion (measured: after 500 updates
+        from 'standing', actions differed across latents by 0.004). The encoder's uniformity term
+        keeps the latents apart. Returns the mean squared action error of the first and last 50 steps."""
+        from anyskill_cli.envs import observations as O
+        from anyskill_cli.envs.resets import reference_states, standing_states
+
+        lib = getattr(self.env, "motion_lib", None)
+        if lib is None:
+            raise AnyskillError("actor_init = 'imitate' needs an environment with a motion library")
+        rng = np.random.default_rng(self.cfg.seed + 1)
+        n = max(batch * 16, 2048)  # pools of states and of windows, drawn once
+        qpos, qvel, _, _ = reference_states(lib, n, rng)
+        stand = rng.random(n) < 0.3
+        qpos[stand], qvel[stand] = standing_states(int(stand.sum()), rng)
+        obs, _ = O.frames_from_body_state(O.body_state(qpos, qvel))
+        clips, ends = self.table.sample_latent_sources(n, ENC_FRAMES, self.gen)
+        frames = (ends[:, None] + torch.arange(-(ENC_FRAMES - 1), 1)[None, :]).clamp(min=0).numpy()
+        c = np.repeat(clips.numpy(), ENC_FRAMES)
+        dof = lib.state(c, np.minimum(frames.reshape(-1) * self.dt, lib.durations[c])).dof_pos
+        target = spec.pose_action(dof).reshape(n, ENC_FRAMES, -1).mean(axis=1)
+        obs_t = torch.as_tensor(obs, dtype=torch.float32, device=self.device)
+        target_t = torch.as_tensor(target, dtype=torch.float32, device=self.device)
+        self.obs_norm.update(obs_t)
+        self.amp_norm.update(self.table.data)
+        obs_n = self.obs_norm(obs_t)
+        opt = torch.optim.Adam([*self.actor.parameters(), *self.encoder.parameters()], lr=lr)
+        losses: list[float] = []
+        for _ in range(steps):
+            i = torch.randint(0, n, (batch,), generator=self.gen)  # states
+            j = torch.randint(0, n, (batch,), generator=self.gen)  # windows, independent of the states
+            z = self.encode_sources(clips[j], ends[j])
+            mse = (self.actor(obs_n[i.to(self.device)], z) - target_t[j.to(self.device)]).pow(2).mean()
+            loss = mse + self.cfg.enc_uniform_coef * L.uniformity_loss(z)
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+            losses.append(float(mse.detach()))
+        self._demo_norm_count = -1.0  # the motion normaliser moved
+        self.z = self.encode_sources(self.src_clip, self.src_end).detach().cpu()
+        head, tail = losses[:50] or [float("nan")], losses[-50:] or [float("nan")]
+        fit = {"imitate/mse_first": float(np.mean(head)), "imitate/mse_last": float(np.mean(tail))}
+        self._pending_metrics.update(fit)  # logged with the first update
+        return fit
+
     # ------------------------------------------------------------ rollout
 
     @torch.no_grad()
@@ -292,6 +352,8 @@ class Trainer:
         with self.timer.section("inference"):
             batch = self._prepare(ro, metrics)
         metrics.update(self._optimise(batch))
+        metrics.update(self._pending_metrics)
+        self._pending_metrics = {}
         with self.timer.section("update/replay"):
             self.replay.push(batch["amp10"], batch["src_clip"], batch["src_end"])
         self.counters["update"] += 1

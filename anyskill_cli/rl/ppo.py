@@ -28,9 +28,11 @@ def ppo_actor_loss(logp: torch.Tensor, old_logp: torch.Tensor, adv: torch.Tensor
                    mask: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
     """Clipped surrogate, averaged over samples where `mask` is true (the stochastic ones).
 
-    Returns (loss, clip fraction). All inputs (B,).
+    Returns (loss, clip fraction). All inputs (B,). The log-ratio is clamped to +-20 before exp:
+    with a small fixed action std a large step can put it past float32's exp range, and an
+    infinite ratio (even on a masked-out sample: inf x 0) would make the whole update NaN.
     """
-    ratio = torch.exp(logp - old_logp)
+    ratio = torch.exp((logp - old_logp).clamp(-20.0, 20.0))
     surr = torch.minimum(ratio * adv, torch.clamp(ratio, 1.0 - clip, 1.0 + clip) * adv)
     clipped = ((ratio - 1.0).abs() > clip).to(adv.dtype)
     if mask is None:

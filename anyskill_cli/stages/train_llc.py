@@ -97,6 +97,11 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
         table = table or build_demo_table(lib, float(env.control_dt))
     try:
         trainer = Trainer(cfg, env, table, device)
+        if cfg.actor_init == "imitate" and resume_state is None and cfg.imitate_steps > 0:
+            fit = trainer.imitate(cfg.imitate_steps, cfg.imitate_lr)
+            if cfg.progress:
+                print(f"train-llc: imitation init, {cfg.imitate_steps} steps: action MSE {fit['imitate/mse_first']:.4f} "
+                      f"-> {fit['imitate/mse_last']:.4f}", file=sys.stderr)
         exact = True
         if resume_state is not None:
             exact = trainer.load_state_dict(resume_state)
