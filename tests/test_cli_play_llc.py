@@ -81,3 +81,17 @@ def test_export_writes_a_self_contained_controller_that_acts_like_the_run(tiny_r
     capsys.readouterr()
     assert cli.main(["train-llc", "--resume", str(pkg / "policy.pt")]) != 0
     assert "exported controller" in capsys.readouterr().err
+
+
+def test_middle_window_latents_and_a_bad_latent_choice(tiny_run, bundled_library, tmp_path, capsys):
+    """--latent middle holds each clip's middle-window encoding (recorded in eval_info.json); an
+    unknown choice is one line and exit 2, with nothing written."""
+    out = tmp_path / "mid"
+    assert cli.main(["play-llc", str(tiny_run), "--motions", str(bundled_library), "--out", str(out), "--steps", "4",
+                     "--envs-per-clip", "1", "--no-video", "--latent", "middle"]) == 0
+    assert json.loads((out / "eval_info.json").read_text())["config"]["latent"] == "middle"
+    capsys.readouterr()
+    bad = tmp_path / "bad"
+    assert cli.main(["play-llc", str(tiny_run), "--out", str(bad), "--latent", "first"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--latent 'first'" in err and len(err.splitlines()) == 1 and not bad.exists()

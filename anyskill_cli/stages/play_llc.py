@@ -1,6 +1,7 @@
 """The play-llc stage: roll a trained low-level controller out under each clip's latent.
 
-For clip k: z_k = normalise(mean of E(every 2-s window of clip k)); `envs_per_clip` envs start
+For clip k: z_k = normalise(mean of E(every 2-s window of clip k)) (or, with `latent = "middle"`,
+E(its middle window)); `envs_per_clip` envs start
 from the standing pose and act deterministically with z_k held (`eval.rollout`). Every `stride`
 steps, once an env has 60 frames of its own motion, its window is encoded and matched to the
 nearest demo window encoding (`llc.evaluation.Retrieval`). Falls are the env's own rule, hand
@@ -19,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from anyskill_cli.config import field
+from anyskill_cli.errors import AnyskillError
 
 
 @dataclass
@@ -34,6 +36,9 @@ class PlayLLCConfig:
     width: int = field(480, "video width (even)")
     height: int = field(360, "video height (even)")
     seed: int = field(0, "env seed")
+    latent: str = field("mean", "each clip's latent: 'mean' (the normalised mean of its 2-s windows' encodings) or "
+                                "'middle' (the encoding of its middle window: a clip that starts and ends at rest, "
+                                "as a raise of the arms, has a mean latent close to rest)")
     export: str = field("", "also write the controller as a package to this folder: actor, encoder and normalisers "
                             "(policy.pt/json), its motion library (motions/) and a model card (README.md) with this "
                             "play's metrics (the shipped controller that `--llc default` loads is one, in anyskill_cli/data/)")
@@ -79,7 +84,6 @@ def safe_name(name: str) -> str:
 
 def library_and_out(cfg: PlayLLCConfig, saved: dict[str, Any], ckpt: Path) -> tuple[str, Any, Path]:
     """The motion library (--motions, else the run's own) and the output folder (made; default RUN/play)."""
-    from anyskill_cli.errors import AnyskillError
     from anyskill_cli.motion.library import MotionLibrary
 
     motions = cfg.motions or saved.get("motions", "")
@@ -107,6 +111,8 @@ def write_sheet(lib: Any, references: list[Any], rollouts: Any, dt: float, path:
 
 
 def run(cfg: PlayLLCConfig) -> PlayLLCResult:
+    if cfg.latent not in ("mean", "middle"):
+        raise AnyskillError(f"--latent {cfg.latent!r}: use 'mean' or 'middle'")
     import numpy as np
     import torch
 
@@ -132,7 +138,9 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     table = build_demo_table(lib, float(env.control_dt))
     retrieval = Retrieval(clip_encodings(policy, table, cfg.stride))
     env_clip = torch.arange(k_clips).repeat_interleave(per)
-    z = clip_latents(retrieval.encodings)[env_clip]
+    per_clip = clip_latents(retrieval.encodings) if cfg.latent == "mean" else \
+        torch.stack([e[len(e) // 2] for e in retrieval.encodings])
+    z = per_clip[env_clip]
 
     def encode(t: int, obs: dict, info: dict) -> None:
         if (t + 1) % cfg.stride == 0 and t + 1 >= ENC_FRAMES:
