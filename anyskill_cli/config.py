@@ -40,6 +40,22 @@ def nested_fields(cls: type) -> dict[str, tuple[type, tuple[str, ...]]]:
     return {f.name: (f.metadata["nested"], f.metadata["exclude"]) for f in dataclasses.fields(cls) if "nested" in f.metadata}
 
 
+DEVICES = ("auto", "cpu", "cuda")
+
+
+def resolve_device(device: str, stage: str) -> str:
+    """A `device` setting ('auto', 'cpu' or 'cuda') -> the torch device to use: 'auto' is 'cuda' when
+    torch sees a GPU, else 'cpu'; 'cuda' without one is a one-line error naming `stage`."""
+    import torch
+
+    if device == "cuda" and not torch.cuda.is_available():
+        raise AnyskillError(f"{stage}: device 'cuda' but torch sees no GPU here (`anyskill info` shows the torch "
+                            "build); use --set device=auto or cpu")
+    if device != "auto":
+        return device
+    return "cuda" if torch.cuda.is_available() else "cpu"
+
+
 def _field_types(cls: type) -> dict[str, Any]:
     hints = typing.get_type_hints(cls)
     return {f.name: hints[f.name] for f in dataclasses.fields(cls)}

@@ -300,3 +300,18 @@ def test_env_table_is_the_environments_config(tmp_path):
     old.pop("env")
     env = TrainLLCConfig.from_saved(old).env
     assert (env.init_fall_prob, env.random_heading) == (0.0, False)
+
+
+@pytest.mark.parametrize("stage", ["train-llc", "train-hlc"])
+def test_cuda_without_a_gpu_is_one_line_and_writes_nothing(stage, bundled_library, tmp_path, capsys):
+    import torch
+
+    if torch.cuda.is_available():
+        pytest.skip("this machine has a GPU")
+    out = tmp_path / "run"
+    argv = ([stage, "--motions", str(bundled_library)] if stage == "train-llc" else
+            [stage, "--llc", str(tmp_path), "--text", "raise both arms above the head"])
+    assert cli.main(argv + ["--set", "device=cuda", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "device 'cuda' but torch sees no GPU" in err and len(err.splitlines()) == 1, err
+    assert not out.exists()

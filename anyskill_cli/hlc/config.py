@@ -10,11 +10,10 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
-from anyskill_cli.config import field
+from anyskill_cli.config import DEVICES, field, resolve_device
 from anyskill_cli.errors import AnyskillError
 
 REWARDS = ("cosine", "published", "vlmrm", "clip-s", "avgpool")
-DEVICES = ("auto", "cpu", "cuda")
 
 
 @dataclass
@@ -119,8 +118,4 @@ class TrainHLCConfig:
         return cls(**{k: v for k, v in saved.items() if k in known})
 
     def resolved_device(self) -> str:
-        if self.device != "auto":
-            return self.device
-        import torch
-
-        return "cuda" if torch.cuda.is_available() else "cpu"
+        return resolve_device(self.device, "train-hlc")

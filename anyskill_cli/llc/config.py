@@ -12,7 +12,7 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
-from anyskill_cli.config import field, nested
+from anyskill_cli.config import DEVICES, field, nested, resolve_device
 from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.errors import AnyskillError
 
@@ -22,7 +22,6 @@ TRAINER_OWNED = ("backend", "num_envs", "seed")
 
 ACTOR_INITS = ("zero", "standing", "motion_mean", "imitate")
 TRACK_MODES = ("nearest", "timed")
-DEVICES = ("auto", "cpu", "cuda")
 
 
 @dataclass
@@ -154,15 +153,7 @@ class TrainLLCConfig:
         return cls(**out, env=EnvConfig(**env))
 
     def resolved_device(self) -> str:
-        """'auto' -> 'cuda' when torch sees a GPU, else 'cpu'; 'cuda' without one is an error."""
-        import torch
-
-        if self.device == "cuda" and not torch.cuda.is_available():
-            raise AnyskillError("train-llc: device 'cuda' but torch sees no GPU here (`anyskill info` shows the torch "
-                                "build); use --set device=auto or cpu")
-        if self.device != "auto":
-            return self.device
-        return "cuda" if torch.cuda.is_available() else "cpu"
+        return resolve_device(self.device, "train-llc")
 
     def with_env(self, **changes: Any) -> "TrainLLCConfig":
         """A copy whose environment settings have `changes`."""

@@ -227,7 +227,7 @@ class Trainer:
         matched pairs (a clip's state, its own window), the actor learns to hold the pose it is in
         and ignores z. Under a fixed small action std PPO moves each action mean by under 0.01 per
         update, and raising the arms is an action change of about 1; this starts each latent at its
-        window's pose, and the updates then add balance and the motion (measured: after 500 updates
+        window's pose, and the updates then add balance and the motion (measured: after 400 updates
         from 'standing', actions differed across latents by 0.004). The encoder's uniformity term
         keeps the latents apart. Returns the mean squared action error of the first and last 50 steps."""
         from anyskill_cli.envs import observations as O
