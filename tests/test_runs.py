@@ -123,3 +123,16 @@ def test_a_key_in_two_toml_sections_is_an_error_not_an_overwrite(tmp_path):
     for name in ("llc_cpu", "llc_paper", "llc_tiny", "hlc_cpu", "hlc_paper", "hlc_tiny"):  # the shipped ones are clean
         cls = TrainLLCConfig if name.startswith("llc") else __import__("anyskill_cli.hlc.config", fromlist=["x"]).TrainHLCConfig
         load_config(cls, REPO / "pipelines" / f"{name}.toml")
+
+
+def test_a_single_spike_does_not_set_a_panels_scale():
+    import numpy as np
+
+    from anyskill_cli.runs.plots import y_range
+
+    rising = np.linspace(27.0, 119.0, 200)
+    assert y_range(rising) == (27.0, 119.0, False)
+    spiked = np.concatenate([[5.5e6], np.random.default_rng(0).normal(0.1, 0.05, 280)])
+    lo, hi, clipped = y_range(spiked)
+    assert clipped and hi < 1.0 and lo < 0.0
+    assert y_range(np.full(10, 2.0)) == (1.5, 2.5, False)

@@ -66,10 +66,13 @@ def plot_learning_curves(metrics_path: str | Path, out_path: str | Path, keys: t
     fig, axes = plt.subplots(nrows, cols, figsize=(4 * cols, 2.8 * nrows), squeeze=False)
     for ax, key in zip(axes.flat, keys):
         x, y = series(rows, key)
+        clipped = False
         if len(y):
             ax.plot(x, y, color="0.8", lw=0.8)
             ax.plot(x, smooth(y), color="tab:blue", lw=1.5)
-        ax.set_title(key, fontsize=9)
+            lo, hi, clipped = y_range(y)
+            ax.set_ylim(lo, hi)
+        ax.set_title(key + (" (clipped)" if clipped else ""), fontsize=9)
         ax.tick_params(labelsize=7)
     for ax in list(axes.flat)[len(keys):]:
         ax.axis("off")
@@ -79,6 +82,19 @@ def plot_learning_curves(metrics_path: str | Path, out_path: str | Path, keys: t
     plt.close(fig)
     tmp.replace(out)
     return out
+
+
+def y_range(y: np.ndarray) -> tuple[float, float, bool]:
+    """(low, high, clipped) of a panel's y axis: the data's range, except that values further than
+    3x the 5-95% spread outside that spread are left off the scale (a single loss spike of 5e6 in
+    the first update would otherwise flatten the rest of the curve to a line)."""
+    q_lo, q_hi = (float(v) for v in np.quantile(y, [0.05, 0.95]))
+    spread = q_hi - q_lo
+    lo, hi = max(float(y.min()), q_lo - 3.0 * spread), min(float(y.max()), q_hi + 3.0 * spread)
+    clipped = lo > float(y.min()) or hi < float(y.max())
+    if hi - lo < 1e-12:
+        lo, hi = lo - 0.5, hi + 0.5
+    return lo, hi, clipped
 
 
 def _fmt(v: float) -> str:
@@ -95,19 +111,20 @@ def _plot_cv2(rows: list[dict], out: Path, keys: tuple[str, ...]) -> None:
     for i, key in enumerate(keys):
         ox, oy = (i % cols) * pw, (i // cols) * ph
         left, right, top, bottom = ox + 48, ox + pw - 10, oy + 24, oy + ph - 24
-        cv2.putText(img, key, (ox + 8, oy + 16), font, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
         cv2.rectangle(img, (left, top), (right, bottom), (180, 180, 180), 1)
         x, y = series(rows, key)
+        clipped = False
+        if len(y):
+            y_lo, y_hi, clipped = y_range(y)
+        cv2.putText(img, key + (" (clipped)" if clipped else ""), (ox + 8, oy + 16), font, 0.45,
+                    (0, 0, 0), 1, cv2.LINE_AA)
         if len(y) == 0:
             continue
-        y_lo, y_hi = float(y.min()), float(y.max())
-        if y_hi - y_lo < 1e-12:
-            y_lo, y_hi = y_lo - 0.5, y_hi + 0.5
         x_lo, x_hi = float(x.min()), float(max(x.max(), x.min() + 1))
 
         def pts(yy: np.ndarray) -> np.ndarray:
             px = left + (x - x_lo) / (x_hi - x_lo) * (right - left)
-            py = bottom - (yy - y_lo) / (y_hi - y_lo) * (bottom - top)
+            py = np.clip(bottom - (yy - y_lo) / (y_hi - y_lo) * (bottom - top), top, bottom)
             return np.stack([px, py], -1).round().astype(np.int32).reshape(-1, 1, 2)
 
         cv2.polylines(img, [pts(y)], False, (200, 200, 200), 1, cv2.LINE_AA)
