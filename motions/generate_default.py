@@ -50,7 +50,7 @@ def leg(flex: float, knee: float) -> tuple[float, float]:
 def legs_planted(flex: float, knee: float) -> dict:
     """Hips height and ankle rotation that keep a flat foot on the floor under this leg pose."""
     fwd, up = leg(flex, knee)
-    return {"height": -up + ANKLE_H, "back": fwd, "ankle": -(flex - knee)}
+    return {"height": -up + ANKLE_H, "back": fwd, "ankle": flex - knee}
 
 
 def idle(t: float) -> dict:
@@ -128,14 +128,17 @@ def wave(t: float) -> dict:
 
 def squat(t: float) -> dict:
     d = smooth((t - 0.4) / 1.2) - smooth((t - 2.4) / 1.2)
-    flex, knee = 95 * d, 115 * d
+    # The shins lean 40 degrees at the bottom and the arms reach forward, so the centre of mass stays
+    # over the feet (within 1 cm behind the ankle to 7 cm in front of it, the foot reaching from 4 cm
+    # behind to 13 cm in front): a squat that can be held in physics.
+    flex, knee = 85 * d, 125 * d
     lp = legs_planted(flex, knee)
     out = {"Hips": (0, 20 * d, 0), "pos": (0, lp["height"], -lp["back"]), "Spine": (0, 15 * d, 0), "Spine1": (0, 10 * d, 0)}
     for side, sign in (("Left", 1), ("Right", -1)):
         out[f"{side}UpLeg"] = (0, -flex - 20 * d, 0)  # the pelvis tilt (hips x) is undone at the hip
         out[f"{side}Leg"] = (0, knee, 0)
         out[f"{side}Foot"] = (0, lp["ankle"], 0)
-        out[f"{side}Arm"] = (sign * 8, -80 * d, 0)
+        out[f"{side}Arm"] = (sign * 8, -100 * d, 0)
         out[f"{side}ForeArm"] = (0, -10, 0)
     out["Neck"] = (0, -25 * d, 0)
     return out
@@ -145,7 +148,7 @@ def jump(t: float) -> dict:
     g = 981.0
     t_off, flight = 1.0, 0.5  # take-off time (s), flight time (s)
     crouch = smooth((t - 0.2) / 0.6) * (1 - smooth((t - 0.8) / 0.2)) + smooth((t - t_off - flight) / 0.1) * (1 - smooth((t - 1.6) / 0.6))
-    flex, knee = 60 * crouch, 80 * crouch
+    flex, knee = 60 * crouch, 90 * crouch
     lp = legs_planted(flex, knee)
     rise = 0.0
     if t_off <= t <= t_off + flight:
@@ -154,7 +157,7 @@ def jump(t: float) -> dict:
     out = {"Hips": (0, 15 * crouch, 0), "pos": (0, lp["height"] + rise, -lp["back"]), "Spine": (0, 10 * crouch, 0)}
     arms = -60 * crouch + (-150 * smooth((t - 0.85) / 0.2) * (1 - smooth((t - 1.45) / 0.4)))
     for side, sign in (("Left", 1), ("Right", -1)):
-        air = 1.0 if t_off <= t <= t_off + flight else 0.0
+        air = smooth((t - t_off + 0.05) / 0.1) * (1 - smooth((t - t_off - flight + 0.05) / 0.1))  # legs extend in flight
         out[f"{side}UpLeg"] = (0, -flex - 15 * crouch - 10 * air, 0)
         out[f"{side}Leg"] = (0, knee + 20 * air, 0)
         out[f"{side}Foot"] = (0, lp["ankle"] + 25 * air, 0)

@@ -56,6 +56,40 @@ def test_numpy_kinematics_equal_mujoco():
         np.testing.assert_allclose(rot, d.xmat[1:].reshape(-1, 3, 3), atol=1e-10)
 
 
+def test_centre_of_mass_equals_mujoco():
+    import mujoco
+
+    m = mujoco.MjModel.from_xml_path(str(mjcf.ASSET))
+    d = mujoco.MjData(m)
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        d.qpos[:3] = rng.normal(size=3)
+        d.qpos[3:7] = normalize(rng.normal(size=4))
+        d.qpos[7:] = rng.uniform(spec.DOF_LOWER, spec.DOF_UPPER)
+        mujoco.mj_forward(m, d)
+        pos, rot = kinematics.forward(d.qpos[:3].copy(), quat_to_matrix(d.qpos[3:7].copy()), d.qpos[7:].copy())
+        np.testing.assert_allclose(kinematics.centre_of_mass(pos, rot), d.subtree_com[1], atol=1e-9)
+
+
+def test_support_polygon_and_distance_outside():
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    assert kinematics.distance_outside(np.array([0.5, 0.5]), square) == 0.0
+    assert kinematics.distance_outside(np.array([2.0, 0.5]), square) == pytest.approx(1.0)
+    assert kinematics.distance_outside(np.array([2.0, 2.0]), square) == pytest.approx(np.sqrt(2.0))
+    # Standing in the rest pose: both soles flat, the centre of mass over them, the polygon as wide
+    # as the stance and as long as a foot (17.7 cm).
+    pos, rot = kinematics.forward(np.array([0.0, 0.0, spec.SPAWN_HEIGHT]), np.eye(3), np.zeros(spec.NUM_DOFS))
+    poly = kinematics.support_polygon(pos, rot, spec.FOOT_IDS)
+    assert np.ptp(poly[:, 0]) == pytest.approx(2 * spec.FOOT_BOX_HALF[0])
+    assert kinematics.distance_outside(kinematics.centre_of_mass(pos, rot)[:2], poly) == 0.0
+    lean = pos.copy()
+    lean[:, 0] -= 0.2  # every body 20 cm back, the feet left where they were
+    lean[list(spec.FOOT_IDS)] = pos[list(spec.FOOT_IDS)]
+    heel = poly[:, 0].min()
+    com = kinematics.centre_of_mass(lean, rot)
+    assert kinematics.distance_outside(com[:2], poly) == pytest.approx(heel - com[0], abs=1e-9)
+
+
 def test_pybullet_loads_the_same_file():
     pybullet = pytest.importorskip("pybullet")
     cid = pybullet.connect(pybullet.DIRECT)

@@ -39,6 +39,24 @@ def test_a_foot_sunk_two_centimetres():
     assert quality.max_penetration(pos, rot) == pytest.approx(0.02, abs=1e-9)
 
 
+def test_still_balance_flags_hips_too_far_back():
+    pos, rot = standing(T=20)
+    both = np.ones((20, 2), bool)
+    ok = quality.still_balance(pos, rot, both, FPS)
+    assert ok == {"still_frames": 20, "com_outside_support_fraction": 0.0, "com_outside_support_max_m": 0.0}
+    back = pos.copy()
+    feet = list(spec.FOOT_IDS)
+    back[10:, :, 0] -= 0.25  # from frame 10 the body sits 25 cm behind the planted feet
+    back[:, feet] = pos[:, feet]
+    res = quality.still_balance(back, rot, both, FPS)
+    # the jump itself (frames 9-10) is not still; every still frame after it is outside
+    assert res["com_outside_support_fraction"] == pytest.approx(9 / 18)
+    assert 0.15 < res["com_outside_support_max_m"] < 0.25
+    one = both.copy()
+    one[:, 0] = False  # on one foot the frames are not double support: not judged
+    assert quality.still_balance(back, rot, one, FPS)["still_frames"] == 0
+
+
 def test_a_planted_foot_sliding_at_a_known_speed():
     T = 30
     feet = np.zeros((T, 2, 3))

@@ -21,6 +21,17 @@ def test_quality_on_all_shared_mocap(full_library):
         assert r["foot_skate_mps"] <= r["source_foot_skate_mps"] + 1e-3, c["name"]
 
 
+def test_real_mocap_stands_still_on_balance(full_library):
+    # Real people standing still keep their centre of mass over their feet; the ones that do not
+    # are CMU subject 1, climbing and hanging in a playground, and a few centimetres elsewhere.
+    off = full_library.overall["off_balance_clips"]
+    assert len(off) <= 12, off
+    for c in full_library.clips:
+        bal = c["report"]["still_balance"]
+        if not c["name"].startswith(("cmu_bvh_01_", "cmu_amc_01_")):
+            assert bal["com_outside_support_max_m"] <= 0.08, (c["name"], bal)
+
+
 def test_every_dof_inside_its_range(full_library):
     for c in full_library.clips:
         clip = load_clip(full_library.out / c["file"])

@@ -47,7 +47,9 @@ def main(args: argparse.Namespace) -> int:
     d = o["discontinuities"]
     print(f"  {len(d['clips'])} clips with discontinuities ({d['frames']} frame steps) | calibration frames dropped in "
           f"{len(o['calibration_clips'])} | raised supports in {len(o['raised_support_clips'])} | frame-rate flags in "
-          f"{len(o['timing_flag_clips'])}{': ' + ', '.join(o['timing_flag_clips'][:3]) if o['timing_flag_clips'] else ''}")
+          f"{len(o['timing_flag_clips'])}{': ' + ', '.join(o['timing_flag_clips'][:3]) if o['timing_flag_clips'] else ''}"
+          f" | standing still off balance in {len(o['off_balance_clips'])}"
+          f"{': ' + ', '.join(o['off_balance_clips'][:3]) if o['off_balance_clips'] else ''}")
     print(f"  index {res.out / 'library.toml'}, report {res.out / 'report.json'}")
     for f in res.failed:
         print(f"  skipped: {f['error']}")

@@ -94,3 +94,48 @@ def foot_corners(body_pos: np.ndarray, body_rot: np.ndarray, foot: int) -> np.nd
         if body == foot:
             return body_pos[..., foot, None, :] + np.einsum("...ij,kj->...ki", body_rot[..., foot, :, :], pts)
     raise ValueError(f"body {foot} has no box")
+
+
+def centre_of_mass(body_pos: np.ndarray, body_rot: np.ndarray) -> np.ndarray:
+    """Whole-body centre of mass (..., 3) from body positions (..., 15, 3) and rotations (..., 15, 3, 3)."""
+    com = body_pos + np.einsum("...bij,bj->...bi", body_rot, spec.BODY_COM)
+    return np.einsum("...bi,b->...i", com, spec.MASSES) / spec.TOTAL_MASS
+
+
+def _cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def _hull(points: np.ndarray) -> np.ndarray:
+    """Convex hull (k, 2) of 2-D points (n, 2), counter-clockwise (Andrew's monotone chain)."""
+    pts = points[np.lexsort((points[:, 1], points[:, 0]))]
+
+    def half(seq: np.ndarray) -> list[np.ndarray]:
+        out: list[np.ndarray] = []
+        for p in seq:
+            while len(out) >= 2 and _cross2(out[-1] - out[-2], p - out[-2]) <= 0:
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(pts[::-1])
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def distance_outside(point: np.ndarray, polygon: np.ndarray) -> float:
+    """How far (m) a 2-D point lies outside a convex counter-clockwise polygon (k, 2); 0 inside."""
+    a, b = polygon, np.roll(polygon, -1, axis=0)
+    edge = b - a
+    if not np.any(_cross2(edge, point - a) < 0):
+        return 0.0
+    t = np.clip(np.einsum("ki,ki->k", point - a, edge) / np.maximum(np.einsum("ki,ki->k", edge, edge), 1e-12), 0, 1)
+    return float(np.min(np.linalg.norm(a + t[:, None] * edge - point, axis=-1)))
+
+
+def support_polygon(body_pos: np.ndarray, body_rot: np.ndarray, feet: tuple[int, ...]) -> np.ndarray:
+    """Convex hull (k, 2) of the soles of `feet` for one frame (bodies (15, 3), (15, 3, 3))."""
+    soles = []
+    for foot in feet:
+        corners = foot_corners(body_pos, body_rot, foot)
+        soles.append(corners[np.argsort(corners[:, 2])[:4], :2])  # the four lowest corners
+    return _hull(np.concatenate(soles))

@@ -26,18 +26,6 @@ def _f(*xs: float) -> str:
     return " ".join(f"{x:.6g}" for x in xs)
 
 
-def _geom_volume(g: spec.Geom) -> float:
-    r = g.size[0]
-    if g.kind == "sphere":
-        return 4.0 / 3.0 * np.pi * r**3
-    if g.kind == "capsule":
-        a = np.array(g.fromto[:3])
-        b = np.array(g.fromto[3:])
-        return 4.0 / 3.0 * np.pi * r**3 + np.pi * r**2 * float(np.linalg.norm(b - a))
-    hx, hy, hz = g.size
-    return 8 * hx * hy * hz
-
-
 def _geom_xml(body: spec.Body, g: spec.Geom, k: int, mass: float) -> str:
     name = f"{body.name}_geom{k}" if len(body.geoms) > 1 else f"{body.name}_geom"
     rgba = "0.85 0.55 0.35 1" if body.name in ("head", "left_hand", "right_hand") else ("0.3 0.5 0.8 1" if "left" in body.name else ("0.8 0.35 0.3 1" if "right" in body.name else "0.75 0.75 0.75 1"))
@@ -68,7 +56,7 @@ def build_xml() -> str:
                 f'{pad}  <joint name="{b.joint}_{axis}" type="hinge" axis="{vec}" pos="0 0 0" limited="true" '
                 f'range="{_f(np.deg2rad(lo), np.deg2rad(hi))}" stiffness="0" damping="{b.kd:g}" armature="{spec.ARMATURE}"/>'
             )
-        vols = np.array([_geom_volume(g) for g in b.geoms])
+        vols = np.array([g.volume for g in b.geoms])
         for k, g in enumerate(b.geoms):
             lines.append(pad + "  " + _geom_xml(b, g, k, b.mass * vols[k] / vols.sum()))
         for c in children.get(i, []):

@@ -20,6 +20,24 @@ class Geom:
     pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
     fromto: tuple[float, ...] | None = None  # capsule end points in the body frame
 
+    @property
+    def volume(self) -> float:
+        r = self.size[0]
+        if self.kind == "sphere":
+            return 4.0 / 3.0 * np.pi * r**3
+        if self.kind == "capsule":
+            length = float(np.linalg.norm(np.subtract(self.fromto[3:], self.fromto[:3])))
+            return 4.0 / 3.0 * np.pi * r**3 + np.pi * r**2 * length
+        hx, hy, hz = self.size
+        return 8 * hx * hy * hz
+
+    @property
+    def centre(self) -> np.ndarray:
+        """Centre of mass (3,) in the body frame (uniform density)."""
+        if self.kind == "capsule":
+            return 0.5 * (np.array(self.fromto[:3]) + np.array(self.fromto[3:]))
+        return np.array(self.pos, dtype=np.float64)
+
 
 @dataclass(frozen=True)
 class Body:
@@ -117,6 +135,13 @@ HEAD_ID = BODY_NAMES.index("head")
 SPAWN_HEIGHT = 0.89  # root height at reset (soles about 0.88 m below the pelvis origin)
 ARMATURE = 0.015
 TOTAL_MASS = float(sum(b.mass for b in BODIES))
+MASSES = np.array([b.mass for b in BODIES])
+# Each body's centre of mass in its own frame: its geoms' centres weighted by volume (the MJCF
+# gives every geom the body's mass in proportion to its volume).
+BODY_COM = np.array([
+    sum(g.volume * g.centre for g in b.geoms) / sum(g.volume for g in b.geoms) if b.geoms else np.zeros(3)
+    for b in BODIES
+])
 
 # Where the sole is, below the ankle (foot body origin) in the foot frame.
 FOOT_BOX_CENTER = np.array(BODIES[FOOT_IDS[0]].geoms[0].pos)

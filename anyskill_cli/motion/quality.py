@@ -11,6 +11,11 @@ All metrics are plain functions of arrays so they can be tested on hand-built mo
 - body / joint speed: the largest frame-to-frame speed of any body (m/s) and any hinge (rad/s),
   beside the source's on the same frames; a discontinuity is a frame step where the result's body
   speed exceeds the source's by more than DISCONTINUITY_RATIO x source + DISCONTINUITY_MARGIN.
+- still_balance: on frames standing still on both feet (both planted, centre of mass moving under
+  STILL_COM_MPS), the share whose centre of mass lies more than BALANCE_TOLERANCE_M outside the
+  soles' support polygon, and the largest such distance. A person cannot stand still there, so a
+  controller cannot hold such a frame in physics (a clip whose feet were tilted or whose hips sat
+  too far back falls backwards).
 """
 
 from __future__ import annotations
@@ -39,6 +44,8 @@ BODY_ROLES = tuple("mid_hip" if n == "pelvis" else n for n in spec.BODY_NAMES)
 # the source plus 1.5 m/s is not a rescaled copy of the source's motion any more.
 DISCONTINUITY_RATIO = 1.5
 DISCONTINUITY_MARGIN = 1.5  # m/s
+STILL_COM_MPS = 0.2  # a centre of mass slower than this (horizontally) is standing still
+BALANCE_TOLERANCE_M = 0.01
 
 
 def _heading_inv(frames: np.ndarray) -> np.ndarray:
@@ -145,6 +152,19 @@ def keypoint_errors(body_pos: np.ndarray, body_rot: np.ndarray, points: dict[str
     return np.stack(out, -1)
 
 
+def still_balance(body_pos: np.ndarray, body_rot: np.ndarray, contacts: np.ndarray, fps: float) -> dict:
+    """Centre of mass against the support polygon on still double-support frames (see module doc)."""
+    com = kinematics.centre_of_mass(body_pos, body_rot)
+    speed = np.linalg.norm(np.gradient(com[:, :2], 1.0 / fps, axis=0), axis=-1) if len(com) > 1 else np.zeros(1)
+    still = np.flatnonzero(contacts.all(axis=1) & (speed < STILL_COM_MPS))
+    out = np.array([kinematics.distance_outside(com[t, :2], kinematics.support_polygon(body_pos[t], body_rot[t], spec.FOOT_IDS))
+                    for t in still])
+    outside = out > BALANCE_TOLERANCE_M
+    return {"still_frames": int(len(still)),
+            "com_outside_support_fraction": round(float(outside.mean()), 4) if len(still) else 0.0,
+            "com_outside_support_max_m": round(float(out.max()), 4) if len(still) else 0.0}
+
+
 def clip_report(ret, source_name: str, convention: str) -> dict:
     """The per-clip quality record written to report.json."""
     seg = segment_errors(ret.body_pos, ret.body_rot, ret.source_points)
@@ -165,6 +185,7 @@ def clip_report(ret, source_name: str, convention: str) -> dict:
         "segment_angle_histogram_deg": np.histogram(seg, bins=np.arange(0, 181))[0].tolist(),
         "keypoint_error_m": {"mean": round(float(key.mean()), 4), "p95": round(float(np.percentile(key, 95)), 4)},
         "limit_clamps": int(ret.limit_clamps),
+        "still_balance": still_balance(ret.body_pos, ret.body_rot, ret.contacts, ret.fps),
         **continuity_report(ret),
         **{k: v for k, v in ret.info.items()},
         "flight_frames": {"result": support.flight_frames(ret.body_pos), "source": support.flight_frames(source_body_points(ret.source_points))},

@@ -323,7 +323,8 @@ def _overall(clips: list[dict]) -> dict:
 
 
 def _issues(clips: list[dict]) -> dict:
-    """Which clips have discontinuities, dropped calibration frames, raised supports, timing flags."""
+    """Which clips have discontinuities, dropped calibration frames, raised supports, timing flags,
+    and which stand still off balance on more than 5% of their still frames."""
     def named(test) -> list[str]:
         return sorted(c["name"] for c in clips if test(c["report"]))
 
@@ -333,4 +334,5 @@ def _issues(clips: list[dict]) -> dict:
         "calibration_clips": named(lambda r: sum(r.get("calibration_frames", [0, 0])) > 0),
         "raised_support_clips": named(lambda r: r.get("raised_frames", 0) > 0),
         "timing_flag_clips": named(lambda r: bool(r.get("timing", {}).get("flags"))),
+        "off_balance_clips": named(lambda r: r.get("still_balance", {}).get("com_outside_support_fraction", 0.0) > 0.05),
     }
