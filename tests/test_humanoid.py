@@ -71,6 +71,26 @@ def test_centre_of_mass_equals_mujoco():
         np.testing.assert_allclose(kinematics.centre_of_mass(pos, rot), d.subtree_com[1], atol=1e-9)
 
 
+def test_centre_of_mass_velocity_equals_mujoco():
+    import mujoco
+
+    from anyskill_cli.envs.observations import body_state
+
+    m = mujoco.MjModel.from_xml_path(str(mjcf.ASSET))
+    d = mujoco.MjData(m)
+    rng = np.random.default_rng(2)
+    for _ in range(3):
+        d.qpos[:3] = rng.normal(size=3)
+        d.qpos[3:7] = normalize(rng.normal(size=4))
+        d.qpos[7:] = rng.uniform(spec.DOF_LOWER, spec.DOF_UPPER)
+        d.qvel[:] = rng.normal(size=m.nv)
+        mujoco.mj_forward(m, d)
+        mujoco.mj_subtreeVel(m, d)
+        st = body_state(d.qpos[None].copy(), d.qvel[None].copy())
+        v = kinematics.centre_of_mass_velocity(st.body_rot, st.body_lin_vel, st.body_ang_vel)[0]
+        np.testing.assert_allclose(v, d.subtree_linvel[1], atol=1e-8)
+
+
 def test_support_polygon_and_distance_outside():
     square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     assert kinematics.distance_outside(np.array([0.5, 0.5]), square) == 0.0

@@ -102,6 +102,14 @@ def centre_of_mass(body_pos: np.ndarray, body_rot: np.ndarray) -> np.ndarray:
     return np.einsum("...bi,b->...i", com, spec.MASSES) / spec.TOTAL_MASS
 
 
+def centre_of_mass_velocity(body_rot: np.ndarray, body_lin_vel: np.ndarray, body_ang_vel: np.ndarray) -> np.ndarray:
+    """Velocity (..., 3) of the whole-body centre of mass from the bodies' world-frame origin
+    velocities and angular velocities (..., 15, 3) and rotations (..., 15, 3, 3)."""
+    r = np.einsum("...bij,bj->...bi", body_rot, spec.BODY_COM)
+    v = body_lin_vel + np.cross(body_ang_vel, r)
+    return np.einsum("...bi,b->...i", v, spec.MASSES) / spec.TOTAL_MASS
+
+
 def _cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 

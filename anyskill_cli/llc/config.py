@@ -20,7 +20,7 @@ from anyskill_cli.errors import AnyskillError
 TRAINER_OWNED = ("backend", "num_envs", "seed")
 
 
-ACTOR_INITS = ("zero", "standing", "motion_mean", "imitate")
+ACTOR_INITS = ("zero", "standing", "motion_mean", "imitate", "teacher")
 TRACK_MODES = ("nearest", "timed")
 
 
@@ -55,9 +55,16 @@ class TrainLLCConfig:
     actor_init: str = field("zero", "initial action means: 'zero' (range centres, as published), 'standing' (PD targets "
                                     "of the rest pose, which stands on its own), 'motion_mean' (the library's mean pose) "
                                     "or 'imitate' (standing, then actor and encoder fitted before the first update: under "
-                                    "the latent of a demo window, from any state, the PD targets of the window's mean pose)")
+                                    "the latent of a demo window, from any state, the PD targets of the window's mean pose) "
+                                    "or 'teacher' (standing, then fitted by DAgger to a balance teacher that performs "
+                                    "each window: the clip's PD targets plus ankle feedback; llc/teacher.py)")
     imitate_steps: int = field(2000, "actor_init 'imitate': minibatch steps of that fit (new runs only)")
-    imitate_lr: float = field(1e-3, "actor_init 'imitate': its Adam learning rate")
+    imitate_lr: float = field(1e-3, "actor_init 'imitate' and 'teacher': the fit's Adam learning rate")
+    teacher_rounds: int = field(4, "actor_init 'teacher': DAgger rounds (round 0 rolls out the teacher, later ones the actor)")
+    teacher_steps: int = field(300, "actor_init 'teacher': control steps per round, in every env")
+    teacher_fit_steps: int = field(1500, "actor_init 'teacher': minibatch steps of the fit after each round")
+    teacher_kp: float = field(6.0, "actor_init 'teacher': ankle target change (rad) per m of centre-of-mass offset from the soles")
+    teacher_kd: float = field(1.0, "actor_init 'teacher': ankle target change (rad) per m/s of centre-of-mass velocity")
     # PPO
     lr: float = field(2e-5, "Adam learning rate (all networks; see actor_desired_kl and disc_lr)")
     gamma: float = field(0.99, "discount")
@@ -125,6 +132,8 @@ class TrainLLCConfig:
         need(self.num_envs >= 1 and self.horizon >= 1, "num_envs and horizon must be at least 1")
         need(self.max_updates >= 0, "max_updates must be >= 0")
         need(self.imitate_steps >= 0 and self.imitate_lr > 0, "imitate_steps >= 0 and imitate_lr > 0")
+        need(self.teacher_rounds >= 1 and self.teacher_steps >= 1 and self.teacher_fit_steps >= 0,
+             "teacher_rounds >= 1, teacher_steps >= 1 and teacher_fit_steps >= 0")
         need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")
         need(self.minibatch >= 1 and self.disc_minibatch >= 2, "minibatch >= 1 and disc_minibatch >= 2")
         need(1 <= self.latent_steps_min < self.latent_steps_max, "need 1 <= latent_steps_min < latent_steps_max")

@@ -69,6 +69,29 @@ def save_checkpoint(trainer: Trainer, run_dir: Path, name: str = "latest", full:
     return checkpoint.save(run_dir / "checkpoints" / name, tensors, meta, "llc")
 
 
+def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
+    """actor_init 'teacher': DAgger on the balance teacher (llc/teacher.py) in a second,
+    non-terminating env over the same library, before the first update."""
+    from anyskill_cli.llc import teacher
+    from anyskill_cli.llc.setup import make_llc_env
+
+    lib = getattr(env, "motion_lib", None)
+    if lib is None:
+        raise AnyskillError("actor_init = 'teacher' needs an environment with a motion library")
+    fit_env = make_llc_env(cfg, lib, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0, recovery_episode_prob=0.0)
+
+    def report(r: int, falls: float, mse: float, samples: int) -> None:
+        if cfg.progress:
+            print(f"train-llc: teacher round {r + 1}/{cfg.teacher_rounds} ({'teacher' if r == 0 else 'actor'} acting): "
+                  f"{falls:.1f} falls per 1k steps, fit MSE {mse:.4f} on {samples} samples", file=sys.stderr)
+
+    try:
+        teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
+                       teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd), progress=report)
+    finally:
+        fit_env.close()
+
+
 def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
         argv: list[str] | None = None) -> TrainResult:
     """Train (or continue) a low-level controller; everything lands in the run directory.
@@ -102,6 +125,8 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
             if cfg.progress:
                 print(f"train-llc: imitation init, {cfg.imitate_steps} steps: action MSE {fit['imitate/mse_first']:.4f} "
                       f"-> {fit['imitate/mse_last']:.4f}", file=sys.stderr)
+        if cfg.actor_init == "teacher" and resume_state is None:
+            _fit_to_teacher(cfg, trainer, env)
         exact = True
         if resume_state is not None:
             exact = trainer.load_state_dict(resume_state)

@@ -1,0 +1,176 @@
+"""A balance teacher for the low-level controller's first fit (`actor_init = "teacher"`).
+
+Held by the PD servos alone, most clip frames fall within 1-2 s: the joints sag under gravity
+and nothing moves the centre of mass back over the feet (measured on the bundled squat and
+raise_arms: 3 of 8 and 5 of 8 frames stood for 10 s; a replay of the clip's targets, 2 and 1 of
+8). The teacher adds the simplest balance feedback people use, the ankle strategy: the ankles'
+pitch and roll targets move in proportion to how far the centre of mass is from the middle of
+the soles that touch the floor, and to how fast it moves, in the heading frame. With gains of
+6 rad/m and 1 rad/(m/s) every one of those frames stood for 10 s, held or replayed.
+
+The controller is then fitted to the teacher by DAgger: round 0 rolls the teacher out and
+records (observation, source window, teacher action); later rounds roll the controller itself
+out under the latents of its windows and label the states it visits with the teacher's action
+there, so that it learns to recover from its own mistakes; each round refits actor and encoder
+on everything gathered so far. Each env follows a 2-s source window of a clip from the window's
+first frame and to the clip's end, and draws a new window (of any clip, without a reset) after
+a random 1-3 s, which teaches the switches between latents that a high-level policy makes.
+PPO then refines the result with the adversarial (and tracking) reward.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch
+
+from anyskill_cli.envs.interface import ENC_FRAMES
+from anyskill_cli.envs.observations import BodyState, qpos_qvel_from_state
+from anyskill_cli.humanoid import kinematics, spec
+from anyskill_cli.llc.losses import uniformity_loss
+
+ANKLE_PITCH = [spec.DOF_NAMES.index(f"{s}_ankle_y") for s in ("right", "left")]
+ANKLE_ROLL = [spec.DOF_NAMES.index(f"{s}_ankle_x") for s in ("right", "left")]
+SOLE_CONTACT_M = 0.03  # a foot whose lowest point is below this supports the body
+
+
+@dataclass
+class BalanceGains:
+    kp: float = 6.0  # rad of ankle target per m of centre-of-mass offset
+    kd: float = 1.0  # rad per m/s of centre-of-mass velocity
+
+
+def balance_targets(dof: np.ndarray, st: BodyState, gains: BalanceGains) -> np.ndarray:
+    """PD targets (n, 28): `dof` with the ankle strategy added (see the module doc), in range.
+
+    A positive ankle pitch points the toes down, which pushes the centre of pressure forward and
+    the body back; roll does the same sideways with the opposite sign. With no foot on the floor
+    (flight) the targets are unchanged."""
+    com = kinematics.centre_of_mass(st.body_pos, st.body_rot)
+    vel = kinematics.centre_of_mass_velocity(st.body_rot, st.body_lin_vel, st.body_ang_vel)
+    feet = list(spec.FOOT_IDS)
+    sole = st.body_pos[:, feet] + np.einsum("nfij,j->nfi", st.body_rot[:, feet], spec.FOOT_BOX_CENTER)
+    touching = kinematics.lowest_points(st.body_pos, st.body_rot)[:, feet] < SOLE_CONTACT_M
+    weight = touching.astype(np.float64)
+    n_touch = weight.sum(1)
+    centre = np.einsum("nf,nfi->ni", weight, sole) / np.maximum(n_touch, 1.0)[:, None]
+    fwd = st.body_rot[:, 0, :2, 0]
+    fwd = fwd / np.maximum(np.linalg.norm(fwd, axis=-1, keepdims=True), 1e-9)
+    left = np.stack([-fwd[:, 1], fwd[:, 0]], axis=-1)
+    err, v = com[:, :2] - centre[:, :2], vel[:, :2]
+    pitch = gains.kp * np.sum(err * fwd, -1) + gains.kd * np.sum(v * fwd, -1)
+    roll = -(gains.kp * np.sum(err * left, -1) + gains.kd * np.sum(v * left, -1))
+    on = n_touch > 0
+    out = dof.copy()
+    out[:, ANKLE_PITCH] += np.where(on, pitch, 0.0)[:, None]
+    out[:, ANKLE_ROLL] += np.where(on, roll, 0.0)[:, None]
+    return np.clip(out, spec.DOF_LOWER, spec.DOF_UPPER)
+
+
+class Sources:
+    """Per env: the source window (clip, end frame) whose latent it runs, and the clip frame the
+    teacher follows (the window's first frame when drawn, one frame per control step)."""
+
+    def __init__(self, table: Any, lib: Any, n: int, dt: float, gen: torch.Generator, rng: np.random.Generator):
+        self.table, self.lib, self.dt, self.gen, self.rng = table, lib, dt, gen, rng
+        self.clip = torch.zeros(n, dtype=torch.long)
+        self.end = torch.zeros(n, dtype=torch.long)
+        self.frame = np.zeros(n, dtype=np.int64)
+        self.left = np.zeros(n, dtype=np.int64)
+
+    def draw(self, ids: np.ndarray) -> None:
+        if len(ids) == 0:
+            return
+        t = torch.from_numpy(ids)
+        clips, ends = self.table.sample_latent_sources(len(ids), ENC_FRAMES, self.gen)
+        self.clip[t], self.end[t] = clips, ends
+        self.frame[ids] = np.maximum(ends.numpy() - (ENC_FRAMES - 1), 0)
+        self.left[ids] = self.rng.integers(30, 91, len(ids))  # 1-3 s at 30 Hz
+
+    def start_states(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Reference states (qpos, qvel) at each env's current teacher frame."""
+        c = self.clip[torch.from_numpy(ids)].numpy()
+        return qpos_qvel_from_state(self.lib.state(c, np.minimum(self.frame[ids] * self.dt, self.lib.durations[c])))
+
+    def targets(self) -> np.ndarray:
+        """The clip pose (n, 28) one step ahead of each env's teacher frame (held at the clip's end)."""
+        c = self.clip.numpy()
+        return self.lib.state(c, np.minimum((self.frame + 1) * self.dt, self.lib.durations[c])).dof_pos
+
+    def advance(self) -> np.ndarray:
+        """One control step on; returns the envs whose window ran out (drawn again by the caller)."""
+        self.frame += 1
+        self.left -= 1
+        return np.flatnonzero(self.left <= 0)
+
+
+def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
+           gains: BalanceGains, batch: int = 512, progress: Any = None) -> dict[str, float]:
+    """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
+    non-terminating env over the trainer's motion library; falls are restarted here from a new
+    source's reference state. Returns the fit's metrics (also logged with the first update)."""
+    lib, n = env.motion_lib, env.num_envs
+    rng = np.random.default_rng(trainer.cfg.seed + 2)
+    src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng)
+    opt = torch.optim.Adam([*trainer.actor.parameters(), *trainer.encoder.parameters()], lr=lr)
+    obs_all, clip_all, end_all, act_all = [], [], [], []
+    metrics: dict[str, float] = {}
+    all_ids = np.arange(n)
+    env.reset()
+    for r in range(rounds):
+        src.draw(all_ids)
+        env.set_states(all_ids, *src.start_states(all_ids))
+        falls, upright = 0, 0
+        for _ in range(steps):
+            obs = env.observe()["obs"]
+            teacher = spec.pose_action(balance_targets(src.targets(), env.body_states, gains))
+            if r == 0:
+                act = teacher
+            else:
+                with torch.no_grad():
+                    z = trainer.encode_sources(src.clip, src.end)
+                    o = trainer.obs_norm(torch.as_tensor(obs, device=trainer.device))
+                    act = trainer.actor(o, z).cpu().numpy().astype(np.float64)
+                act = act + np.exp(trainer.cfg.log_std) * rng.standard_normal(act.shape)
+            obs_all.append(obs.copy())
+            clip_all.append(src.clip.clone())
+            end_all.append(src.end.clone())
+            act_all.append(teacher.astype(np.float32))
+            _, _, _, info = env.step(act)
+            fell = np.flatnonzero(info["fallen"])
+            falls += len(fell)
+            upright += n - len(fell)
+            redraw = np.union1d(src.advance(), fell)
+            src.draw(redraw)
+            if len(fell):  # a fall restarts at the new source's reference state
+                env.set_states(fell, *src.start_states(fell))
+        obs_t = torch.as_tensor(np.concatenate(obs_all), device=trainer.device)
+        if r == 0:
+            trainer.obs_norm.update(obs_t)
+            trainer.amp_norm.update(trainer.table.data)
+            trainer._demo_norm_count = -1.0
+        obs_n = trainer.obs_norm(obs_t)
+        clips, ends = torch.cat(clip_all), torch.cat(end_all)
+        target = torch.as_tensor(np.concatenate(act_all), device=trainer.device)
+        losses = []
+        for _ in range(fit_steps):
+            i = torch.randint(0, len(target), (batch,), generator=trainer.gen)
+            z = trainer.encode_sources(clips[i], ends[i])
+            mse = (trainer.actor(obs_n[i.to(trainer.device)], z) - target[i.to(trainer.device)]).pow(2).mean()
+            loss = mse + trainer.cfg.enc_uniform_coef * uniformity_loss(z)
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+            losses.append(float(mse.detach()))
+        rate = falls / max(steps * n, 1) * 1000.0
+        metrics[f"teacher/round{r}_falls_per_1k_steps"] = rate
+        metrics[f"teacher/round{r}_mse"] = float(np.mean(losses[-50:])) if losses else float("nan")
+        if progress is not None:
+            progress(r, rate, metrics[f"teacher/round{r}_mse"], len(target))
+    trainer._demo_norm_count = -1.0
+    trainer.z = trainer.encode_sources(trainer.src_clip, trainer.src_end).detach().cpu()
+    trainer._pending_metrics.update(metrics)
+    return metrics
+

@@ -1,0 +1,118 @@
+"""The balance teacher (actor_init 'teacher'): its feedback, that it holds clips in physics where
+the PD servos alone do not, and the DAgger fit that hands it to the actor."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from anyskill_cli.envs.observations import body_state, qpos_qvel_from_state
+from anyskill_cli.humanoid import spec
+from anyskill_cli.llc import teacher
+
+
+def _standing(shift_x: float = 0.0, lift: float = 0.0, vx: float = 0.0):
+    """The rest pose on the floor; every body but the feet moved `shift_x` forward (a lean)."""
+    qpos = np.zeros((1, 35))
+    qpos[0, 2], qpos[0, 3] = spec.SPAWN_HEIGHT - 0.0085 + lift, 1.0
+    qvel = np.zeros((1, 34))
+    qvel[0, 0] = vx
+    st = body_state(qpos, qvel)
+    feet = list(spec.FOOT_IDS)
+    others = [b for b in range(spec.NUM_BODIES) if b not in feet]
+    st.body_pos[0, others, 0] += shift_x
+    return st
+
+
+def test_ankle_feedback_pushes_the_centre_of_mass_back_over_the_soles():
+    g = teacher.BalanceGains(kp=6.0, kd=1.0)
+    base = np.zeros((1, spec.NUM_DOFS))
+    still = teacher.balance_targets(base, _standing(), g)
+    ahead = teacher.balance_targets(base, _standing(shift_x=0.05), g)
+    moving = teacher.balance_targets(base, _standing(vx=0.2), g)
+    p = teacher.ANKLE_PITCH
+    # the rest pose's centre of mass is 4.5 cm behind the soles' middle: toes up a little
+    assert (still[0, p] < 0).all()
+    # 5 cm further forward (all but the feet: the centre of mass moves by that share of the mass):
+    # toes down by 6 rad/m times that (pitch is positive toes down)
+    share = 1.0 - spec.MASSES[list(spec.FOOT_IDS)].sum() / spec.TOTAL_MASS
+    np.testing.assert_allclose(ahead[0, p] - still[0, p], 6.0 * 0.05 * share, atol=1e-6)
+    np.testing.assert_allclose(moving[0, p] - still[0, p], 0.2, atol=1e-6)
+    np.testing.assert_allclose(still[0, teacher.ANKLE_ROLL], 0.0, atol=1e-6)  # centred sideways
+    others = [i for i in range(spec.NUM_DOFS) if i not in p + teacher.ANKLE_ROLL]
+    assert (ahead[0, others] == 0).all()
+    flight = teacher.balance_targets(base, _standing(lift=0.2, shift_x=0.05), g)
+    assert (flight == 0).all()  # no foot on the floor: nothing to push with
+    far = teacher.balance_targets(base, _standing(shift_x=1.0), g)
+    assert (far[0, p] == spec.DOF_UPPER[p]).all()  # kept in range
+
+
+def test_the_teacher_holds_squat_frames_that_the_servos_alone_drop(bundled_library):
+    """Frames of the bundled squat, held 5 s from rest: with PD targets alone some fall; with the
+    ankle feedback every one stands (measured: 3 of 8 and 8 of 8 over 10 s)."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    k = list(lib.names).index("squat")
+    frames = np.linspace(0, int(lib.durations[k] * 30) - 1, 8).astype(int)
+    env = make_mujoco_env(EnvConfig(num_envs=8, num_threads=1, terminate=False, init_ref_prob=0.0,
+                                    init_fall_prob=0.0, recovery_episode_prob=0.0), lib)
+    pose = lib.state(np.full(8, k), frames / 30.0)
+    qpos, qvel = qpos_qvel_from_state(pose)
+    up = {}
+    try:
+        for name, gains in (("servos", None), ("teacher", teacher.BalanceGains())):
+            env.reset()
+            env.set_states(np.arange(8), qpos, np.zeros_like(qvel))
+            fell = np.zeros(8, bool)
+            for _ in range(150):
+                dof = pose.dof_pos if gains is None else teacher.balance_targets(pose.dof_pos, env.body_states, gains)
+                fell |= env.step(spec.pose_action(dof))[3]["fallen"]
+            up[name] = int((~fell).sum())
+    finally:
+        env.close()
+    assert up["teacher"] == 8 and up["servos"] <= 6, up
+
+
+def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
+    """Two rounds on the bundled clips at toy size: the fit's error falls below what the actor
+    started with, and the actor's actions then follow its latent."""
+    from anyskill_cli.config import load_config
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.llc.config import TrainLLCConfig
+    from anyskill_cli.llc.setup import build_demo_table
+    from anyskill_cli.llc.trainer import Trainer
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    cfg = load_config(TrainLLCConfig, None, dict(num_envs=4, horizon=8, enc_hidden=[32], style_hidden=[16], style_dim=8,
+                                                 actor_hidden=[64], critic_hidden=[16], disc_hidden=[16], latent_dim=16,
+                                                 actor_init="teacher", log_std=-4.4))
+    env_cfg = dict(num_threads=1, init_fall_prob=0.0)
+    train_env = make_mujoco_env(EnvConfig(num_envs=4, **env_cfg), lib)
+    fit_env = make_mujoco_env(EnvConfig(num_envs=8, terminate=False, init_ref_prob=0.0, recovery_episode_prob=0.0, **env_cfg), lib)
+    clips = torch.tensor([list(lib.names).index(c) for c in ("raise_arms", "squat")])
+    try:
+        trainer = Trainer(cfg, train_env, build_demo_table(lib, 1 / 30))
+        ends = torch.minimum(torch.tensor([80, 70]), trainer.table.lengths[clips] - 1)
+        obs = torch.as_tensor(fit_env.observe()["obs"][:1])
+        with torch.no_grad():
+            a = trainer.actor(trainer.obs_norm(obs).expand(2, -1), trainer.encode_sources(clips, ends))
+        before = (a[0] - a[1]).abs().max()
+        rounds = []
+        fit = teacher.distil(trainer, fit_env, rounds=2, steps=40, fit_steps=150, lr=3e-3, gains=teacher.BalanceGains(), batch=64,
+                             progress=lambda r, falls, mse, n: rounds.append((r, n)))
+    finally:
+        train_env.close()
+        fit_env.close()
+    assert rounds == [(0, 320), (1, 640)]  # data aggregates over rounds
+    assert fit["teacher/round1_mse"] < 0.01
+    assert set(fit) <= set(trainer._pending_metrics)  # logged with the first update
+    obs = torch.as_tensor(fit_env.observe()["obs"][:1])
+    with torch.no_grad():
+        a = trainer.actor(trainer.obs_norm(obs).expand(2, -1), trainer.encode_sources(clips, ends))
+    after = (a[0] - a[1]).abs().max()
+    assert after > 0.1 and after > 3 * before, (before, after)  # arms up vs knees bent from the same state
