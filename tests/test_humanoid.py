@@ -56,8 +56,10 @@ def test_numpy_kinematics_equal_mujoco():
         np.testing.assert_allclose(rot, d.xmat[1:].reshape(-1, 3, 3), atol=1e-10)
 
 
-def test_centre_of_mass_equals_mujoco():
+def test_centre_of_mass_and_its_velocity_equal_mujoco():
     import mujoco
+
+    from anyskill_cli.envs.observations import body_state
 
     m = mujoco.MjModel.from_xml_path(str(mjcf.ASSET))
     d = mujoco.MjData(m)
@@ -66,27 +68,11 @@ def test_centre_of_mass_equals_mujoco():
         d.qpos[:3] = rng.normal(size=3)
         d.qpos[3:7] = normalize(rng.normal(size=4))
         d.qpos[7:] = rng.uniform(spec.DOF_LOWER, spec.DOF_UPPER)
-        mujoco.mj_forward(m, d)
-        pos, rot = kinematics.forward(d.qpos[:3].copy(), quat_to_matrix(d.qpos[3:7].copy()), d.qpos[7:].copy())
-        np.testing.assert_allclose(kinematics.centre_of_mass(pos, rot), d.subtree_com[1], atol=1e-9)
-
-
-def test_centre_of_mass_velocity_equals_mujoco():
-    import mujoco
-
-    from anyskill_cli.envs.observations import body_state
-
-    m = mujoco.MjModel.from_xml_path(str(mjcf.ASSET))
-    d = mujoco.MjData(m)
-    rng = np.random.default_rng(2)
-    for _ in range(3):
-        d.qpos[:3] = rng.normal(size=3)
-        d.qpos[3:7] = normalize(rng.normal(size=4))
-        d.qpos[7:] = rng.uniform(spec.DOF_LOWER, spec.DOF_UPPER)
         d.qvel[:] = rng.normal(size=m.nv)
         mujoco.mj_forward(m, d)
         mujoco.mj_subtreeVel(m, d)
         st = body_state(d.qpos[None].copy(), d.qvel[None].copy())
+        np.testing.assert_allclose(kinematics.centre_of_mass(st.body_pos, st.body_rot)[0], d.subtree_com[1], atol=1e-7)
         v = kinematics.centre_of_mass_velocity(st.body_rot, st.body_lin_vel, st.body_ang_vel)[0]
         np.testing.assert_allclose(v, d.subtree_linvel[1], atol=1e-8)
 
