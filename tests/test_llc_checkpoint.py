@@ -188,6 +188,23 @@ def test_adaptive_policy_lr_moves_only_the_actor_and_encoder_group():
     assert row["ppo/actor_lr"] == actor["lr"] and row["ppo/kl"] > 0
 
 
+def test_actor_warmup_holds_actor_and_encoder_while_the_critic_learns():
+    from anyskill_cli.llc.trainer import Trainer
+
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, actor_warmup_updates=1, actor_desired_kl=0.01,
+                                                 actor_lr_bounds=[1e-5, 1e-3]))
+    trainer = Trainer(cfg, FakeEnv(4), _table())
+    snap = lambda m: [p.detach().clone() for p in m.parameters()]  # noqa: E731
+    actor, encoder, critic = snap(trainer.actor), snap(trainer.encoder), snap(trainer.critic)
+    lr = trainer.opt.param_groups[0]["lr"]
+    trainer.update()
+    same = lambda a, m: all(torch.equal(x, y) for x, y in zip(a, m.parameters()))  # noqa: E731
+    assert same(actor, trainer.actor) and same(encoder, trainer.encoder) and not same(critic, trainer.critic)
+    assert trainer.opt.param_groups[0]["lr"] == lr  # neither zeroed nor adapted afterwards
+    trainer.update()
+    assert not same(actor, trainer.actor)
+
+
 def test_disc_coef_scales_the_discriminator_regularisers_too():
     """As published: disc_coef * (BCE + logit L2 + gradient penalty + weight decay)."""
     from anyskill_cli.llc.trainer import Trainer

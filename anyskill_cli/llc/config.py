@@ -63,6 +63,9 @@ class TrainLLCConfig:
     teacher_rounds: int = field(4, "actor_init 'teacher': DAgger rounds (round 0 rolls out the teacher, later ones the actor)")
     teacher_steps: int = field(300, "actor_init 'teacher': control steps per round, in every env")
     teacher_fit_steps: int = field(1500, "actor_init 'teacher': minibatch steps of the fit after each round")
+    teacher_hold_steps: list[int] = field([30, 300], "actor_init 'teacher': an env runs each source window for U[lo, hi) "
+                                                     "control steps (from its first frame on along the clip, then its last "
+                                                     "frame held) before it draws another")
     teacher_kp: float = field(6.0, "actor_init 'teacher': ankle target change (rad) per m of centre-of-mass offset from the soles")
     teacher_kd: float = field(1.0, "actor_init 'teacher': ankle target change (rad) per m/s of centre-of-mass velocity")
     # PPO
@@ -80,6 +83,8 @@ class TrainLLCConfig:
                                          "lr of actor and encoder by 1.5 when the KL from the rollout's action distribution "
                                          "is above 2x this, multiply it by 1.5 below half of it; critic and discriminator keep `lr`")
     actor_lr_bounds: list[float] = field([1e-6, 1e-3], "limits of the adaptive policy learning rate")
+    actor_warmup_updates: int = field(0, "updates at the start during which actor and encoder stay fixed and only the "
+                                         "critic and discriminator learn (a fitted first policy meets an untrained critic)")
     task_reward_weight: float = field(0.0, "weight of the env's own task reward (0: pure imitation)")
     track_reward_weight: float = field(0.0, "weight of the optional tracking reward (0: off, the paper's method): how "
                                             "close the agent's last 10 motion frames are to the nearest 10-frame stretch "
@@ -134,6 +139,8 @@ class TrainLLCConfig:
         need(self.imitate_steps >= 0 and self.imitate_lr > 0, "imitate_steps >= 0 and imitate_lr > 0")
         need(self.teacher_rounds >= 1 and self.teacher_steps >= 1 and self.teacher_fit_steps >= 0,
              "teacher_rounds >= 1, teacher_steps >= 1 and teacher_fit_steps >= 0")
+        need(len(self.teacher_hold_steps) == 2 and 1 <= self.teacher_hold_steps[0] < self.teacher_hold_steps[1],
+             "teacher_hold_steps must be [lo, hi] with 1 <= lo < hi")
         need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")
         need(self.minibatch >= 1 and self.disc_minibatch >= 2, "minibatch >= 1 and disc_minibatch >= 2")
         need(1 <= self.latent_steps_min < self.latent_steps_max, "need 1 <= latent_steps_min < latent_steps_max")
@@ -145,6 +152,7 @@ class TrainLLCConfig:
         need(self.device in DEVICES, f"device must be one of {', '.join(DEVICES)}, got {self.device!r}")
         need(self.track_mode in TRACK_MODES, f"track_mode must be one of {', '.join(TRACK_MODES)}, got {self.track_mode!r}")
         need(self.actor_desired_kl >= 0, "actor_desired_kl must be >= 0 (0: fixed learning rate)")
+        need(self.actor_warmup_updates >= 0, "actor_warmup_updates must be >= 0")
         need(len(self.actor_lr_bounds) == 2 and 0 < self.actor_lr_bounds[0] <= self.actor_lr_bounds[1],
              "actor_lr_bounds must be [low, high] with 0 < low <= high")
         need(len(self.actor_hidden) > 0 and len(self.disc_hidden) > 0, "actor_hidden and disc_hidden need a layer")

@@ -13,8 +13,10 @@ records (observation, source window, teacher action); later rounds roll the cont
 out under the latents of its windows and label the states it visits with the teacher's action
 there, so that it learns to recover from its own mistakes; each round refits actor and encoder
 on everything gathered so far. Each env follows a 2-s source window of a clip from the window's
-first frame and to the clip's end, and draws a new window (of any clip, without a reset) after
-a random 1-3 s, which teaches the switches between latents that a high-level policy makes.
+first frame to the clip's end, holding its last frame, and draws a new window (of any clip,
+without a reset) after U[30, 300) steps (`teacher_hold_steps`; 1-10 s): the switches between
+latents that a high-level policy makes, and latents held as long as play-llc holds them. (With
+1-3 s, the distilled squat latent held the squat for 3 s, then fell backwards.)
 PPO then refines the result with the adversarial (and tracking) reward.
 """
 
@@ -73,8 +75,9 @@ class Sources:
     """Per env: the source window (clip, end frame) whose latent it runs, and the clip frame the
     teacher follows (the window's first frame when drawn, one frame per control step)."""
 
-    def __init__(self, table: Any, lib: Any, n: int, dt: float, gen: torch.Generator, rng: np.random.Generator):
-        self.table, self.lib, self.dt, self.gen, self.rng = table, lib, dt, gen, rng
+    def __init__(self, table: Any, lib: Any, n: int, dt: float, gen: torch.Generator, rng: np.random.Generator,
+                 hold: tuple[int, int] = (30, 300)):
+        self.table, self.lib, self.dt, self.gen, self.rng, self.hold = table, lib, dt, gen, rng, hold
         self.clip = torch.zeros(n, dtype=torch.long)
         self.end = torch.zeros(n, dtype=torch.long)
         self.frame = np.zeros(n, dtype=np.int64)
@@ -87,7 +90,7 @@ class Sources:
         clips, ends = self.table.sample_latent_sources(len(ids), ENC_FRAMES, self.gen)
         self.clip[t], self.end[t] = clips, ends
         self.frame[ids] = np.maximum(ends.numpy() - (ENC_FRAMES - 1), 0)
-        self.left[ids] = self.rng.integers(30, 91, len(ids))  # 1-3 s at 30 Hz
+        self.left[ids] = self.rng.integers(self.hold[0], self.hold[1], len(ids))
 
     def start_states(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Reference states (qpos, qvel) at each env's current teacher frame."""
@@ -107,13 +110,14 @@ class Sources:
 
 
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
-           gains: BalanceGains, batch: int = 512, progress: Any = None) -> dict[str, float]:
+           gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 300),
+           progress: Any = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. Returns the fit's metrics (also logged with the first update)."""
     lib, n = env.motion_lib, env.num_envs
     rng = np.random.default_rng(trainer.cfg.seed + 2)
-    src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng)
+    src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold)
     opt = torch.optim.Adam([*trainer.actor.parameters(), *trainer.encoder.parameters()], lr=lr)
     obs_all, clip_all, end_all, act_all = [], [], [], []
     metrics: dict[str, float] = {}

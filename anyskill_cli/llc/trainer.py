@@ -15,6 +15,7 @@ learner sees only the vectorised env interface (`anyskill_cli.envs.interface`).
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import Any
 
@@ -487,8 +488,17 @@ class Trainer:
         def extra(idx: torch.Tensor, out: ppo.PolicyOutput) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
             return self._disc_terms(batch, idx, out.context)
 
-        return ppo.ppo_update(self.opt, batch, self.ppo, self.gen, forward, self.actor.log_std.exp(), extra,
-                              self.timer, "update/disc_encoder_forward")
+        settings, group = self.ppo, self.opt.param_groups[0]
+        held = self.counters["update"] < self.cfg.actor_warmup_updates
+        if held:  # actor_warmup_updates: the critic learns the first policy's values before it moves
+            lr, group["lr"] = group["lr"], 0.0
+            settings = dataclasses.replace(settings, desired_kl=0.0)
+        try:
+            return ppo.ppo_update(self.opt, batch, settings, self.gen, forward, self.actor.log_std.exp(), extra,
+                                  self.timer, "update/disc_encoder_forward")
+        finally:
+            if held:
+                group["lr"] = lr
 
     # ------------------------------------------------------------ state
 
