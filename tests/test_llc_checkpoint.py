@@ -205,6 +205,19 @@ def test_actor_warmup_holds_actor_and_encoder_while_the_critic_learns():
     assert not same(actor, trainer.actor)
 
 
+def test_normalisers_stay_put_when_not_updated():
+    from anyskill_cli.llc.trainer import Trainer
+
+    for update in (True, False):
+        trainer = Trainer(load_config(TrainLLCConfig, None, dict(SMALL, update_normalizers=update)), FakeEnv(4), _table())
+        before = {k: float(n.count) for k, n in trainer.normalizers().items()}
+        trainer.update()
+        after = {k: float(n.count) for k, n in trainer.normalizers().items()}
+        moved = {k for k in before if after[k] != before[k]}
+        # the critic's value normaliser always learns; observations and motion frames only when asked
+        assert moved == ({"obs", "amp", "value"} if update else {"value"}), (update, moved)
+
+
 def test_disc_coef_scales_the_discriminator_regularisers_too():
     """As published: disc_coef * (BCE + logit L2 + gradient penalty + weight decay)."""
     from anyskill_cli.llc.trainer import Trainer

@@ -83,6 +83,9 @@ class TrainLLCConfig:
                                          "lr of actor and encoder by 1.5 when the KL from the rollout's action distribution "
                                          "is above 2x this, multiply it by 1.5 below half of it; critic and discriminator keep `lr`")
     actor_lr_bounds: list[float] = field([1e-6, 1e-3], "limits of the adaptive policy learning rate")
+    update_normalizers: bool = field(True, "fold every rollout into the observation and motion-frame normalisers; false "
+                                           "keeps the ones the actor_init fit set (as rollouts with falls move them, a "
+                                           "fitted actor's inputs and the encoder's latents move too)")
     actor_warmup_updates: int = field(0, "updates at the start during which actor and encoder stay fixed and only the "
                                          "critic and discriminator learn (a fitted first policy meets an untrained critic)")
     task_reward_weight: float = field(0.0, "weight of the env's own task reward (0: pure imitation)")

@@ -375,9 +375,10 @@ class Trainer:
         t_max, n = ro.done.shape
         flat = lambda x: x.reshape(t_max * n, *x.shape[2:]).to(dev)  # noqa: E731
         obs, next_obs, amp10 = flat(ro.obs), flat(ro.next_obs), flat(ro.amp10)
-        self.obs_norm.update(obs)
-        demo_frames = self.table.data[torch.randint(0, self.table.data.shape[0], (obs.shape[0],), generator=self.gen)]
-        self.amp_norm.update(torch.cat([amp10[:, -1], demo_frames]))
+        if cfg.update_normalizers:  # off: keep what the first fit set (the fitted actor's inputs stay put)
+            self.obs_norm.update(obs)
+            demo_frames = self.table.data[torch.randint(0, self.table.data.shape[0], (obs.shape[0],), generator=self.gen)]
+            self.amp_norm.update(torch.cat([amp10[:, -1], demo_frames]))
         src_clip = ro.src_clip.reshape(-1)  # indices: on the CPU
         src_end = ro.src_end.reshape(-1)
         z = self.encode_sources(src_clip, src_end)
