@@ -95,3 +95,23 @@ def test_middle_window_latents_and_a_bad_latent_choice(tiny_run, bundled_library
     assert cli.main(["play-llc", str(tiny_run), "--out", str(bad), "--latent", "first"]) == 2
     err = capsys.readouterr().err.strip()
     assert "--latent 'first'" in err and len(err.splitlines()) == 1 and not bad.exists()
+
+
+def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_library, tmp_path, capsys):
+    from anyskill_cli.runs import checkpoint
+
+    run = tmp_path / "teach"
+    assert cli.main(["train-llc", "--motions", str(bundled_library), "--config", str(REPO / "pipelines" / "llc_tiny.toml"),
+                     "--out", str(run), "--set", "max_updates=1", "--set", "actor_init=teacher", "--set", "teacher_rounds=2",
+                     "--set", "teacher_steps=6", "--set", "teacher_fit_steps=3", "--set", "update_normalizers=false"]) == 0
+    _, meta = checkpoint.load(run, "llc")
+    counters = meta["counters"]
+    assert counters["fit_steps"] == 2 * 6 * 4 and counters["fit_seconds"] > 0  # rounds x steps x envs
+    rows = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
+    assert {"teacher/round0_falls_per_1k_steps", "teacher/round1_mse"} <= set(rows[0])
+    pkg = tmp_path / "pkg"
+    assert cli.main(["play-llc", str(run), "--out", str(tmp_path / "play"), "--steps", "4", "--envs-per-clip", "1",
+                     "--no-video", "--export", str(pkg)]) == 0
+    card = (pkg / "README.md").read_text()
+    assert "fitted by DAgger to the balance teacher" in card and "2 rounds of 6 steps" in card
+    assert "actor_init = teacher" in card and "update_normalizers = False" in card

@@ -214,7 +214,15 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult) -> str:
     clips = "\n".join(f"| {n} | {lib.entries[k].get('primary', '')} | {float(lib.durations[k]):.1f} s "
                        f"| {float(lib.weights[k]):.3f} |" for k, n in enumerate(lib.names))
     settings = ", ".join(f"{k} = {cfg[k]}" for k in ("num_envs", "horizon", "lr", "actor_lr_bounds", "track_reward_weight",
-                                                     "ref_start_latent", "disc_loss", "log_std") if k in cfg)
+                                                     "ref_start_latent", "disc_loss", "log_std", "actor_init",
+                                                     "update_normalizers", "actor_warmup_updates") if k in cfg)
+    fit = ""
+    if cfg.get("actor_init") == "teacher":
+        took = (f"{c['fit_steps']:,} control steps and {float(c['fit_seconds']) / 3600:.2f} h" if "fit_seconds" in c
+                else "its time was not recorded (runs before that counter)")
+        fit = (f"\n- Before the first update, fitted by DAgger to the balance teacher (the clips' PD targets plus "
+               f"ankle feedback; `anyskill_cli/llc/teacher.py`): {cfg.get('teacher_rounds')} rounds of "
+               f"{cfg.get('teacher_steps')} steps in every env, {took}.")
     return f"""# Low-level controller `default`: model card
 
 The controller `--llc default` loads (train-hlc, play-llc, eval, crosscheck). Files: `policy.pt`
@@ -232,7 +240,7 @@ train-hlc's latent bank reads), this card. It is not resumable (no critic, discr
 {clips}
 
 - Updates {c.get('update', '?')}, control steps {c.get('steps', '?'):,}, {float(c.get('seconds', 0)) / 3600:.2f} h of training
-  on a 2-core CPU (the time of the updates; resumed across sessions).
+  on a 2-core CPU (the time of the updates; resumed across sessions).{fit}
 - Settings: {settings}.
 - Command (the last session's; see the run's config.json for every setting):
   `{command.splitlines()[-1] if command else ''}`

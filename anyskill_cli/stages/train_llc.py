@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -85,12 +86,16 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
             print(f"train-llc: teacher round {r + 1}/{cfg.teacher_rounds} ({'teacher' if r == 0 else 'actor'} acting): "
                   f"{falls:.1f} falls per 1k steps, fit MSE {mse:.4f} on {samples} samples", file=sys.stderr)
 
+    t0 = time.perf_counter()
     try:
         teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
                        teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd),
                        hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]), progress=report)
     finally:
         fit_env.close()
+    # recorded beside the updates' counters (checkpoints, the exported controller's model card)
+    trainer.counters["fit_seconds"] = time.perf_counter() - t0
+    trainer.counters["fit_steps"] = cfg.teacher_rounds * cfg.teacher_steps * fit_env.num_envs
 
 
 def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
