@@ -29,6 +29,22 @@ def test_help_is_instant_and_imports_nothing_heavy():
 def test_info_never_fails():
     res = anyskill("info", "--no-probe")
     assert res.returncode == 0 and "mujoco" in res.stdout
+    assert "--llc default: shipped (idle, raise_arms, squat, wave" in res.stdout
+
+
+def test_the_shipped_controller_loads_and_acts():
+    import numpy as np
+    import torch
+
+    from anyskill_cli.llc.policy import FrozenLLC
+    from anyskill_cli.motion.library import MotionLibrary
+
+    llc = FrozenLLC.load("default")
+    assert llc.is_default and list(MotionLibrary.load(llc.motions).names) == ["idle", "raise_arms", "squat", "wave"]
+    obs = np.random.default_rng(0).normal(size=(2, 223)).astype(np.float32)
+    z = torch.nn.functional.normalize(torch.randn(2, llc.latent_dim), dim=-1)
+    a = llc.act(obs, z)
+    assert a.shape == (2, 28) and np.isfinite(a).all()
 
 
 def test_bad_inputs_get_one_line_errors(tmp_path):

@@ -132,4 +132,11 @@ def main(args: argparse.Namespace) -> int:
         print(f"clip weights    unknown ({exc})")
     shipped = Path(__file__).resolve().parent.parent / "data" / "humanoid_clip"
     print(f"offline scorer  humanoid-clip:default: {'shipped' if shipped.is_dir() else 'missing from this installation'}")
+    from anyskill_cli.llc.policy import DEFAULT_DIR
+
+    if (DEFAULT_DIR / "policy.pt").is_file():
+        clips = sorted(p.stem for p in (DEFAULT_DIR / "motions" / "clips").glob("*.npz"))
+        print(f"controller      --llc default: shipped ({', '.join(clips)}; model card {DEFAULT_DIR / 'README.md'})")
+    else:
+        print("controller      --llc default: missing from this installation (train one with `anyskill train-llc`)")
     return 0

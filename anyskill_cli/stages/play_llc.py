@@ -201,11 +201,11 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     if cfg.export:
         from anyskill_cli.llc.policy import export
 
-        info["export"] = str(export(ckpt, cfg.export, motions, model_card(policy, lib, result)))
+        info["export"] = str(export(ckpt, cfg.export, motions, model_card(policy, lib, result, cfg.latent)))
     return result
 
 
-def model_card(policy: Any, lib: Any, result: PlayLLCResult) -> str:
+def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean") -> str:
     """The README of an exported controller: what it was trained on and how, and what play-llc measured."""
     meta, cfg = policy.meta, policy.config
     c = meta.get("counters", {})
@@ -233,7 +233,7 @@ train-hlc's latent bank reads), this card. It is not resumable (no critic, discr
 ## Training
 
 - Clips: the toolkit's own procedural clips (`motions/default`, made by `motions/generate_default.py`;
-  no third-party motion data), retargeted with `anyskill retarget motions/default`:
+  no third-party motion data), retargeted with `anyskill retarget`:
 
 | clip | category | duration | weight |
 |---|---|---|---|
@@ -245,7 +245,7 @@ train-hlc's latent bank reads), this card. It is not resumable (no critic, discr
 - Command (the last session's; see the run's config.json for every setting):
   `{command.splitlines()[-1] if command else ''}`
 
-## Measured by play-llc (deterministic actions, standing starts, each clip's mean latent held)
+## Measured by play-llc (deterministic actions, standing starts, each clip's {'middle-window' if latent == 'middle' else 'mean'} latent held)
 
 ```
 {result.summary()}
