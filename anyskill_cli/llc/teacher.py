@@ -31,7 +31,6 @@ import torch
 from anyskill_cli.envs.interface import ENC_FRAMES
 from anyskill_cli.envs.observations import BodyState, qpos_qvel_from_state
 from anyskill_cli.humanoid import kinematics, spec
-from anyskill_cli.llc.losses import uniformity_loss
 
 ANKLE_PITCH = [spec.DOF_NAMES.index(f"{s}_ankle_y") for s in ("right", "left")]
 ANKLE_ROLL = [spec.DOF_NAMES.index(f"{s}_ankle_x") for s in ("right", "left")]
@@ -126,7 +125,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     for r in range(rounds):
         src.draw(all_ids)
         env.set_states(all_ids, *src.start_states(all_ids))
-        falls, upright = 0, 0
+        falls = 0
+        with torch.no_grad():  # the encoder is fixed during a rollout: encode on each draw only
+            z = trainer.encode_sources(src.clip, src.end)
         for _ in range(steps):
             obs = env.observe()["obs"]
             teacher = spec.pose_action(balance_targets(src.targets(), env.body_states, gains))
@@ -134,7 +135,6 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                 act = teacher
             else:
                 with torch.no_grad():
-                    z = trainer.encode_sources(src.clip, src.end)
                     o = trainer.obs_norm(torch.as_tensor(obs, device=trainer.device))
                     act = trainer.actor(o, z).cpu().numpy().astype(np.float64)
                 act = act + np.exp(trainer.cfg.log_std) * rng.standard_normal(act.shape)
@@ -145,36 +145,25 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             _, _, _, info = env.step(act)
             fell = np.flatnonzero(info["fallen"])
             falls += len(fell)
-            upright += n - len(fell)
             redraw = np.union1d(src.advance(), fell)
             src.draw(redraw)
+            if len(redraw):
+                with torch.no_grad():
+                    t = torch.from_numpy(redraw)
+                    z[t.to(z.device)] = trainer.encode_sources(src.clip[t], src.end[t])
             if len(fell):  # a fall restarts at the new source's reference state
                 env.set_states(fell, *src.start_states(fell))
         obs_t = torch.as_tensor(np.concatenate(obs_all), device=trainer.device)
-        if r == 0:
+        if r == 0:  # the normalisers from the teacher's own states and the demo frames
             trainer.obs_norm.update(obs_t)
             trainer.amp_norm.update(trainer.table.data)
-            trainer._demo_norm_count = -1.0
-        obs_n = trainer.obs_norm(obs_t)
-        clips, ends = torch.cat(clip_all), torch.cat(end_all)
         target = torch.as_tensor(np.concatenate(act_all), device=trainer.device)
-        losses = []
-        for _ in range(fit_steps):
-            i = torch.randint(0, len(target), (batch,), generator=trainer.gen)
-            z = trainer.encode_sources(clips[i], ends[i])
-            mse = (trainer.actor(obs_n[i.to(trainer.device)], z) - target[i.to(trainer.device)]).pow(2).mean()
-            loss = mse + trainer.cfg.enc_uniform_coef * uniformity_loss(z)
-            opt.zero_grad(set_to_none=True)
-            loss.backward()
-            opt.step()
-            losses.append(float(mse.detach()))
+        losses = trainer.fit_actor(opt, trainer.obs_norm(obs_t), torch.cat(clip_all), torch.cat(end_all), target,
+                                   fit_steps, batch)
         rate = falls / max(steps * n, 1) * 1000.0
         metrics[f"teacher/round{r}_falls_per_1k_steps"] = rate
         metrics[f"teacher/round{r}_mse"] = float(np.mean(losses[-50:])) if losses else float("nan")
         if progress is not None:
             progress(r, rate, metrics[f"teacher/round{r}_mse"], len(target))
-    trainer._demo_norm_count = -1.0
-    trainer.z = trainer.encode_sources(trainer.src_clip, trainer.src_end).detach().cpu()
-    trainer._pending_metrics.update(metrics)
+    trainer.finish_fit(metrics)
     return metrics
-

@@ -88,10 +88,12 @@ def from_kinematics(
     )
 
 
-def _umask() -> int:
+def plain_mode() -> int:
+    """The mode a plain `open()` gives a new file (0666 less the umask), for files written through
+    mkstemp (0600) and renamed into place: a library shared with other users stays readable."""
     mask = os.umask(0)
     os.umask(mask)
-    return mask
+    return 0o666 & ~mask
 
 
 def save_clip(clip: Clip, path: str | Path) -> None:
@@ -107,7 +109,7 @@ def save_clip(clip: Clip, path: str | Path) -> None:
     try:
         with open(tmp, "wb") as fh:
             np.savez_compressed(fh, fps=np.float32(clip.fps), meta=np.array(json.dumps(meta)), **{k: getattr(clip, k) for k in ARRAYS})
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, plain_mode())
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):

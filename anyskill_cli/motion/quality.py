@@ -46,6 +46,7 @@ DISCONTINUITY_RATIO = 1.5
 DISCONTINUITY_MARGIN = 1.5  # m/s
 STILL_COM_MPS = 0.2  # a centre of mass slower than this (horizontally) is standing still
 BALANCE_TOLERANCE_M = 0.01
+OFF_BALANCE_SHARE = 0.05  # a clip with more of its still frames off balance is listed in the report
 
 
 def _heading_inv(frames: np.ndarray) -> np.ndarray:

@@ -165,10 +165,12 @@ def _one(args: tuple[Path, str, str, dict, dict | None, dict]) -> dict:
 
 
 def _atomic_write(path: Path, text: str) -> None:
+    from anyskill_cli.motion.clipfile import plain_mode
+
     fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
     with os.fdopen(fd, "w") as fh:
         fh.write(text)
-    os.chmod(tmp, 0o644)  # mkstemp makes it private; an index is for everyone who reads the library
+    os.chmod(tmp, plain_mode())
     os.replace(tmp, path)
 
 
@@ -325,7 +327,9 @@ def _overall(clips: list[dict]) -> dict:
 
 def _issues(clips: list[dict]) -> dict:
     """Which clips have discontinuities, dropped calibration frames, raised supports, timing flags,
-    and which stand still off balance on more than 5% of their still frames."""
+    and which stand still off balance on more than quality.OFF_BALANCE_SHARE of their still frames."""
+    from anyskill_cli.motion import quality
+
     def named(test) -> list[str]:
         return sorted(c["name"] for c in clips if test(c["report"]))
 
@@ -335,5 +339,6 @@ def _issues(clips: list[dict]) -> dict:
         "calibration_clips": named(lambda r: sum(r.get("calibration_frames", [0, 0])) > 0),
         "raised_support_clips": named(lambda r: r.get("raised_frames", 0) > 0),
         "timing_flag_clips": named(lambda r: bool(r.get("timing", {}).get("flags"))),
-        "off_balance_clips": named(lambda r: r.get("still_balance", {}).get("com_outside_support_fraction", 0.0) > 0.05),
+        "off_balance_clips": named(lambda r: r.get("still_balance", {}).get("com_outside_support_fraction", 0.0)
+                                   > quality.OFF_BALANCE_SHARE),
     }
