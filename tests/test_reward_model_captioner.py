@@ -85,6 +85,38 @@ def test_held_out_wordings_are_not_inside_training_ones():
                 assert not any(h in w for w in train), (h, [w for w in train if h in w])
 
 
+def test_a_composed_caption_says_what_it_names_as_the_stored_captions_do():
+    # mentions() reads it back from the words, and may find more ("standing on one leg" for a
+    # standing frame); every family the composer named must be found, with its label.
+    from anyskill_cli.reward.humanoid_clip.batches import NOT_NAMED, mentions, named_code
+
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        lab = captioner.Labels(*(str(rng.choice(captioner.LABELS[f])) if rng.random() < 0.8 else None
+                                 for f in captioner.FAMILIES))
+        cat = "dance" if rng.random() < 0.3 else None
+        for text, named in captioner.coded_captions(lab, int(rng.integers(1 << 30)), 4, cat):
+            assert all(named[f] == getattr(lab, f) for f in named if f != "category"), (text, named)
+            assert named.get("category") in (None, cat)
+            code, found = named_code(named), mentions(text, lab.as_dict(), cat)
+            assert np.all((code == NOT_NAMED) | (code == found)), (text, code, found)
+
+
+def test_zero_shot_texts_are_no_training_wording():
+    from anyskill_cli.reward.humanoid_clip.evaluate import ZERO_SHOT, ZERO_SHOT_LATER
+
+    train = {w for f in captioner.FAMILIES for l in captioner.LABELS[f] for s in ("describe", "command")
+             for w in captioner.wordings(f, l, s)}
+    for text, _ in ZERO_SHOT + ZERO_SHOT_LATER:
+        assert not any(text in w for w in train), text
+        assert text not in train
+
+
+def test_data_of_an_earlier_captioner_with_the_same_rules_gives_labels_not_captions():
+    assert captioner.same_labels("humanoid-captioner/1") and captioner.same_labels(captioner.CAPTIONER_VERSION)
+    assert not captioner.same_labels("humanoid-captioner/0") and not captioner.same_labels(None)
+
+
 def test_no_label_no_caption():
     assert captioner.captions(captioner.Labels(None, None, None, None), seed=0) == []
 

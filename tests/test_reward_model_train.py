@@ -14,6 +14,7 @@ import torch
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.reward.humanoid_clip import load
 from anyskill_cli.reward.humanoid_clip.make_data import MakeDataConfig, run as make_data
+from anyskill_cli.reward.humanoid_clip.scorer import DEFAULT_DIR
 from anyskill_cli.reward.humanoid_clip.train import TrainConfig, run as train
 
 from anyskill_cli.reward.humanoid_clip.model import load_before_gl
@@ -52,6 +53,21 @@ def test_train_writes_a_run_and_resumes_to_the_same_weights(tmp_path, toy_data):
         train(TrainConfig(out=str(tmp_path / "a"), steps=4, **cfg))
     s = load(str(tmp_path / "a"))
     assert s.name == f"humanoid-clip:{tmp_path / 'a'}" and len(s.version) == 16
+
+
+def test_text_head_fine_tune_keeps_the_image_tower_and_moves_the_text_projection(tmp_path, toy_data):
+    run = train(TrainConfig(data=str(toy_data), out=str(tmp_path / "ft"), steps=6, batch_size=8, warmup=1, lr=1e-2,
+                            init="default", freeze_image=True, progress=False))
+    assert run.step == 6
+    new = torch.load(tmp_path / "ft" / "checkpoints" / "latest.pt", weights_only=True)["model"]
+    old = torch.load(DEFAULT_DIR / "model.pt", weights_only=True)
+    image = [k for k in old if k.startswith("image.")]
+    assert image and all(torch.equal(new[k].float(), old[k].float()) for k in image)
+    assert not torch.allclose(new["text_proj.weight"].float(), old["text_proj.weight"].float())
+    with pytest.raises(AnyskillError, match="--freeze-image keeps the image tower of --init"):
+        train(TrainConfig(data=str(toy_data), out=str(tmp_path / "x"), freeze_image=True, progress=False))
+    with pytest.raises(AnyskillError, match="--init: humanoid-clip:"):
+        train(TrainConfig(data=str(toy_data), out=str(tmp_path / "y"), init=str(tmp_path / "nothing"), progress=False))
 
 
 def test_a_path_that_is_not_a_run_is_a_one_line_error(tmp_path):

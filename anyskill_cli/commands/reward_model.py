@@ -133,7 +133,7 @@ def evaluate(args: argparse.Namespace) -> int:
         frames = render_library(args.motions, args.frames, scorer.image_size, args.seed, progress=not args.quiet)
         where = f"{len(frames)} frames rendered from {args.motions}"
     else:
-        frames = list(dataset.iter_frames(args.data, split="heldout", captioner_version=CAPTIONER_VERSION))
+        frames = list(dataset.iter_frames(args.data, split="heldout", captioner_version=CAPTIONER_VERSION, labels_only=True))
         if args.procedural_only:
             frames = [f for f in frames if f.source == "procedural"]
         where = f"{len(frames)} held-out {'procedural ' if args.procedural_only else ''}frames of {args.data}"

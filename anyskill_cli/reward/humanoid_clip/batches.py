@@ -3,8 +3,9 @@ of which image (the positives of the contrastive loss).
 
 A caption names some caption families of its frame (and perhaps the clip's category); it is
 true of another frame when that frame has the same label in every family the caption names.
-`mentions` recovers what a caption names from the captioner's wordings, so the stored data need
-not carry it.
+Captions are composed afresh from each frame's stored labels with the captioner's current
+wordings (`recaption`, the default), which also says what each names; or they are the ones stored
+in the data, where `mentions` recovers what a caption names from the wordings.
 """
 
 from __future__ import annotations
@@ -42,6 +43,11 @@ def mentions(caption: str, labels: dict, category: str | None) -> np.ndarray:
     return code
 
 
+def named_code(named: dict[str, str]) -> np.ndarray:
+    """(5,) a composed caption's code from what it names ({family or "category": label})."""
+    return np.array([_VOCAB[g].index(named[g]) if g in named else NOT_NAMED for g in GROUPS], dtype=np.int64)
+
+
 def category_of(source: str, captions: list[str]) -> str | None:
     """The clip category a frame's captions use (None for procedural frames)."""
     if source == "procedural":
@@ -73,16 +79,25 @@ class Examples:
     labels: list[dict]
 
     @classmethod
-    def from_frames(cls, frames, captions_used: int) -> "Examples":
+    def from_frames(cls, frames, captions_used: int, recaption: bool = True, seed: int = 0) -> "Examples":
+        """`recaption`: `captions_used` captions per frame composed from its labels (seeded by
+        (seed, frame number)); else the first `captions_used` stored ones."""
         images, fcodes, rows, ccodes, labels = [], [], [], [], []
         index: dict[str, int] = {}
-        for f in frames:
+        for n, f in enumerate(frames):
             cat = category_of(f.source, f.captions)
+            if recaption:
+                coded = captioner.coded_captions(captioner.Labels(**f.labels), [seed, n], captions_used, cat)
+                caps, codes = [t for t, _ in coded], [named_code(c) for _, c in coded]
+            else:
+                caps = f.captions[:captions_used]
+                codes = [mentions(c, f.labels, cat) for c in caps]
+            if not caps:
+                continue
             images.append(f.image())
             fcodes.append(frame_code(f.labels, cat))
-            caps = f.captions[:captions_used]
             rows.append([index.setdefault(c, len(index)) for c in caps])
-            ccodes.append(np.stack([mentions(c, f.labels, cat) for c in caps]))
+            ccodes.append(np.stack(codes))
             labels.append(f.labels)
         return cls(np.stack(images), np.stack(fcodes), rows, ccodes, list(index), labels)
 

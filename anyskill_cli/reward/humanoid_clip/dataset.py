@@ -30,6 +30,7 @@ import numpy as np
 
 from anyskill_cli.errors import AnyskillError, InputFileError
 from anyskill_cli.mcap_shard import AtomicShard
+from anyskill_cli.reward.humanoid_clip import captioner
 
 SCHEMA = "anyskill.humanoid_clip.frames/1"
 PROFILE = "anyskill.humanoid_clip"
@@ -162,8 +163,9 @@ def _stream(path: Path) -> Iterator:
         raise InputFileError(path, f"truncated MCAP shard (no footer); {FIX}")
 
 
-def read_manifest(data: str | Path, captioner_version: str | None = None) -> dict:
-    """The manifest of a dataset folder, checked against the schema and, if given, the captioner."""
+def read_manifest(data: str | Path, captioner_version: str | None = None, labels_only: bool = False) -> dict:
+    """The manifest of a dataset folder, checked against the schema and, if given, the captioner
+    (`labels_only`: any captioner version whose rules give the same labels)."""
     d = Path(data)
     p = d / MANIFEST
     if not p.is_file():
@@ -174,7 +176,11 @@ def read_manifest(data: str | Path, captioner_version: str | None = None) -> dic
         raise InputFileError(p, f"not valid JSON ({exc}); rerun `anyskill reward-model make-data --out {d}`") from None
     if man.get("schema") != SCHEMA:
         raise InputFileError(p, f"dataset schema {man.get('schema')!r} is not {SCHEMA!r}; make the data again with this version")
-    if captioner_version and man.get("captioner_version") != captioner_version:
+    have = man.get("captioner_version")
+    if labels_only and not captioner.same_labels(have):
+        raise InputFileError(p, f"labelled by {have!r}, whose rules differ from this toolkit's captioner "
+                                f"{captioner.CAPTIONER_VERSION!r}; make the data again with `anyskill reward-model make-data --out NEW_DIR`")
+    if captioner_version and not labels_only and have != captioner_version:
         raise InputFileError(p, f"captioned by {man.get('captioner_version')!r}, but this toolkit's captioner is "
                                 f"{captioner_version!r}; make the data again with `anyskill reward-model make-data --out NEW_DIR`")
     return man
@@ -186,13 +192,14 @@ def write_manifest(data: Path, man: dict) -> None:
     os.replace(tmp, data / MANIFEST)
 
 
-def iter_frames(data: str | Path, split: str | None = None, captioner_version: str | None = None) -> Iterator[Frame]:
+def iter_frames(data: str | Path, split: str | None = None, captioner_version: str | None = None,
+                labels_only: bool = False) -> Iterator[Frame]:
     """Stream every frame of a dataset folder (or of one shard file), optionally one split only."""
     p = Path(data)
     if p.is_file():
         shards = [p]
     else:
-        man = read_manifest(p, captioner_version)
+        man = read_manifest(p, captioner_version, labels_only)
         if not man.get("shards"):
             raise AnyskillError(f"{p}: the dataset has no finished shard yet; run `anyskill reward-model make-data --out {p}`")
         shards = [p / s["file"] for s in man["shards"]]

@@ -202,7 +202,24 @@ ZERO_SHOT = (
 )
 
 
-def zero_shot(scorer, views: int = 8, texts=ZERO_SHOT) -> dict:
+# Written after the captioner's wordings were widened (humanoid-captioner/2) and before any model
+# was trained on them; the wordings were not changed afterwards. ZERO_SHOT had been seen failing
+# by then, so this set is the blind one.
+ZERO_SHOT_LATER = (
+    ("arms up, as high as they go", "arms overhead"),
+    ("sink down until your thighs are level", "squat"),
+    ("make yourself as wide as an airplane", "T pose"),
+    ("push your palms out ahead at chest height", "arms forward"),
+    ("lie down and look at the ceiling", "lying on the back"),
+    ("go down onto both knees", "kneeling"),
+    ("fold your upper body down toward your toes", "bowing"),
+    ("stand like a flamingo with one knee lifted", "knee up"),
+    ("plant your bottom on the ground", "sitting"),
+    ("stand still with your arms by your sides", "standing"),
+)
+
+
+def zero_shot(scorer, views: int = 8, texts=ZERO_SHOT + ZERO_SHOT_LATER) -> dict:
     """For each (text, pose): over `views` camera yaws (3 m away, 1 m high, aimed at the pelvis),
     how often the text's pose scores highest among the canonical poses, and the mean margin
     (similarity to its pose minus the best other pose)."""
@@ -227,17 +244,21 @@ def zero_shot(scorer, views: int = 8, texts=ZERO_SHOT) -> dict:
         i = names.index(want)
         other = np.delete(s[:, :, j], i, axis=1)
         margin = s[:, i, j] - other.max(axis=1)
-        rows.append({"text": text, "pose": want, "top1_views": float((margin > 0).mean()),
+        rows.append({"text": text, "pose": want, "set": "later" if (text, want) in ZERO_SHOT_LATER else "first",
+                     "top1_views": float((margin > 0).mean()),
                      "margin": float(margin.mean()), "margin_min": float(margin.min()),
                      "runner_up": names[[k for k in range(len(names)) if k != i][int(np.argmax(other.mean(axis=0)))]]})
+    sets = {k: float(np.mean([r["top1_views"] for r in rows if r["set"] == k])) for k in ("first", "later")
+            if any(r["set"] == k for r in rows)}
     return {"views": views, "poses": names, "texts": rows,
-            "top1_views_mean": float(np.mean([r["top1_views"] for r in rows]))}
+            "top1_views_mean": float(np.mean([r["top1_views"] for r in rows])), "top1_views_per_set": sets}
 
 
 def format_zero_shot(res: dict) -> str:
-    lines = [f"{'text':46s} {'pose':18s} {'top-1 views':>11s} {'margin':>7s} {'min':>7s}  runner-up"]
+    lines = [f"{'text':46s} {'set':5s} {'pose':18s} {'top-1 views':>11s} {'margin':>7s} {'min':>7s}  runner-up"]
     for r in res["texts"]:
-        lines.append(f"{r['text'][:46]:46s} {r['pose']:18s} {r['top1_views']:11.2f} {r['margin']:7.3f} "
+        lines.append(f"{r['text'][:46]:46s} {r.get('set', ''):5s} {r['pose']:18s} {r['top1_views']:11.2f} {r['margin']:7.3f} "
                      f"{r['margin_min']:7.3f}  {r['runner_up']}")
-    lines.append(f"mean top-1 over {res['views']} views: {res['top1_views_mean']:.2f} (chance {1 / len(res['poses']):.2f})")
+    per = "".join(f", set {k} {v:.2f}" for k, v in res.get("top1_views_per_set", {}).items())
+    lines.append(f"mean top-1 over {res['views']} views: {res['top1_views_mean']:.2f}{per} (chance {1 / len(res['poses']):.2f})")
     return "\n".join(lines)

@@ -36,7 +36,12 @@ class TrainConfig:
     lr: float = field(2e-3, "peak learning rate (AdamW; linear warm-up, cosine decay)")
     warmup: int = field(100, "warm-up steps")
     weight_decay: float = field(0.05, "AdamW weight decay")
-    captions_used: int = field(2, "captions per frame used in training (each is encoded once by the text tower)")
+    captions_used: int = field(4, "captions per frame used in training (each is encoded once by the text tower)")
+    recaption: bool = field(True, "compose the captions from each frame's labels with this captioner's wordings "
+                                  "(false: the captions stored in the data, which must be of this captioner version)")
+    init: str = field("", "start from this humanoid-clip model's weights: `default`, a run or an exported folder")
+    freeze_image: bool = field(False, "train only the text projection and temperature; the image tower is fixed "
+                                      "(with --init), so its features are computed once, for each frame and its mirror image")
     seed: int = field(0, "random seed (initialisation, batches, augmentation)")
     log_every: int = field(25, "steps between metrics.jsonl lines")
     eval_every: int = field(250, "steps between held-out evaluations and checkpoints")
@@ -52,6 +57,8 @@ class TrainConfig:
             raise AnyskillError("--steps must be at least 1 and --batch-size at least 2")
         if self.captions_used < 1:
             raise AnyskillError("--captions-used must be at least 1")
+        if self.freeze_image and not self.init:
+            raise AnyskillError("--freeze-image keeps the image tower of --init; give --init default or a humanoid-clip run")
 
 
 @dataclass
@@ -127,7 +134,7 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
     from anyskill_cli.progress import Progress
     from anyskill_cli.reward.humanoid_clip.batches import Examples, augment
     from anyskill_cli.reward.humanoid_clip.evaluate import family_recall
-    from anyskill_cli.reward.humanoid_clip.model import HumanoidClip, TextTower, contrastive_loss, preprocess
+    from anyskill_cli.reward.humanoid_clip.model import TextTower, contrastive_loss, preprocess
 
     cfg.validate()
     torch.set_num_threads(cfg.threads)
@@ -137,13 +144,15 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
         raise AnyskillError(f"--out {out}: a reward-model run is already there; add --resume to continue it or choose a new --out")
     if cfg.resume and not ck.is_file():
         raise AnyskillError(f"--resume: {ck} is missing; --out must be a reward-model train run")
-    man = dataset.read_manifest(cfg.data, captioner.CAPTIONER_VERSION)
+    man = dataset.read_manifest(cfg.data, captioner.CAPTIONER_VERSION, labels_only=cfg.recaption)
+    torch.manual_seed(cfg.seed)
+    model = initial_model(cfg).to(cfg.device)
     out.mkdir(parents=True, exist_ok=True)
     data_info = {"path": str(Path(cfg.data).resolve()), "frames": sum(s["frames"] for s in man["shards"]),
                  "shards": len(man["shards"]), "make_data": man["config"]}
     (out / "config.json").write_text(json.dumps({"config": dataclasses.asdict(cfg), "argv": argv or sys.argv,
                                                  "code_version": _code_version(), "data": data_info}, indent=1) + "\n")
-    train = Examples.from_frames(dataset.iter_frames(cfg.data, split="train"), cfg.captions_used)
+    train = Examples.from_frames(dataset.iter_frames(cfg.data, split="train"), cfg.captions_used, cfg.recaption, cfg.seed)
     held = list(dataset.iter_frames(cfg.data, split="heldout"))
     if len(train) < cfg.batch_size:
         raise AnyskillError(f"{cfg.data}: {len(train)} training frames, fewer than --batch-size {cfg.batch_size}; make more data")
@@ -155,9 +164,9 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
         return tower[0]
 
     txt_all = text_features(train.texts, out, factory, cfg.progress).to(cfg.device)
-    torch.manual_seed(cfg.seed)
-    model = HumanoidClip().to(cfg.device)
-    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    image_feats = frozen_image_features(model, train.images, cfg.device) if cfg.freeze_image else None
+    params = [model.text_proj.weight, model.logit_scale] if cfg.freeze_image else list(model.parameters())
+    opt = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay)
     step = 0
     if cfg.resume:
         state = torch.load(out / "checkpoints" / "latest.pt", weights_only=True, map_location=cfg.device)
@@ -174,11 +183,13 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
             while step < cfg.steps:
                 rng = np.random.default_rng([cfg.seed, step])
                 idx, rows, pos = train.batch(rng, cfg.batch_size)
-                x = preprocess(augment(train.images[idx], rng)).to(cfg.device)
                 for g in opt.param_groups:
                     g["lr"] = lr_at(step, cfg)
-                model.train()
-                img = model.encode_image(x)
+                if image_feats is None:
+                    model.train()
+                    img = model.encode_image(preprocess(augment(train.images[idx], rng)).to(cfg.device))
+                else:
+                    img = image_feats[torch.as_tensor(idx), torch.as_tensor(rng.random(len(idx)) < 0.5).long()]
                 txt = model.encode_text(txt_all[rows])
                 loss = contrastive_loss(img, txt, model.scale(), torch.as_tensor(pos, device=cfg.device))
                 opt.zero_grad(set_to_none=True)
@@ -210,6 +221,42 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
     finally:
         log.close()
     return TrainResult(out, step, metrics, interrupted)
+
+
+def initial_model(cfg: TrainConfig):
+    """A new model, or `cfg.init`'s weights (any humanoid-clip model spec)."""
+    import torch
+
+    from anyskill_cli.reward.humanoid_clip.model import HumanoidClip
+    from anyskill_cli.reward.humanoid_clip.scorer import resolve
+
+    if not cfg.init:
+        return HumanoidClip()
+    try:
+        weights, js = resolve(cfg.init)
+    except AnyskillError as exc:
+        raise AnyskillError(f"--init: {exc}") from None
+    state = torch.load(weights, weights_only=True, map_location="cpu")
+    state = state.get("model", state)
+    model = HumanoidClip(json.loads(js.read_text())["arch"])
+    model.load_state_dict({k: v.float() for k, v in state.items()})
+    return model
+
+
+def frozen_image_features(model, images, device: str, batch: int = 256):
+    """(N, 2, D) unit image features of each image and its mirror image (the image tower fixed,
+    batch norm in inference mode)."""
+    import torch
+
+    from anyskill_cli.reward.humanoid_clip.model import preprocess
+
+    model.eval()
+    out = []
+    with torch.no_grad():
+        for k in range(0, len(images), batch):
+            x = preprocess(images[k:k + batch]).to(device)
+            out.append(torch.stack([model.encode_image(x), model.encode_image(x.flip(-1))], 1))
+    return torch.cat(out)
 
 
 class _Adapter:
