@@ -64,3 +64,27 @@ def test_early_termination_rules():
         c = R.count_decreases(torch.tensor([a]), torch.tensor([b]), c, torch.tensor([False]))
     assert c.item() == 9
     assert R.decrease_stop(torch.tensor([8, 8, 7]), 8, 0.8, torch.tensor([0.5, 0.9, 0.0])).tolist() == [True, False, False]
+
+
+@pytest.mark.parametrize("variant", ["cosine", "published", "avgpool"])
+def test_similarity_offset_shifts_the_image_term_and_nothing_else(variant):
+    from anyskill_cli.hlc.config import TrainHLCConfig
+    from anyskill_cli.hlc.trainer import HLCTrainer
+
+    g = torch.Generator().manual_seed(0)
+    feats = normalize(torch.randn(1, 4, 8, generator=g), dim=-1)  # (frames, envs, D)
+    z = normalize(torch.randn(4, 6, generator=g), dim=-1)
+
+    def reward(offset):
+        t = HLCTrainer.__new__(HLCTrainer)  # only the reward's own state
+        t.cfg = TrainHLCConfig(reward=variant, similarity_offset=offset, avgpool_frames=1)
+        t.text_feat = normalize(torch.randn(1, 8, generator=torch.Generator().manual_seed(1)), dim=-1)
+        t.text_id = torch.zeros(4, dtype=torch.long)
+        t.hist, t.hist_n = torch.zeros(1, 4, 8), torch.zeros(4, dtype=torch.long)
+        t.bank = normalize(torch.randn(5, 6, generator=torch.Generator().manual_seed(2)), dim=-1)
+        return t._reward(feats, z, None)
+
+    (r0, t0, s0), (r1, t1, s1) = reward(0.0), reward(1.0)
+    w = 0.4 if variant == "published" else 0.8  # the published term is 0.5 * 0.8 * similarity
+    assert torch.allclose(t1["clip"] - t0["clip"], torch.full((4,), w)) and torch.allclose(r1 - r0, torch.full((4,), w))
+    assert torch.equal(t1["latent"], t0["latent"]) and torch.equal(s1, s0)  # the termination rule sees the raw similarity

@@ -165,6 +165,35 @@ def test_llc_rollouts_are_groups_of_their_own(rnd_data, rnd_projection):
     assert -1.0 <= rep["heldout"]["sim_corr"] <= 1.0  # the prompt set's texts through the scorer's text tower
 
 
+def test_an_exported_projection_predicts_as_its_run_without_training_state(rnd_projection, tmp_path, capsys):
+    import numpy as np
+    import torch
+
+    from anyskill_cli.projection.scorer import load_projection
+
+    out = tmp_path / "exported"
+    assert main(["finetune-projection", "--resume", str(rnd_projection), "--export", str(out)]) == 0
+    assert f"projection:{out}" in capsys.readouterr().out
+    assert "optimizer" not in torch.load(out / "latest.pt", weights_only=True)
+    assert (out / "latest.pt").stat().st_size < (rnd_projection / "checkpoints" / "latest.pt").stat().st_size
+    card = (out / "README.md").read_text()
+    assert RANDOM in card and "finetune-projection" in card
+    q = np.zeros((3, 35))
+    q[:, 2], q[:, 3] = 0.9, 1.0
+    a, b = load_projection(str(rnd_projection)), load_projection(str(out))
+    assert torch.equal(a.encode_states(q, np.array([3.0, 0.0, 1.0])), b.encode_states(q, np.array([3.0, 0.0, 1.0])))
+    assert main(["finetune-projection", "--resume", str(tmp_path / "none"), "--export", str(tmp_path / "x")]) == 2
+    _one_line_error(capsys, "no checkpoint found")
+
+
+def test_the_shipped_projection_is_for_the_shipped_reward_model():
+    from anyskill_cli.projection.scorer import load_projection
+
+    s = load_projection("default")  # refused if humanoid-clip:default changed since it was trained
+    assert s.base.name == HC and s.name == "projection:default" and s.feature_dim == s.base.feature_dim
+    assert s.meta["scorer"]["version"] == s.base.version
+
+
 def test_train_hlc_with_a_projection_renders_nothing_and_reports_drift(llc_run, rnd_projection, tmp_path, capsys):
     def hlc(out, *extra):
         return main(["train-hlc", "--llc", str(llc_run), "--text", TEXT, "--reward-model", f"projection:{rnd_projection}",

@@ -27,6 +27,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--resume", metavar="RUN_DIR", help="continue a run (its saved config, then --set overrides)")
     p.add_argument("--config", metavar="TOML", help="config file")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override any config key (repeatable)")
+    p.add_argument("--export", metavar="DIR", help="write the projection as an inference-only folder (network, "
+                   "description, model card) loadable as projection:DIR: the --resume run's as it is (nothing is "
+                   "trained), else the one just trained")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=main)
     return p
@@ -47,8 +50,17 @@ def build_config(args: argparse.Namespace):
 
 
 def main(args: argparse.Namespace) -> int:
+    from anyskill_cli.projection.scorer import export
     from anyskill_cli.stages.finetune_projection import run
 
+    if args.export and args.resume:
+        path = export(args.resume, args.export)
+        print(f"exported {args.resume} to {path.parent}/ ({path.stat().st_size / 1e6:.1f} MB); "
+              f"use it as --reward-model projection:{path.parent}")
+        return 0
     res = run(build_config(args), argv=["anyskill"] + sys.argv[1:])
     print(res.summary())
+    if args.export and not res.interrupted:
+        path = export(res.run_dir, args.export)
+        print(f"exported to {path.parent}/ ({path.stat().st_size / 1e6:.1f} MB)")
     return 130 if res.interrupted else 0

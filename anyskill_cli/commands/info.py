@@ -139,4 +139,12 @@ def main(args: argparse.Namespace) -> int:
         print(f"controller      --llc default: shipped ({', '.join(clips)}; model card {DEFAULT_DIR / 'README.md'})")
     else:
         print("controller      --llc default: missing from this installation (train one with `anyskill train-llc`)")
+    from anyskill_cli.projection.scorer import DEFAULT_DIR as PROJECTION_DIR
+
+    if (PROJECTION_DIR / "latest.pt").is_file():
+        print(f"projection      projection:default: shipped (the default controller's states -> humanoid-clip:default "
+              f"image features; model card {PROJECTION_DIR / 'README.md'})")
+    else:
+        print("projection      projection:default: missing from this installation (make one with `anyskill "
+              "collect-states` and `anyskill finetune-projection`)")
     return 0

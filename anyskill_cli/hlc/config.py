@@ -57,6 +57,9 @@ class TrainHLCConfig:
     velocity_weight: float = field(0.0, "weight of an added root-velocity reward (the '+velocity' ablation; 0: off)")
     target_speed: float = field(1.0, "velocity reward: target speed (m/s) along the character's heading")
     clip_weight: float = field(0.8, "w_c: weight of the image-text similarity term")
+    similarity_offset: float = field(0.0, "added to the similarity before it is weighted: with a scorer whose "
+                                          "similarities go negative, an early termination would otherwise end "
+                                          "negative rewards and so pay (1.0 for humanoid-clip; CLIP's are positive)")
     latent_weight: float = field(0.4, "w_s: weight of the latent-manifold term (z close to an encoded demo window)")
     latent_bank: int = field(128, "encoded demo windows the latent term compares z with")
     vlmrm_baseline: str = field("a humanoid robot", "vlmrm: the baseline prompt")

@@ -154,7 +154,7 @@ class HLCTrainer:
         self.hist = hist
         terms: dict[str, torch.Tensor] = {}
         if cfg.reward == "published":
-            terms["clip"] = 0.5 * (0.8 * sim).mean(0)
+            terms["clip"] = 0.5 * (0.8 * (sim + cfg.similarity_offset)).mean(0)
             terms["latent"] = 0.4 * R.latent_match(z, self.bank)
         else:
             if cfg.reward == "cosine":
@@ -166,7 +166,7 @@ class HLCTrainer:
             else:  # avgpool over the valid recent frames
                 valid = (torch.arange(cfg.avgpool_frames)[:, None] >= cfg.avgpool_frames - self.hist_n[None]).float()
                 img = R.avgpool_similarity(hist * valid[..., None], text)  # the mean's scale does not matter
-            terms["clip"] = cfg.clip_weight * img
+            terms["clip"] = cfg.clip_weight * (img + cfg.similarity_offset)
             terms["latent"] = cfg.latent_weight * R.latent_distance_reward(z, self.bank)
         if cfg.velocity_weight > 0:
             vel = torch.as_tensor(body.body_lin_vel[:, 0, :2], dtype=torch.float32)

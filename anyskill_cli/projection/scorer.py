@@ -5,6 +5,8 @@
     t = s.encode_texts([...])          # the text tower of the scorer it was trained for
     f_true = s.encode_images(images)   # that scorer's own image features (drift checks, play-hlc)
 
+`projection:default` is the projection shipped in the package (`DEFAULT_DIR`, made by `export`):
+the shipped controller's states and motions seen through humanoid-clip:default.
 `from_states` tells train-hlc to skip rendering. The projection records the scorer it was
 trained for (name and version) and loads it for texts and images; when that scorer is not the
 same any more (other weights: another version), loading is refused with one line.
@@ -19,6 +21,8 @@ import numpy as np
 import torch
 
 from anyskill_cli.errors import AnyskillError
+
+DEFAULT_DIR = Path(__file__).resolve().parent.parent / "data" / "projection_default"
 
 
 class ProjectionScorer:
@@ -71,11 +75,12 @@ def load_projection(spec: str, device: str = "cpu") -> ProjectionScorer:
     if not spec:
         raise AnyskillError("--reward-model projection:RUN_DIR: name the finetune-projection run, e.g. "
                             "projection:runs/finetune_projection/x")
+    where = DEFAULT_DIR if spec == "default" else spec
     try:
-        tensors, meta = checkpoint.load(spec, "projection")
+        tensors, meta = checkpoint.load(where, "projection")
     except AnyskillError as exc:
         raise AnyskillError(f"--reward-model projection:{spec}: {exc}") from None
-    path = checkpoint.resolve(spec, "projection")
+    path = checkpoint.resolve(where, "projection")
     want = meta["scorer"]
     if str(want.get("name", "")).startswith("projection:"):
         raise AnyskillError(f"{path.with_suffix('.json')}: a projection of a projection; train it on data of an image scorer")
@@ -87,3 +92,47 @@ def load_projection(spec: str, device: str = "cpu") -> ProjectionScorer:
     net = load_net(tensors, meta, device)
     version = f"{hashlib.sha256(path.read_bytes()).hexdigest()[:16]}+{base.version}"
     return ProjectionScorer(f"projection:{spec}", version, net, meta, base, path, device)
+
+
+def export(run: str | Path, out: str | Path) -> Path:
+    """Write a finetune-projection run's network as an inference-only folder (`out/latest.pt|json`,
+    no optimizer or shuffling state, and a model card), loadable as `projection:OUT`."""
+    import json
+
+    from anyskill_cli.runs import checkpoint
+
+    tensors, meta = checkpoint.load(run, "projection")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    keep = {k: tensors[k] for k in ("networks", "mean_feature", "schema") if k in tensors}
+    tmp = out / "latest.pt.tmp"
+    torch.save(keep, tmp)
+    tmp.replace(out / "latest.pt")
+    (out / "latest.json").write_text(json.dumps(meta, indent=1) + "\n")
+    cmd = checkpoint.resolve(run, "projection").parent.parent / "command.txt"
+    (out / "README.md").write_text(model_card(meta, cmd.read_text().strip() if cmd.is_file() else ""))
+    return out / "latest.pt"
+
+
+def model_card(meta: dict[str, Any], command: str = "") -> str:
+    """A short description of an exported projection: what it predicts, from what data, how well."""
+    arch, sc, data, cnt = meta["arch"], meta["scorer"], meta.get("data", {}), meta.get("counters", {})
+    held = meta.get("heldout") or {}
+    lines = [
+        "# State projection — model card", "",
+        f"Predicts the image feature that {sc['name']} (version {sc.get('version')}) gives a rendered frame "
+        f"of the humanoid, from the simulator state and the camera eye, so `train-hlc --reward-model "
+        "projection:...` renders nothing.", "",
+        f"- Network: input `{arch['input']}` ({arch['in_dim']} values), hidden {arch['hidden']}, "
+        f"output {arch['out_dim']} (unit-normalised).",
+        f"- Data: {data.get('train_records', '?')} training records, {data.get('heldout_records', '?')} held out "
+        f"({len(data.get('heldout_groups', []))} whole clips or rollouts).",
+        f"- Training: {cnt.get('update', '?')} updates, {float(cnt.get('seconds', 0)) / 60:.1f} minutes.",
+    ]
+    if held:
+        lines.append(f"- Held out: cosine to the true feature {held.get('cosine', float('nan')):.3f}, within-batch "
+                     f"top-1 {held.get('top1', float('nan')):.2f} (chance {held.get('top1_chance', float('nan')):.3f}), "
+                     f"correlation of predicted and true text similarity {held.get('sim_corr', float('nan')):.2f}.")
+    if command:
+        lines += ["", "Trained with:", "", "    " + command]
+    return "\n".join(lines) + "\n"
