@@ -177,13 +177,13 @@ def test_an_exported_projection_predicts_as_its_run_without_training_state(rnd_p
     assert "optimizer" not in torch.load(out / "latest.pt", weights_only=True)
     assert (out / "latest.pt").stat().st_size < (rnd_projection / "checkpoints" / "latest.pt").stat().st_size
     card = (out / "README.md").read_text()
-    assert RANDOM in card and "finetune-projection" in card
+    assert RANDOM in card and "Trained with:" in card
     q = np.zeros((3, 35))
     q[:, 2], q[:, 3] = 0.9, 1.0
     a, b = load_projection(str(rnd_projection)), load_projection(str(out))
     assert torch.equal(a.encode_states(q, np.array([3.0, 0.0, 1.0])), b.encode_states(q, np.array([3.0, 0.0, 1.0])))
     assert main(["finetune-projection", "--resume", str(tmp_path / "none"), "--export", str(tmp_path / "x")]) == 2
-    _one_line_error(capsys, "no checkpoint found")
+    _one_line_error(capsys, "checkpoint not found")
 
 
 def test_the_shipped_projection_is_for_the_shipped_reward_model():

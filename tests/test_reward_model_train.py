@@ -62,7 +62,7 @@ def test_text_head_fine_tune_keeps_the_image_tower_and_moves_the_text_projection
     new = torch.load(tmp_path / "ft" / "checkpoints" / "latest.pt", weights_only=True)["model"]
     old = torch.load(DEFAULT_DIR / "model.pt", weights_only=True)
     image = [k for k in old if k.startswith("image.")]
-    assert image and all(torch.equal(new[k].float(), old[k].float()) for k in image)
+    assert image and all(torch.equal(new[k].float(), old[k].float()) for k in image + ["logit_scale"])
     assert not torch.allclose(new["text_proj.weight"].float(), old["text_proj.weight"].float())
     with pytest.raises(AnyskillError, match="--freeze-image keeps the image tower of --init"):
         train(TrainConfig(data=str(toy_data), out=str(tmp_path / "x"), freeze_image=True, progress=False))
@@ -88,19 +88,28 @@ def test_shipped_model_follows_the_scorer_interface(default_scorer):
 
 
 def test_shipped_model_ranks_canonical_poses(default_scorer):
+    """Each of four rendered canonical poses picks its own caption among the four, from at least 7
+    of 8 camera yaws; the arms-overhead and squat captions (train-hlc's check texts) pick their
+    poses from every one."""
     from anyskill_cli.render.batch import BatchRenderer
     from anyskill_cli.render.camera import Camera
     from anyskill_cli.reward.humanoid_clip import poses
 
     q = np.stack([poses.build("overhead"), poses.build(legs="squat", torso="lean_forward"),
                   poses.build("side"), poses.build(legs="lie_up")])
-    cams = [Camera.lookat((3.0, 0.6, 1.0)) for _ in q]
-    with BatchRenderer(112, 112) as r:
-        imgs = r.render(q, cams)
     texts = ["a person with both arms raised overhead", "a person squatting down low",
              "a person with arms out to the sides", "a person lying on its back"]
-    sim = (default_scorer.encode_images(imgs) @ default_scorer.encode_texts(texts).T).numpy()
-    assert list(sim.argmax(axis=1)) == [0, 1, 2, 3], sim.round(3)
+    t = default_scorer.encode_texts(texts)
+    rows, cols = np.zeros(4), np.zeros(4)
+    with BatchRenderer(112, 112) as r:
+        for v in range(8):
+            yaw = 2 * np.pi * v / 8 + 0.2
+            imgs = r.render(q, [Camera.lookat((3.0 * np.cos(yaw), 3.0 * np.sin(yaw), 1.0)) for _ in q])
+            sim = (default_scorer.encode_images(imgs) @ t.T).numpy()
+            rows += sim.argmax(axis=1) == np.arange(4)
+            cols += sim.argmax(axis=0) == np.arange(4)
+    assert np.all(rows >= 7), rows
+    assert cols[0] == cols[1] == 8, cols
 
 
 def test_eval_and_score_commands_on_a_tiny_library(tmp_path, bundled_library):

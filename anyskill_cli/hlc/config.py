@@ -95,6 +95,7 @@ class TrainHLCConfig:
     checkpoint_every: int = field(25, "save a resumable checkpoint every this many updates")
     snapshot_every: int = field(0, "keep a policy snapshot every this many updates (0: none)")
     play: bool = field(True, "at the end, roll out the final and best policies: motion files, captioned videos, sheet")
+    play_videos: int = field(4, "at the end: captioned videos per policy (each rollout is checked and saved either way)")
     progress: bool = field(True, "show a progress bar")
 
     def validate(self) -> None:

@@ -275,9 +275,14 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
     if cfg.play and not outcome.interrupted and trainer.counters["update"] > 0:
         from anyskill_cli.stages.play_hlc import PlayHLCConfig, run as play
 
-        res = play(PlayHLCConfig(run=str(run_dir), out=str(run_dir / "play"), episodes=min(4, cfg.num_envs)),
+        res = play(PlayHLCConfig(run=str(run_dir), out=str(run_dir / "play"), episodes=min(4, cfg.num_envs),
+                                 max_videos=cfg.play_videos),
                    scorer=scorer, llc=llc)
         extra["play"] = str(res.out)
+        c = res.info["policies"]["latest"]["checks"]
+        extra["state check"] = (f"hands above head {c['hands_above_head']:.2f} of frames, pelvis {c['pelvis_height_m']:.2f} m "
+                                f"(standing {c['standing_pelvis_m']:.2f}), fell {c['fell']}/{c['episodes']} (the final "
+                                "policy, from the simulator state)")
     return TrainResult("train-hlc", run_dir, outcome.checkpoint, run_dir / "metrics.jsonl",
                        run_dir / "learning_curves.png", trainer.counters["update"], trainer.counters["steps"],
                        outcome.seconds, outcome.interrupted, exact, outcome.last, outcome.time_limited,

@@ -40,8 +40,9 @@ class TrainConfig:
     recaption: bool = field(True, "compose the captions from each frame's labels with this captioner's wordings "
                                   "(false: the captions stored in the data, which must be of this captioner version)")
     init: str = field("", "start from this humanoid-clip model's weights: `default`, a run or an exported folder")
-    freeze_image: bool = field(False, "train only the text projection and temperature; the image tower is fixed "
-                                      "(with --init), so its features are computed once, for each frame and its mirror image")
+    freeze_image: bool = field(False, "train only the text projection: the image tower and the temperature stay "
+                                      "--init's (the temperature sets how far apart the similarities a reward sees "
+                                      "lie); the image features are computed once, for each frame and its mirror image")
     seed: int = field(0, "random seed (initialisation, batches, augmentation)")
     log_every: int = field(25, "steps between metrics.jsonl lines")
     eval_every: int = field(250, "steps between held-out evaluations and checkpoints")
@@ -165,7 +166,7 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
 
     txt_all = text_features(train.texts, out, factory, cfg.progress).to(cfg.device)
     image_feats = frozen_image_features(model, train.images, cfg.device) if cfg.freeze_image else None
-    params = [model.text_proj.weight, model.logit_scale] if cfg.freeze_image else list(model.parameters())
+    params = [model.text_proj.weight] if cfg.freeze_image else list(model.parameters())
     opt = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay)
     step = 0
     if cfg.resume:
