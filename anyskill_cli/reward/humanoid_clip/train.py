@@ -225,39 +225,25 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
 
 
 def initial_model(cfg: TrainConfig):
-    """A new model, or `cfg.init`'s weights (any humanoid-clip model spec)."""
-    import torch
-
+    """A new model, or `cfg.init`'s weights (any humanoid-clip model spec, loaded as the scorer loads it)."""
     from anyskill_cli.reward.humanoid_clip.model import HumanoidClip
-    from anyskill_cli.reward.humanoid_clip.scorer import resolve
+    from anyskill_cli.reward.humanoid_clip.scorer import load_scorer
 
     if not cfg.init:
         return HumanoidClip()
     try:
-        weights, js = resolve(cfg.init)
+        return load_scorer(cfg.init).model
     except AnyskillError as exc:
         raise AnyskillError(f"--init: {exc}") from None
-    state = torch.load(weights, weights_only=True, map_location="cpu")
-    state = state.get("model", state)
-    model = HumanoidClip(json.loads(js.read_text())["arch"])
-    model.load_state_dict({k: v.float() for k, v in state.items()})
-    return model
 
 
-def frozen_image_features(model, images, device: str, batch: int = 256):
+def frozen_image_features(model, images, device: str):
     """(N, 2, D) unit image features of each image and its mirror image (the image tower fixed,
     batch norm in inference mode)."""
     import torch
 
-    from anyskill_cli.reward.humanoid_clip.model import preprocess
-
-    model.eval()
-    out = []
-    with torch.no_grad():
-        for k in range(0, len(images), batch):
-            x = preprocess(images[k:k + batch]).to(device)
-            out.append(torch.stack([model.encode_image(x), model.encode_image(x.flip(-1))], 1))
-    return torch.cat(out)
+    enc = _Adapter(model, None, device)
+    return torch.stack([enc.encode_images(images), enc.encode_images(images, mirror=True)], 1).to(device)
 
 
 class _Adapter:
@@ -266,15 +252,18 @@ class _Adapter:
     def __init__(self, model, tower_factory, device: str):
         self.model, self.factory, self.device = model, tower_factory, device
 
-    def encode_images(self, images):
+    def encode_images(self, images, mirror: bool = False):
         import torch
 
         from anyskill_cli.reward.humanoid_clip.model import preprocess
 
         self.model.eval()
+        out = []
         with torch.no_grad():
-            return torch.cat([self.model.encode_image(preprocess(images[k:k + 256]).to(self.device)).cpu()
-                              for k in range(0, len(images), 256)])
+            for k in range(0, len(images), 256):
+                x = preprocess(images[k:k + 256]).to(self.device)
+                out.append(self.model.encode_image(x.flip(-1) if mirror else x).cpu())
+        return torch.cat(out)
 
     def encode_texts(self, texts):
         import torch
