@@ -103,11 +103,11 @@ def test_a_composed_caption_says_what_it_names_as_the_stored_captions_do():
 
 
 def test_zero_shot_texts_are_no_training_wording():
-    from anyskill_cli.reward.humanoid_clip.evaluate import ZERO_SHOT, ZERO_SHOT_LATER
+    from anyskill_cli.reward.humanoid_clip.evaluate import ZERO_SHOT_SETS
 
     train = {w for f in captioner.FAMILIES for l in captioner.LABELS[f] for s in ("describe", "command")
              for w in captioner.wordings(f, l, s)}
-    for text, _ in ZERO_SHOT + ZERO_SHOT_LATER:
+    for text, _ in sum(ZERO_SHOT_SETS.values(), ()):
         assert not any(text in w for w in train), text
         assert text not in train
 

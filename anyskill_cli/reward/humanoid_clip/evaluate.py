@@ -219,7 +219,25 @@ ZERO_SHOT_LATER = (
 )
 
 
-def zero_shot(scorer, views: int = 8, texts=ZERO_SHOT + ZERO_SHOT_LATER) -> dict:
+# Written before humanoid-captioner/3 added the idioms that set "first" was seen to lack ("over the
+# head", "get down low", "on your heels"), and before any model was trained on them; not changed
+# afterwards. Set "first" is no longer blind for that captioner; this set is.
+ZERO_SHOT_THIRD = (
+    ("throw your hands up high in victory", "arms overhead"),
+    ("bend your knees and lower your hips as if sitting on a tiny stool", "squat"),
+    ("hold both arms straight out to the left and right", "T pose"),
+    ("extend both arms ahead of your chest", "arms forward"),
+    ("lie on your back with your face to the sky", "lying on the back"),
+    ("lower yourself onto your knees", "kneeling"),
+    ("bend forward at the waist", "bowing"),
+    ("raise one leg with the knee bent high", "knee up"),
+    ("sit down on the ground with your legs out", "sitting"),
+    ("stand up straight and do nothing", "standing"),
+)
+ZERO_SHOT_SETS = {"first": ZERO_SHOT, "later": ZERO_SHOT_LATER, "third": ZERO_SHOT_THIRD}
+
+
+def zero_shot(scorer, views: int = 8, texts=ZERO_SHOT + ZERO_SHOT_LATER + ZERO_SHOT_THIRD) -> dict:
     """For each (text, pose): over `views` camera yaws (3 m away, 1 m high, aimed at the pelvis),
     how often the text's pose scores highest among the canonical poses, and the mean margin
     (similarity to its pose minus the best other pose)."""
@@ -244,11 +262,11 @@ def zero_shot(scorer, views: int = 8, texts=ZERO_SHOT + ZERO_SHOT_LATER) -> dict
         i = names.index(want)
         other = np.delete(s[:, :, j], i, axis=1)
         margin = s[:, i, j] - other.max(axis=1)
-        rows.append({"text": text, "pose": want, "set": "later" if (text, want) in ZERO_SHOT_LATER else "first",
+        rows.append({"text": text, "pose": want, "set": next((k for k, v in ZERO_SHOT_SETS.items() if (text, want) in v), "custom"),
                      "top1_views": float((margin > 0).mean()),
                      "margin": float(margin.mean()), "margin_min": float(margin.min()),
                      "runner_up": names[[k for k in range(len(names)) if k != i][int(np.argmax(other.mean(axis=0)))]]})
-    sets = {k: float(np.mean([r["top1_views"] for r in rows if r["set"] == k])) for k in ("first", "later")
+    sets = {k: float(np.mean([r["top1_views"] for r in rows if r["set"] == k])) for k in (*ZERO_SHOT_SETS, "custom")
             if any(r["set"] == k for r in rows)}
     return {"views": views, "poses": names, "texts": rows,
             "top1_views_mean": float(np.mean([r["top1_views"] for r in rows])), "top1_views_per_set": sets}
