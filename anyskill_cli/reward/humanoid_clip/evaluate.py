@@ -229,7 +229,7 @@ ZERO_SHOT_THIRD = (
     ("extend both arms ahead of your chest", "arms forward"),
     ("lie on your back with your face to the sky", "lying on the back"),
     ("lower yourself onto your knees", "kneeling"),
-    ("bend forward at the waist", "bowing"),
+    ("tip your chest down toward the floor", "bowing"),
     ("raise one leg with the knee bent high", "knee up"),
     ("sit down on the ground with your legs out", "sitting"),
     ("stand up straight and do nothing", "standing"),
