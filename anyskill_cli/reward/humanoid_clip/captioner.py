@@ -25,8 +25,9 @@ import numpy as np
 
 from anyskill_cli.reward.humanoid_clip.geometry import measure
 
-CAPTIONER_VERSION = "humanoid-captioner/2"  # 2: 353 wordings instead of 213; the rules of 1
-LABEL_RULES = {"humanoid-captioner/1": 1, "humanoid-captioner/2": 1}
+CAPTIONER_VERSION = "humanoid-captioner/3"  # 3: the idioms "over the head", "get down low", "on the heels"
+# and a few more (2: 353 wordings instead of 213); the rules of 1
+LABEL_RULES = {"humanoid-captioner/1": 1, "humanoid-captioner/2": 1, "humanoid-captioner/3": 1}
 FAMILIES = ("whole", "legs", "arms", "torso")
 FOOT_DOWN = 0.04  # a foot whose lowest point is within 4 cm of the floor carries weight
 
@@ -41,9 +42,9 @@ PHRASES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
                   ("stand", "stand up", "stand on your feet", "stand still", "stand tall", "stay standing",
                    "stand in place", "stay on your feet")),
         "crouch": (("crouching", "crouched low", "in a low crouch", "hunched down low", "crouched down",
-                    "bent low with knees deeply bent", "hunkered down", "low to the ground"),
+                    "bent low with knees deeply bent", "hunkered down", "down low", "low to the ground"),
                    ("crouch", "crouch down", "get low", "crouch low", "bend down low", "hunker down",
-                    "lower your body close to the ground", "drop into a crouch")),
+                    "lower your body close to the ground", "get down low", "drop down low", "drop into a crouch")),
         "sit": (("sitting on the floor", "seated on the ground", "sitting down", "seated on the floor",
                  "sitting with its bottom on the ground", "sitting on the ground"),
                 ("sit down", "sit on the floor", "take a seat on the ground", "sit down on the floor",
@@ -68,10 +69,10 @@ PHRASES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
                    "put your knees on the ground", "get down on one knee")),
         "squat": (("squatting", "in a deep squat", "squatting down low", "in a squat", "squatting deeply",
                    "with knees bent deeply and hips low", "sitting back into a squat", "in a low squat",
-                   "squatting on its heels"),
+                   "down on its heels with the knees bent", "sitting low on its heels", "squatting on its heels"),
                   ("squat", "squat down", "squat down low", "do a deep squat", "squat low", "bend your knees deeply",
                    "lower your hips into a squat", "sink into a deep squat", "drop your hips low",
-                   "do a squat")),
+                   "squat on your heels", "get down into a squat", "sit back on your heels", "do a squat")),
         "lunge": (("lunging", "in a lunge", "with one leg stepped far forward", "lunging forward",
                    "with one foot far in front and the knee bent", "in a deep lunge"),
                   ("lunge", "lunge forward", "step into a lunge", "take a big step forward and bend the knee",
@@ -100,16 +101,19 @@ PHRASES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
                       "reaching up with both arms", "with both arms up in the air", "holding both arms up high",
                       "with both hands raised toward the sky", "with arms lifted high above the head",
                       "with both hands held high above its head", "raising both arms up",
+                      "with both arms up over its head", "with hands raised high over the head",
                       "with both arms stretched above the head"),
                      ("raise both arms overhead", "put your hands up", "reach up with both arms",
                       "lift both arms up high", "put both arms up in the air", "hold both hands high above you",
                       "reach for the sky", "raise your hands toward the ceiling", "stretch both arms straight up",
-                      "lift your arms high above your head", "raise both arms above the head")),
+                      "lift your arms high above your head", "put your arms up over your head",
+                      "reach up over your head with both hands", "raise both arms above the head")),
         "one_up": (("with one hand raised", "with one arm up in the air", "raising a single arm",
-                    "holding one hand up high", "with a single hand lifted high", "reaching up with one arm",
+                    "holding one hand up high", "with a single hand lifted high", "reaching up with one arm", "with one arm up over its head",
                     "with one arm lifted above the head"),
                    ("raise one hand", "put one arm up", "lift a single arm", "hold one hand up high",
-                    "reach up with one arm", "lift one hand into the air", "raise one arm above your head")),
+                    "reach up with one arm", "lift one hand into the air", "put one arm up over your head",
+                   "raise one arm above your head")),
         "forward": (("with arms stretched forward", "with both arms held out in front", "reaching forward with both hands",
                      "with both arms pointing forward", "holding both arms straight out in front",
                      "with hands reaching ahead", "with arms extended straight ahead"),
@@ -118,7 +122,8 @@ PHRASES: dict[str, dict[str, tuple[tuple[str, ...], tuple[str, ...]]]] = {
                      "point both arms straight ahead")),
         "sides": (("with arms out to the sides", "with arms spread wide", "in a T pose",
                    "with arms held out horizontally", "with both arms extended to the sides",
-                   "with arms spread out level with the shoulders", "with both arms stretched out sideways"),
+                   "with arms spread out level with the shoulders", "with arms held out wide",
+                   "with both arms stretched out sideways"),
                   ("spread your arms", "hold your arms out to the sides", "make a T pose", "open your arms wide",
                    "extend both arms sideways", "raise your arms to shoulder height at the sides",
                    "stretch both arms out sideways")),
