@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from anyskill_cli.cli import main
+from anyskill_cli.errors import AnyskillError
 
 REPO = Path(__file__).resolve().parents[1]
 HLC_TINY = str(REPO / "pipelines" / "hlc_tiny.toml")
@@ -191,7 +192,39 @@ def test_the_shipped_projection_is_for_the_shipped_reward_model():
 
     s = load_projection("default")  # refused if humanoid-clip:default changed since it was trained
     assert s.base.name == HC and s.name == "projection:default" and s.feature_dim == s.base.feature_dim
-    assert s.meta["scorer"]["version"] == s.base.version
+    assert s.meta["scorer"]["image_version"] == s.base.image_version
+
+
+def test_a_projection_outlives_a_text_only_retraining_of_its_scorer(tmp_path):
+    """Image features depend on the image tower alone: a humanoid-clip whose text projection was
+    retrained keeps its image_version, and projections of it still load; another image tower not."""
+    import torch
+
+    from anyskill_cli.projection.scorer import DEFAULT_DIR, load_projection
+    from anyskill_cli.reward.base import load_scorer
+    from anyskill_cli.reward.humanoid_clip.scorer import DEFAULT_DIR as HC_DIR
+
+    def variant(name, key):
+        d = tmp_path / name
+        shutil.copytree(HC_DIR, d)
+        state = torch.load(d / "model.pt", weights_only=True)
+        state[key] = state[key] * 0.5
+        torch.save(state, d / "model.pt")
+        proj = tmp_path / f"proj_{name}"
+        shutil.copytree(DEFAULT_DIR, proj)
+        meta = json.loads((proj / "latest.json").read_text())
+        meta["scorer"]["name"] = f"humanoid-clip:{d}"
+        (proj / "latest.json").write_text(json.dumps(meta))
+        return load_scorer(f"humanoid-clip:{d}"), proj
+
+    base = load_scorer(HC)
+    text, proj_text = variant("text", "text_proj.weight")
+    assert text.version != base.version and text.image_version == base.image_version
+    assert load_projection(str(proj_text)).base.name == text.name
+    image, proj_image = variant("image", "image.head.weight")
+    assert image.image_version != base.image_version
+    with pytest.raises(AnyskillError, match="image tower"):
+        load_projection(str(proj_image))
 
 
 def test_train_hlc_with_a_projection_renders_nothing_and_reports_drift(llc_run, rnd_projection, tmp_path, capsys):

@@ -40,6 +40,7 @@ import numpy as np
 
 from anyskill_cli.errors import AnyskillError, InputFileError
 from anyskill_cli.mcap_shard import AtomicShard
+from anyskill_cli.reward.base import same_image_features
 
 SCHEMA = "anyskill.projection.states/1"
 PROFILE = "anyskill.projection"
@@ -337,7 +338,7 @@ def check_compatible(datasets: list[Dataset], scorer: dict[str, Any] | None = No
     want_c = camera or datasets[0].camera
     by = wanted_by or f"{datasets[0].where}"
     for d in datasets:
-        if (d.scorer.get("name"), d.scorer.get("version")) != (want_s.get("name"), want_s.get("version")):
+        if d.scorer.get("name") != want_s.get("name") or not same_image_features(d.scorer, want_s):
             raise InputFileError(d.where, f"recorded with the scorer {d.scorer.get('name')} (version {d.scorer.get('version')}), "
                                           f"but {by} asks for {want_s.get('name')} (version {want_s.get('version')}); a "
                                           "projection is trained for one scorer: collect the data with that one")

@@ -23,6 +23,7 @@ import numpy as np
 
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.projection import dataset as D
+from anyskill_cli.reward.base import same_image_features, scorer_record
 
 
 class StateRecorder:
@@ -41,13 +42,12 @@ class StateRecorder:
     def open(cls, out: str | Path, scorer: Any, camera: dict[str, Any], texts: list[str], source: str, run_id: str,
              image_size: int, num_envs: int, shard_records: int = 2000, chunk_bytes: int = 1 << 20) -> "StateRecorder":
         out = Path(out)
-        info = {"name": scorer.name, "version": scorer.version, "feature_dim": int(scorer.feature_dim),
-                "image_size": int(image_size), "is_random": bool(scorer.is_random)}
+        info = scorer_record(scorer, image_size)
         flag = "--record-states"
         if (out / D.MANIFEST).is_file():
             man = D.read_manifest(out)
             have = (man["scorer"].get("name"), man["scorer"].get("version"), man["scorer"].get("image_size"))
-            if have != (info["name"], info["version"], info["image_size"]):
+            if have[0] != info["name"] or have[2] != info["image_size"] or not same_image_features(man["scorer"], info):
                 raise AnyskillError(f"{flag} {out}: holds states scored by {have[0]} (version {have[1]}, {have[2]} px), "
                                     f"not {info['name']} (version {info['version']}, {image_size} px); pass another folder")
             if D.camera_key(man["camera"]) != D.camera_key(camera):

@@ -30,6 +30,7 @@ class ProjectionScorer:
 
     def __init__(self, name: str, version: str, net: Any, meta: dict[str, Any], base: Any, path: Path, device: str):
         self.name, self.version, self.net, self.meta, self.base, self.path = name, version, net, meta, base, path
+        self.image_version = version
         self.device = device
         self.input = net.arch["input"]
         self.camera = dict(meta["camera"])
@@ -69,7 +70,7 @@ def load_net(tensors: dict[str, Any], meta: dict[str, Any], device: str = "cpu")
 def load_projection(spec: str, device: str = "cpu") -> ProjectionScorer:
     import hashlib
 
-    from anyskill_cli.reward.base import load_scorer
+    from anyskill_cli.reward.base import load_scorer, same_image_features, scorer_record
     from anyskill_cli.runs import checkpoint
 
     if not spec:
@@ -85,10 +86,11 @@ def load_projection(spec: str, device: str = "cpu") -> ProjectionScorer:
     if str(want.get("name", "")).startswith("projection:"):
         raise AnyskillError(f"{path.with_suffix('.json')}: a projection of a projection; train it on data of an image scorer")
     base = load_scorer(want["name"], device)
-    if base.version != want.get("version"):
+    if not same_image_features(want, scorer_record(base)):
         raise AnyskillError(f"{path.with_suffix('.json')}: the projection was trained for {want['name']} version "
-                            f"{want.get('version')}, but {base.name} is version {base.version} here; use the scorer "
-                            "it was trained for, or collect data with this one and fine-tune (--init) on it")
+                            f"{want.get('version')} (image tower {want.get('image_version')}), but {base.name} is version "
+                            f"{base.version} (image tower {base.image_version}) here; use the scorer it was trained "
+                            "for, or collect data with this one and fine-tune (--init) on it")
     net = load_net(tensors, meta, device)
     version = f"{hashlib.sha256(path.read_bytes()).hexdigest()[:16]}+{base.version}"
     return ProjectionScorer(f"projection:{spec}", version, net, meta, base, path, device)

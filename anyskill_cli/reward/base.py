@@ -26,6 +26,9 @@ from anyskill_cli.errors import AnyskillError
 class Scorer(Protocol):
     name: str  # the full KIND:SPEC name it was loaded under
     version: str  # content hash of the weights (or of the seed, for random test scorers)
+    # content hash of what encode_images computes (the image tower and its input size): a scorer
+    # whose text side was retrained alone keeps it, so image features recorded before stay valid
+    image_version: str
     image_size: int  # square side (pixels) of the images it wants; render at this size
     feature_dim: int
     max_tokens: int  # texts longer than this are truncated by its tokenizer
@@ -75,6 +78,21 @@ def load_scorer(name: str, device: str = "cpu") -> Scorer:
         raise AnyskillError(f"--reward-model {name}: the {kind} reward model needs the Python package "
                             f"{exc.name!r}; install it with pip") from None
     return loader(spec, device)
+
+
+def scorer_record(scorer: Scorer, image_size: int | None = None) -> dict:
+    """What a file says about the scorer that made its image features (name, versions, size)."""
+    return {"name": scorer.name, "version": scorer.version, "image_version": scorer.image_version,
+            "feature_dim": int(scorer.feature_dim), "image_size": int(image_size or scorer.image_size),
+            "is_random": bool(scorer.is_random)}
+
+
+def same_image_features(a: dict, b: dict) -> bool:
+    """Whether two scorer records (`scorer_record`) give the same image features: the same weights,
+    or the same image tower (records from before image_version existed match on weights only)."""
+    if a.get("version") == b.get("version"):
+        return True
+    return a.get("image_version") is not None and a.get("image_version") == b.get("image_version")
 
 
 def check_texts(scorer: Scorer, texts: list[str], flag: str = "--text") -> None:

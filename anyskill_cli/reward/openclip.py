@@ -143,6 +143,7 @@ class OpenCLIPScorer:
         import torch
 
         self.name, self.version, self.is_random = name, version, is_random
+        self.image_version = version
         self.model = model.to(device).eval()
         self.tokenizer = tokenizer
         self.device = device

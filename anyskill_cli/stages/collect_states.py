@@ -24,7 +24,7 @@ import numpy as np
 
 from anyskill_cli.config import field
 from anyskill_cli.errors import AnyskillError
-from anyskill_cli.reward.base import DEFAULT_SCORER
+from anyskill_cli.reward.base import DEFAULT_SCORER, same_image_features, scorer_record
 
 # Settings that change what is in the dataset; a rerun must match them to continue it.
 CONTENT_KEYS = ("motions", "reward_model", "variants", "yaw_range_deg", "eye_jitter", "frame_stride", "llc", "llc_envs",
@@ -201,7 +201,7 @@ def _check_rerun(out: Path, cfg: CollectStatesConfig, scorer: Any) -> dict[str, 
         said = ", ".join(f"{k} {a!r} -> {b!r}" for k, (a, b) in diff.items())
         raise AnyskillError(f"--out {out}: this dataset was started with other settings ({said}); rerun with the same "
                             "flags to continue it, or use a new --out folder")
-    if man["scorer"].get("version") != scorer.version:
+    if not same_image_features(man["scorer"], scorer_record(scorer)):
         raise AnyskillError(f"--out {out}: started with {man['scorer']['name']} version {man['scorer']['version']}, and "
                             f"{scorer.name} is version {scorer.version} here; use a new --out folder")
     return man
@@ -230,8 +230,7 @@ def run(cfg: CollectStatesConfig) -> CollectStatesResult:
     base = Camera.hlc()
     camera = {"kind": "hlc", "eye": list(base.eye), "fovy": base.fovy, "jitter": list(cfg.eye_jitter),
               "yaw_range_deg": cfg.yaw_range_deg}
-    scorer_info = {"name": scorer.name, "version": scorer.version, "feature_dim": int(scorer.feature_dim),
-                   "image_size": int(size), "is_random": bool(scorer.is_random)}
+    scorer_info = scorer_record(scorer, size)
     plan = make_plan(cfg)
     n = len(plan.groups)
     n_shards = (n + cfg.shard_records - 1) // cfg.shard_records

@@ -26,6 +26,7 @@ from typing import Any, Iterator
 
 from anyskill_cli.config import field
 from anyskill_cli.errors import AnyskillError
+from anyskill_cli.reward.base import same_image_features, scorer_record
 
 PANELS = ("loss/total", "loss/squared_error", "train/cosine", "heldout/cosine", "heldout/mse", "heldout/top1",
           "heldout/sim_corr", "time/samples_per_s")
@@ -364,7 +365,7 @@ def run(cfg: FinetuneProjectionConfig, argv: list[str] | None = None) -> Any:
     from anyskill_cli.stages.train_hlc import load_reward_model
 
     scorer = load_reward_model(TrainHLCConfig(reward_model=scorer_info["name"], clip_weights=cfg.clip_weights), cfg.device)
-    if scorer.version != scorer_info["version"]:
+    if not same_image_features(scorer_info, scorer_record(scorer)):
         raise AnyskillError(f"{split.datasets[0].where}: recorded with {scorer_info['name']} version "
                             f"{scorer_info['version']}, but that scorer is version {scorer.version} here; collect the "
                             "data again with it, or load the weights it was recorded with")

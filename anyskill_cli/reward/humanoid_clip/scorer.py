@@ -36,6 +36,20 @@ def resolve(spec: str) -> tuple[Path, Path]:
     raise AnyskillError(f"humanoid-clip:{spec}: no such reward-model run or checkpoint; {hint}")
 
 
+def image_tower_version(state: dict, size: int) -> str:
+    """A hash of the image tower's tensors (as the fp16 of a shipped model) and its input size:
+    what encode_images computes, whatever the text projection and temperature are."""
+    import torch
+
+    h = hashlib.sha256(f"size={size}".encode())
+    for k in sorted(k for k in state if k.startswith("image.")):
+        v = state[k]
+        v = v.half() if v.is_floating_point() else v
+        h.update(k.encode())
+        h.update(v.detach().cpu().contiguous().numpy().tobytes())
+    return h.hexdigest()[:16]
+
+
 class HumanoidClipScorer:
     """Images and texts -> unit features in humanoid-clip's joint space (torch float32)."""
 
@@ -55,6 +69,7 @@ class HumanoidClipScorer:
         self.model.load_state_dict({k: v.float() for k, v in state.items()})
         self.model.eval()
         self.version = hashlib.sha256(weights.read_bytes()).hexdigest()[:16]
+        self.image_version = image_tower_version(state, int(meta["arch"]["size"]))
         self.image_size = int(meta["arch"]["size"])
         self.feature_dim = int(meta["arch"]["embed_dim"])
         self._text = None  # loaded on first use: image-only users (collect-states) skip its ~15 s import
