@@ -29,7 +29,7 @@ def untrained_projection(scorer_name: str, out: Path) -> str:
     from anyskill_cli.projection.inputs import ARCHS, DEFAULT_ARCH
     from anyskill_cli.projection.model import ProjectionNet
     from anyskill_cli.render.camera import Camera
-    from anyskill_cli.reward.base import load_scorer
+    from anyskill_cli.reward.base import load_scorer, scorer_record
     from anyskill_cli.runs import checkpoint
     from anyskill_cli.stages.finetune_projection import DEFAULT_HIDDEN
 
@@ -38,8 +38,7 @@ def untrained_projection(scorer_name: str, out: Path) -> str:
                          "out_dim": int(s.feature_dim)})
     cam = Camera.hlc()
     meta = {"kind": "projection", "arch": net.arch, "camera": {"kind": "hlc", "eye": list(cam.eye), "fovy": cam.fovy},
-            "scorer": {"name": s.name, "version": s.version, "feature_dim": int(s.feature_dim),
-                       "image_size": int(s.image_size), "is_random": bool(s.is_random)}, "note": "untrained (bench)"}
+            "scorer": scorer_record(s), "note": "untrained (bench)"}
     checkpoint.save(out / "checkpoints" / "latest", {"networks": {"projection": net.state_dict()}}, meta, "projection")
     return str(out)
 
