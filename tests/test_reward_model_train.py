@@ -112,6 +112,26 @@ def test_shipped_model_ranks_canonical_poses(default_scorer):
     assert cols[0] == cols[1] == 8, cols
 
 
+def test_shipped_model_rewards_every_step_from_standing_towards_the_check_poses(default_scorer):
+    """train-hlc's policies start standing: the similarity to each check text must grow from the
+    first step of the way to its pose (a model with a valley there kept policies standing)."""
+    from anyskill_cli.reward.humanoid_clip.evaluate import path_profile
+
+    for row in path_profile(default_scorer, steps=6)["paths"]:
+        assert row["first_step"] > 0.01 and row["rise"] > 0.3, row
+        assert row["similarity"][-1] > row["similarity"][0] + 0.3
+
+
+def test_blend_goes_from_standing_to_the_canonical_pose():
+    from anyskill_cli.reward.humanoid_clip import poses
+
+    np.testing.assert_allclose(poses.blend(0.0, arms="overhead"), poses.build(), atol=1e-9)
+    np.testing.assert_allclose(poses.blend(1.0, legs="squat", torso="lean_forward"),
+                               poses.build(legs="squat", torso="lean_forward"), atol=1e-9)
+    half = poses.blend(0.5, legs="squat", torso="lean_forward")
+    assert poses.build(legs="squat", torso="lean_forward")[2] < half[2] < poses.build()[2]  # the pelvis goes down
+
+
 def test_eval_and_score_commands_on_a_tiny_library(tmp_path, bundled_library):
     from anyskill_cli.cli import main
 

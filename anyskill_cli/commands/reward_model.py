@@ -119,12 +119,13 @@ def evaluate(args: argparse.Namespace) -> int:
 
     scorer = _scorer(args.model)
     if args.zero_shot:
-        from anyskill_cli.reward.humanoid_clip.evaluate import format_zero_shot, zero_shot
+        from anyskill_cli.reward.humanoid_clip.evaluate import format_path_profile, format_zero_shot, path_profile, zero_shot
 
         res = zero_shot(scorer)
-        res.update(model=scorer.name, version=scorer.version)
+        res.update(model=scorer.name, version=scorer.version, path=path_profile(scorer))
         print(f"{scorer.name} ({scorer.version}): zero-shot instructions against {len(res['poses'])} canonical poses")
         print(format_zero_shot(res))
+        print(format_path_profile(res["path"]))
         if args.out:
             write_json(Path(args.out) / "zero_shot.json", res)
             print(f"  {Path(args.out) / 'zero_shot.json'}")

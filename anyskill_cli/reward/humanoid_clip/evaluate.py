@@ -241,22 +241,11 @@ def zero_shot(scorer, views: int = 8, texts=ZERO_SHOT + ZERO_SHOT_LATER + ZERO_S
     """For each (text, pose): over `views` camera yaws (3 m away, 1 m high, aimed at the pelvis),
     how often the text's pose scores highest among the canonical poses, and the mean margin
     (similarity to its pose minus the best other pose)."""
-    from anyskill_cli.render.batch import BatchRenderer
-    from anyskill_cli.render.camera import Camera
     from anyskill_cli.reward.humanoid_clip import poses
-    from anyskill_cli.reward.humanoid_clip.model import load_before_gl
 
-    load_before_gl()
     names = list(CANONICAL)
     q = np.stack([poses.build(**CANONICAL[n]) for n in names])
-    t = np.asarray(scorer.encode_texts([x for x, _ in texts]))
-    sims = []
-    with BatchRenderer(scorer.image_size, scorer.image_size) as r:
-        for v in range(views):
-            yaw = 2 * np.pi * v / views
-            cam = Camera.lookat((3.0 * np.cos(yaw), 3.0 * np.sin(yaw), 1.0))
-            sims.append(_features(scorer, r.render(q, cam)) @ t.T)  # (poses, texts)
-    s = np.stack(sims)  # (views, poses, texts)
+    s = _view_similarities(scorer, q, [x for x, _ in texts], views)  # (views, poses, texts)
     rows = []
     for j, (text, want) in enumerate(texts):
         i = names.index(want)
@@ -270,6 +259,58 @@ def zero_shot(scorer, views: int = 8, texts=ZERO_SHOT + ZERO_SHOT_LATER + ZERO_S
             if any(r["set"] == k for r in rows)}
     return {"views": views, "poses": names, "texts": rows,
             "top1_views_mean": float(np.mean([r["top1_views"] for r in rows])), "top1_views_per_set": sets}
+
+
+def _view_similarities(scorer, q: np.ndarray, texts: list[str], views: int) -> np.ndarray:
+    """Similarities (views, poses, texts) of poses q (P, 35) rendered from `views` camera yaws
+    (3 m away, 1 m high, aimed at the pelvis) to the texts."""
+    from anyskill_cli.render.batch import BatchRenderer
+    from anyskill_cli.render.camera import Camera
+    from anyskill_cli.reward.humanoid_clip.model import load_before_gl
+
+    load_before_gl()
+    t = np.asarray(scorer.encode_texts(list(texts)))
+    sims = []
+    with BatchRenderer(scorer.image_size, scorer.image_size) as r:
+        for v in range(views):
+            yaw = 2 * np.pi * v / views
+            cam = Camera.lookat((3.0 * np.cos(yaw), 3.0 * np.sin(yaw), 1.0))
+            sims.append(_features(scorer, r.render(q, cam)) @ t.T)
+    return np.stack(sims)
+
+
+# The texts the state checks measure, with the canonical pose each should lead to.
+PATH_TEXTS = (("raise both arms above the head", "arms overhead"), ("squat down low", "squat"))
+
+
+def path_profile(scorer, texts=PATH_TEXTS, steps: int = 6, views: int = 8) -> dict:
+    """What a high-level policy climbs: for each (text, pose), the similarity (mean over views)
+    along the straight joint-space path from standing with the arms down to the pose. A reward
+    model can rank the end poses right and still put a valley in front of the standing pose
+    (moving towards the pose first lowers the reward), which keeps policies standing.
+    `first_step`: the change over the first step from standing (what a standing policy feels);
+    `valley`: the largest drop below the best value so far along the path."""
+    from anyskill_cli.reward.humanoid_clip import poses
+
+    ts = np.linspace(0.0, 1.0, steps)
+    rows = []
+    for text, want in texts:
+        q = np.stack([poses.blend(t, **CANONICAL[want]) for t in ts])
+        sim = _view_similarities(scorer, q, [text], views)[:, :, 0].mean(axis=0)
+        best = np.maximum.accumulate(sim)
+        rows.append({"text": text, "pose": want, "t": [round(float(t), 3) for t in ts],
+                     "similarity": [round(float(x), 4) for x in sim], "rise": float(sim[-1] - sim[0]),
+                     "first_step": float(sim[1] - sim[0]), "valley": float((best - sim).max())})
+    return {"views": views, "steps": steps, "paths": rows}
+
+
+def format_path_profile(res: dict) -> str:
+    lines = [f"similarity along the path from standing to the pose ({res['views']} views; t = 0 standing, 1 the pose)"]
+    for r in res["paths"]:
+        sims = " ".join(f"{x:+.3f}" for x in r["similarity"])
+        lines.append(f"  {r['text'][:34]:34s} -> {r['pose']:14s} {sims}  first step {r['first_step']:+.3f}  "
+                     f"rise {r['rise']:+.3f}  valley {r['valley']:.3f}")
+    return "\n".join(lines)
 
 
 def format_zero_shot(res: dict) -> str:

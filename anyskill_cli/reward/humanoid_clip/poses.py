@@ -67,14 +67,26 @@ BOTH_FEET = {"stand", "apart", "together", "lunge", "squat", "crouch"}
 def build(arms: tuple[str, str] | str = "down", torso: str = "upright", legs: str = "stand",
           yaw: float = 0.0, lift: float = 0.0) -> np.ndarray:
     """One canonical pose (35,) from mode names (no noise), placed on the floor facing `yaw` deg."""
+    dof, pitch = _mode_dof(arms, torso, legs)
+    return settle(dof, _rot("z", yaw) @ _rot("y", pitch), legs, lift)
+
+
+def blend(t: float, arms: tuple[str, str] | str = "down", torso: str = "upright", legs: str = "stand") -> np.ndarray:
+    """The pose a fraction `t` of the way (joint angles and root pitch, linearly) from standing
+    with the arms down to the canonical pose of these modes, placed as its leg mode says (35,)."""
+    dof0, pitch0 = _mode_dof("down", "upright", "stand")
+    dof1, pitch1 = _mode_dof(arms, torso, legs)
+    return settle((1 - t) * dof0 + t * dof1, _rot("y", (1 - t) * pitch0 + t * pitch1), legs)
+
+
+def _mode_dof(arms: tuple[str, str] | str, torso: str, legs: str) -> tuple[np.ndarray, float]:
+    """Joint angles (28,) of the modes, before settling, and the leg mode's root pitch (deg)."""
     dof = np.zeros(spec.NUM_DOFS)
     ra, la = (arms, arms) if isinstance(arms, str) else arms
     _set_arm(dof, "right", np.array(ARM_MODES[ra], float))
     _set_arm(dof, "left", np.array(ARM_MODES[la], float))
     dof[[D["abdomen_x"], D["abdomen_y"], D["abdomen_z"]]] = np.deg2rad(TORSO_MODES[torso])
-    pitch = _set_legs(dof, np.array(LEG_MODES[legs], float))
-    root = _rot("z", yaw) @ _rot("y", pitch)
-    return settle(dof, root, legs, lift)
+    return dof, _set_legs(dof, np.array(LEG_MODES[legs], float))
 
 
 def settle(dof: np.ndarray, root: np.ndarray, legs: str, lift: float = 0.0) -> np.ndarray:
