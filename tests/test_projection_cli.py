@@ -262,9 +262,10 @@ def test_a_projection_used_with_another_scorer_camera_or_size_is_refused(llc_run
     js.write_text(json.dumps(dict(meta, camera=dict(meta["camera"], eye=[4.0, 0.0, 1.5]))))
     assert hlc(other) == 2
     _one_line_error(capsys, str(js), "eye [4.0, 0.0, 1.5]", "train-hlc renders with eye [3.0, 0.0, 1.0]")
-    js.write_text(json.dumps(dict(meta, scorer=dict(meta["scorer"], version="another-seed"))))
+    js.write_text(json.dumps(dict(meta, scorer=dict(meta["scorer"], version="another-seed", image_version="another-seed"))))
     assert hlc(other) == 2
-    _one_line_error(capsys, str(js), f"trained for {RANDOM} version another-seed", "version random-seed0 here")
+    _one_line_error(capsys, str(js), f"trained for {RANDOM} version another-seed (image tower another-seed)",
+                    "is version random-seed0 (image tower random-seed0) here")
     assert hlc(tmp_path / "nowhere") == 2
     _one_line_error(capsys, "projection:", "finetune-projection")
     assert not out.exists()
