@@ -122,7 +122,8 @@ def model_card(meta: dict[str, Any], command: str = "") -> str:
     held = meta.get("heldout") or {}
     lines = [
         "# State projection — model card", "",
-        f"Predicts the image feature that {sc['name']} (version {sc.get('version')}) gives a rendered frame "
+        f"Predicts the image feature that {sc['name']} (version {sc.get('version')}, image tower "
+        f"{sc.get('image_version')}) gives a rendered frame "
         f"of the humanoid, from the simulator state and the camera eye, so `train-hlc --reward-model "
         "projection:...` renders nothing.", "",
         f"- Network: input `{arch['input']}` ({arch['in_dim']} values), hidden {arch['hidden']}, "

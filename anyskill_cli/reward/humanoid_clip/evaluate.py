@@ -293,10 +293,11 @@ def path_profile(scorer, texts=PATH_TEXTS, steps: int = 6, views: int = 8) -> di
     from anyskill_cli.reward.humanoid_clip import poses
 
     ts = np.linspace(0.0, 1.0, steps)
+    q = np.stack([poses.blend(t, **CANONICAL[want]) for _, want in texts for t in ts])
+    s = _view_similarities(scorer, q, [text for text, _ in texts], views).mean(axis=0)  # (paths x steps, texts)
     rows = []
-    for text, want in texts:
-        q = np.stack([poses.blend(t, **CANONICAL[want]) for t in ts])
-        sim = _view_similarities(scorer, q, [text], views)[:, :, 0].mean(axis=0)
+    for j, (text, want) in enumerate(texts):
+        sim = s[j * steps:(j + 1) * steps, j]
         best = np.maximum.accumulate(sim)
         rows.append({"text": text, "pose": want, "t": [round(float(t), 3) for t in ts],
                      "similarity": [round(float(x), 4) for x in sim], "rise": float(sim[-1] - sim[0]),
