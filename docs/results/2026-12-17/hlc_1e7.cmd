@@ -1,0 +1,1 @@
+MUJOCO_GL=egl anyskill train-hlc --text "raise both arms above the head" --config pipelines/hlc_paper.toml --set llc=default --set reward_model=projection:default --set similarity_offset=1.0 --set device=cpu --set threads=2 --set physics_threads=2 --set play_videos=1 --out runs/hlc_1e7
