@@ -78,3 +78,49 @@ def test_learning_rate_schedule(step, expect):
 
     cfg = TrainConfig(data="x", steps=110, warmup=10, lr=0.1)
     assert lr_at(step, cfg) == pytest.approx(expect, abs=1e-9)
+
+
+def test_graded_targets_rank_a_near_miss_above_a_far_one():
+    # One text, three images it is not true of but the first: with `near`, the optimum puts the
+    # near miss (weight 0.5) above the far one (weight 0.01); without, both are pushed down alike.
+    txt = torch.tensor([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    near = torch.tensor([[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.01, 0.0, 0.0]])  # (image, text)
+
+    def fit(near):
+        img = torch.nn.Parameter(torch.eye(3) + 0.1)
+        opt = torch.optim.Adam([img], lr=0.05)
+        for _ in range(300):
+            unit = torch.nn.functional.normalize(img, dim=1)
+            loss = contrastive_loss(unit, txt, torch.tensor(10.0), None, near)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+        sim = torch.nn.functional.normalize(img, dim=1) @ txt.T
+        return sim[1, 0].item(), sim[2, 0].item()
+
+    near_miss, far_miss = fit(near)
+    assert near_miss > far_miss + 0.05
+    plain = fit(torch.zeros(3, 3))
+    assert abs(plain[0] - plain[1]) < 0.02
+    g = torch.Generator().manual_seed(0)
+    img = torch.nn.functional.normalize(torch.randn(3, 3, generator=g), dim=1)
+    assert torch.allclose(contrastive_loss(img, txt, torch.tensor(10.0), None, torch.zeros(3, 3)),
+                          contrastive_loss(img, txt, torch.tensor(10.0)))
+
+
+def test_pose_affinity_grades_the_way_to_a_pose_and_ignores_sides():
+    from anyskill_cli.reward.humanoid_clip import geometry, poses
+
+    q = np.stack([poses.blend(t, arms="overhead") for t in (0.0, 0.2, 0.6, 1.0)]
+                 + [poses.blend(1.0, arms=("overhead", "down")), poses.blend(1.0, arms=("down", "overhead")),
+                    poses.blend(1.0, legs="squat")])
+    desc = geometry.pose_descriptors(q)
+    arms = batches.named_code({"arms": "overhead"})
+    category = batches.named_code({"category": "dance"})
+    codes = np.stack([arms] * 6 + [category])
+    near = batches.pose_affinity(desc, np.arange(len(q)), codes, sigma=0.15)
+    way_up = near[:4, 3]  # each pose on the way up against the caption of the arms-overhead frame
+    assert np.all(np.diff(way_up) > 0) and way_up[-1] == pytest.approx(1.0)
+    assert near[4, 5] == pytest.approx(1.0)  # right arm up against left arm up: mirror images
+    assert near[6, 0] == pytest.approx(1.0)  # an arms caption does not look at the legs
+    assert np.all(near[:, 6] == 0.0)  # a category alone names no pose

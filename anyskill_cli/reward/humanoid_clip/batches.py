@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from anyskill_cli.reward.humanoid_clip import captioner
+from anyskill_cli.reward.humanoid_clip import captioner, geometry
 
 GROUPS = captioner.FAMILIES + ("category",)
 NOT_NAMED = -2  # in a caption's code: this family is not mentioned
@@ -77,12 +77,13 @@ class Examples:
     caption_codes: list[np.ndarray]  # per frame, (k, 5)
     texts: list[str]
     labels: list[dict]
+    poses: tuple[dict, dict] | None = None  # geometry.pose_descriptors of the frames (and mirrors)
 
     @classmethod
     def from_frames(cls, frames, captions_used: int, recaption: bool = True, seed: int = 0) -> "Examples":
         """`recaption`: `captions_used` captions per frame composed from its labels (seeded by
         (seed, frame number)); else the first `captions_used` stored ones."""
-        images, fcodes, rows, ccodes, labels = [], [], [], [], []
+        images, fcodes, rows, ccodes, labels, qpos = [], [], [], [], [], []
         index: dict[str, int] = {}
         for n, f in enumerate(frames):
             cat = category_of(f.source, f.captions)
@@ -99,18 +100,40 @@ class Examples:
             rows.append([index.setdefault(c, len(index)) for c in caps])
             ccodes.append(np.stack(codes))
             labels.append(f.labels)
-        return cls(np.stack(images), np.stack(fcodes), rows, ccodes, list(index), labels)
+            qpos.append(f.qpos)
+        return cls(np.stack(images), np.stack(fcodes), rows, ccodes, list(index), labels,
+                   geometry.pose_descriptors(np.stack(qpos)))
 
     def __len__(self) -> int:
         return len(self.images)
 
-    def batch(self, rng: np.random.Generator, size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(frame indices (B,), text rows (B,), positives (B, B)) for one training step."""
+    def batch(self, rng: np.random.Generator, size: int, pose_sigma: float = 0.0
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+        """(frame indices (B,), text rows (B,), positives (B, B), pose affinities (B, B) or None
+        when `pose_sigma` is 0) for one training step."""
         idx = rng.choice(len(self), size=min(size, len(self)), replace=False)
         pick = [int(rng.integers(len(self.caption_rows[i]))) for i in idx]
         rows = np.array([self.caption_rows[i][k] for i, k in zip(idx, pick)])
         ccodes = np.stack([self.caption_codes[i][k] for i, k in zip(idx, pick)])
-        return idx, rows, positives(self.frame_codes[idx], ccodes)
+        near = pose_affinity(self.poses, idx, ccodes, pose_sigma) if pose_sigma > 0 else None
+        return idx, rows, positives(self.frame_codes[idx], ccodes), near
+
+
+def pose_affinity(poses: tuple[dict, dict], idx: np.ndarray, caption_codes: np.ndarray, sigma: float) -> np.ndarray:
+    """(B, B): entry (i, j) says how close frame i's pose is to that of caption j's frame in the
+    families the caption names, exp(-d / sigma) with d the root-mean-square distance (m) of their
+    points (`geometry.pose_descriptors`) over those families; 0 for captions naming none (a clip
+    category alone). A caption about raised arms is then nearer true of arms half raised than of
+    arms down, which the labels alone cannot say."""
+    desc, mirror = ({f: v[idx] for f, v in d.items()} for d in poses)
+    named = caption_codes[:, :len(captioner.FAMILIES)] != NOT_NAMED  # (B, families)
+    d2 = np.zeros((len(idx), len(idx)))
+    for k, fam in enumerate(captioner.FAMILIES):
+        if named[:, k].any():
+            d2 += named[None, :, k] * geometry.pose_distance(desc, desc, mirror, fam) ** 2
+    count = named.sum(1)
+    near = np.exp(-np.sqrt(d2 / np.maximum(count, 1)[None, :]) / sigma)
+    return np.where(count[None, :] > 0, near, 0.0)
 
 
 def augment(images: np.ndarray, rng: np.random.Generator, shift: int = 6) -> np.ndarray:

@@ -102,3 +102,53 @@ def qpos_bodies(qpos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     q = np.asarray(qpos, dtype=np.float64).reshape(-1, 35)
     return kinematics.forward(q[:, :3], quat_to_matrix(q[:, 3:7]), q[:, 7:])
+
+
+# What each caption family's wording is about, as points whose distance between two poses says
+# how alike the poses are in that family (metres): the elbows and hands in the torso frame (arms),
+# the knees and feet relative to the pelvis in the heading frame (legs), the head and shoulders
+# relative to the pelvis in the heading frame (torso: leaning, bowing, twisting), and the pelvis
+# and head heights with the chest's facing (whole body: standing, crouching, lying, in the air).
+POSE_POINTS = {
+    "arms": ("right_lower_arm", "right_hand", "left_lower_arm", "left_hand"),
+    "legs": ("right_shin", "right_foot", "left_shin", "left_foot"),
+    "torso": ("head", "right_upper_arm", "left_upper_arm"),
+}
+
+
+def _mirrored(name: str) -> str:
+    side, _, part = name.partition("_")
+    return {"right": "left_", "left": "right_"}[side] + part if side in ("right", "left") else name
+
+
+def pose_descriptors(qpos: np.ndarray) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """Per caption family, (N, P, 3) points of each pose and of its mirror image (left and right
+    swapped; captions name no side), for comparing poses the way a caption describes them."""
+    pos, rot = qpos_bodies(qpos)
+    torso = rot[:, B["torso"]]
+    fwd, left = heading_frame(rot[:, B["pelvis"]], torso)
+    heading = np.stack([fwd, left, np.broadcast_to([0.0, 0.0, 1.0], fwd.shape)], axis=2)  # columns: axes
+    frames = {"arms": (torso, pos[:, B["torso"]]), "legs": (heading, pos[:, B["pelvis"]]),
+              "torso": (heading, pos[:, B["pelvis"]])}
+    out, mirror = {}, {}
+    for fam, names in POSE_POINTS.items():
+        axes, origin = frames[fam]
+        local = lambda ns: np.einsum("nji,nkj->nki", axes, pos[:, [B[n] for n in ns]] - origin[:, None])  # noqa: E731
+        out[fam] = local(names)
+        swapped = local([_mirrored(n) for n in names])
+        swapped[..., 1] *= -1.0
+        mirror[fam] = swapped
+    head_z = pos[:, B["head"], 2] + np.einsum("nj,j->n", rot[:, B["head"], 2], HEAD_CENTER)
+    whole = np.stack([pos[:, B["pelvis"], 2], head_z, 0.3 * torso[:, 2, 0]], axis=1)[:, None, :]
+    out["whole"] = mirror["whole"] = whole
+    return out, mirror
+
+
+def pose_distance(a: dict[str, np.ndarray], b: dict[str, np.ndarray], b_mirror: dict[str, np.ndarray],
+                  family: str) -> np.ndarray:
+    """(Na, Nb) root-mean-square distance (m) between the family's points of poses a and b, the
+    nearer of b and its mirror image."""
+    def rms(x, y):
+        return np.sqrt(((x[:, None] - y[None]) ** 2).sum(-1).mean(-1))
+
+    return np.minimum(rms(a[family], b[family]), rms(a[family], b_mirror[family]))

@@ -108,20 +108,24 @@ def preprocess(images, size: int = IMAGE_SIZE) -> torch.Tensor:
 
 
 def contrastive_loss(img: torch.Tensor, txt: torch.Tensor, scale: torch.Tensor,
-                     positives: torch.Tensor | None = None) -> torch.Tensor:
+                     positives: torch.Tensor | None = None, near: torch.Tensor | None = None) -> torch.Tensor:
     """Symmetric InfoNCE over a batch of unit image and text features (B, D).
 
     `positives` (B, B) bool marks which texts describe which images (row i: texts that are true of
     image i); the diagonal is always true. With many frames sharing a label, a caption in the
     batch may describe several images, and counting those as negatives would teach the model to
     separate identical descriptions; each direction's target spreads evenly over the positives.
-    None: the standard CLIP loss (diagonal targets)."""
+    `near` (B, B) in [0, 1] gives the pairs that are not positives a share of the target (weight
+    `near` against a positive's 1): graded targets, so that among the images a text does not
+    describe, the ones nearest to it are ranked above the rest. None: the standard CLIP loss
+    (diagonal targets)."""
     logits = scale * img @ txt.T
     b = logits.shape[0]
     eye = torch.eye(b, dtype=torch.bool, device=logits.device)
     pos = eye if positives is None else (positives.to(torch.bool) | eye)
-    t_img = pos.float() / pos.sum(1, keepdim=True)
-    t_txt = pos.T.float() / pos.T.sum(1, keepdim=True)
+    w = pos.float() if near is None else torch.where(pos, 1.0, near.to(logits.dtype))
+    t_img = w / w.sum(1, keepdim=True)
+    t_txt = w.T / w.T.sum(1, keepdim=True)
     loss_i = -(t_img * F.log_softmax(logits, dim=1)).sum(1).mean()
     loss_t = -(t_txt * F.log_softmax(logits.T, dim=1)).sum(1).mean()
     return 0.5 * (loss_i + loss_t)

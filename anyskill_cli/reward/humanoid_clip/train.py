@@ -43,6 +43,10 @@ class TrainConfig:
     freeze_image: bool = field(False, "train only the text projection: the image tower and the temperature stay "
                                       "--init's (the temperature sets how far apart the similarities a reward sees "
                                       "lie); the image features are computed once, for each frame and its mirror image")
+    pose_sigma: float = field(0.0, "graded targets: a caption's target on frames it is not true of is "
+                                   "exp(-d / pose_sigma) of a positive's, d the distance (m) of their poses in "
+                                   "the families it names, so nearer misses rank above far ones (0: the labels "
+                                   "alone decide, every miss equally wrong)")
     seed: int = field(0, "random seed (initialisation, batches, augmentation)")
     log_every: int = field(25, "steps between metrics.jsonl lines")
     eval_every: int = field(250, "steps between held-out evaluations and checkpoints")
@@ -56,6 +60,8 @@ class TrainConfig:
             raise AnyskillError("reward-model train: give the dataset folder, e.g. `anyskill reward-model train DATA --out RUN`")
         if self.steps < 1 or self.batch_size < 2:
             raise AnyskillError("--steps must be at least 1 and --batch-size at least 2")
+        if self.pose_sigma < 0:
+            raise AnyskillError(f"--pose-sigma must be 0 (off) or a distance in metres, got {self.pose_sigma}")
         if self.captions_used < 1:
             raise AnyskillError("--captions-used must be at least 1")
         if self.freeze_image and not self.init:
@@ -183,7 +189,7 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
         with Progress(cfg.steps - step, "reward-model train", unit="step", enabled=None if cfg.progress else False) as bar:
             while step < cfg.steps:
                 rng = np.random.default_rng([cfg.seed, step])
-                idx, rows, pos = train.batch(rng, cfg.batch_size)
+                idx, rows, pos, near = train.batch(rng, cfg.batch_size, cfg.pose_sigma)
                 for g in opt.param_groups:
                     g["lr"] = lr_at(step, cfg)
                 if image_feats is None:
@@ -192,7 +198,8 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
                 else:
                     img = image_feats[torch.as_tensor(idx), torch.as_tensor(rng.random(len(idx)) < 0.5).long()]
                 txt = model.encode_text(txt_all[rows])
-                loss = contrastive_loss(img, txt, model.scale(), torch.as_tensor(pos, device=cfg.device))
+                loss = contrastive_loss(img, txt, model.scale(), torch.as_tensor(pos, device=cfg.device),
+                                        None if near is None else torch.as_tensor(near, device=cfg.device))
                 opt.zero_grad(set_to_none=True)
                 loss.backward()
                 opt.step()
