@@ -124,3 +124,8 @@ def test_pose_affinity_grades_the_way_to_a_pose_and_ignores_sides():
     assert near[4, 5] == pytest.approx(1.0)  # right arm up against left arm up: mirror images
     assert near[6, 0] == pytest.approx(1.0)  # an arms caption does not look at the legs
     assert np.all(near[:, 6] == 0.0)  # a category alone names no pose
+    # Per family: the legs graded, the arms off (only the same arms count).
+    codes[6] = batches.named_code({"legs": "squat"})
+    per = batches.pose_affinity(desc, np.arange(len(q)), codes, {"arms": 0.0, "legs": 0.15})
+    assert per[0, 3] == 0.0 and per[3, 3] == pytest.approx(1.0) and per[4, 5] == pytest.approx(1.0)
+    assert 0.0 < per[0, 6] < 0.5 and per[6, 6] == pytest.approx(1.0)

@@ -107,32 +107,39 @@ class Examples:
     def __len__(self) -> int:
         return len(self.images)
 
-    def batch(self, rng: np.random.Generator, size: int, pose_sigma: float = 0.0
+    def batch(self, rng: np.random.Generator, size: int, pose_sigma: dict[str, float] | None = None
               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
         """(frame indices (B,), text rows (B,), positives (B, B), pose affinities (B, B) or None
-        when `pose_sigma` is 0) for one training step."""
+        when every family's `pose_sigma` is 0) for one training step."""
         idx = rng.choice(len(self), size=min(size, len(self)), replace=False)
         pick = [int(rng.integers(len(self.caption_rows[i]))) for i in idx]
         rows = np.array([self.caption_rows[i][k] for i, k in zip(idx, pick)])
         ccodes = np.stack([self.caption_codes[i][k] for i, k in zip(idx, pick)])
-        near = pose_affinity(self.poses, idx, ccodes, pose_sigma) if pose_sigma > 0 else None
+        graded = pose_sigma and any(v > 0 for v in pose_sigma.values())
+        near = pose_affinity(self.poses, idx, ccodes, pose_sigma) if graded else None
         return idx, rows, positives(self.frame_codes[idx], ccodes), near
 
 
-def pose_affinity(poses: tuple[dict, dict], idx: np.ndarray, caption_codes: np.ndarray, sigma: float) -> np.ndarray:
+def pose_affinity(poses: tuple[dict, dict], idx: np.ndarray, caption_codes: np.ndarray,
+                  sigma: float | dict[str, float]) -> np.ndarray:
     """(B, B): entry (i, j) says how close frame i's pose is to that of caption j's frame in the
-    families the caption names, exp(-d / sigma) with d the root-mean-square distance (m) of their
-    points (`geometry.pose_descriptors`) over those families; 0 for captions naming none (a clip
-    category alone). A caption about raised arms is then nearer true of arms half raised than of
-    arms down, which the labels alone cannot say."""
+    families the caption names: exp(-sqrt(mean over those families of (d / sigma)^2)), d the
+    root-mean-square distance (m) of the family's points (`geometry.pose_descriptors`), sigma the
+    family's scale (one for all, or per family; 0: only an exact match counts, so the entry is
+    0); 0 for captions naming no family (a clip category alone). A caption about raised arms is
+    then nearer true of arms half raised than of arms down, which the labels alone cannot say."""
+    sigmas = sigma if isinstance(sigma, dict) else dict.fromkeys(captioner.FAMILIES, sigma)
     desc, mirror = ({f: v[idx] for f, v in d.items()} for d in poses)
     named = caption_codes[:, :len(captioner.FAMILIES)] != NOT_NAMED  # (B, families)
-    d2 = np.zeros((len(idx), len(idx)))
-    for k, fam in enumerate(captioner.FAMILIES):
-        if named[:, k].any():
-            d2 += named[None, :, k] * geometry.pose_distance(desc, desc, mirror, fam) ** 2
+    z2 = np.zeros((len(idx), len(idx)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for k, fam in enumerate(captioner.FAMILIES):
+            if named[:, k].any():
+                d = geometry.pose_distance(desc, desc, mirror, fam)
+                z = np.where(d == 0, 0.0, d / sigmas.get(fam, 0.0))
+                z2 += np.where(named[None, :, k], z ** 2, 0.0)
     count = named.sum(1)
-    near = np.exp(-np.sqrt(d2 / np.maximum(count, 1)[None, :]) / sigma)
+    near = np.exp(-np.sqrt(z2 / np.maximum(count, 1)[None, :]))
     return np.where(count[None, :] > 0, near, 0.0)
 
 

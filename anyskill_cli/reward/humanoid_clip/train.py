@@ -47,6 +47,9 @@ class TrainConfig:
                                    "exp(-d / pose_sigma) of a positive's, d the distance (m) of their poses in "
                                    "the families it names, so nearer misses rank above far ones (0: the labels "
                                    "alone decide, every miss equally wrong)")
+    pose_sigma_family: dict[str, float] = field({}, "per-family overrides of --pose-sigma, as JSON, e.g. "
+                                                    "'{\"arms\": 0.3, \"legs\": 0}' (0: that family's misses "
+                                                    "get no share)")
     seed: int = field(0, "random seed (initialisation, batches, augmentation)")
     log_every: int = field(25, "steps between metrics.jsonl lines")
     eval_every: int = field(250, "steps between held-out evaluations and checkpoints")
@@ -62,6 +65,10 @@ class TrainConfig:
             raise AnyskillError("--steps must be at least 1 and --batch-size at least 2")
         if self.pose_sigma < 0:
             raise AnyskillError(f"--pose-sigma must be 0 (off) or a distance in metres, got {self.pose_sigma}")
+        for fam, sigma in self.pose_sigma_family.items():
+            if fam not in captioner.FAMILIES or not isinstance(sigma, (int, float)) or sigma < 0:
+                raise AnyskillError(f"--pose-sigma-family: {fam!r}: {sigma!r}; give families of {', '.join(captioner.FAMILIES)} "
+                                    "with a distance in metres (0: off)")
         if self.captions_used < 1:
             raise AnyskillError("--captions-used must be at least 1")
         if self.freeze_image and not self.init:
@@ -74,6 +81,10 @@ class TrainResult:
     step: int
     metrics: dict
     interrupted: bool = False
+
+    def sigmas(self) -> dict[str, float]:
+        """The graded-target distance scale of each caption family (0: off)."""
+        return {fam: float(self.pose_sigma_family.get(fam, self.pose_sigma)) for fam in captioner.FAMILIES}
 
     def summary(self) -> str:
         m = self.metrics
@@ -189,7 +200,7 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
         with Progress(cfg.steps - step, "reward-model train", unit="step", enabled=None if cfg.progress else False) as bar:
             while step < cfg.steps:
                 rng = np.random.default_rng([cfg.seed, step])
-                idx, rows, pos, near = train.batch(rng, cfg.batch_size, cfg.pose_sigma)
+                idx, rows, pos, near = train.batch(rng, cfg.batch_size, cfg.sigmas())
                 for g in opt.param_groups:
                     g["lr"] = lr_at(step, cfg)
                 if image_feats is None:
