@@ -50,6 +50,9 @@ class TrainConfig:
     pose_sigma_family: dict[str, float] = field({}, "per-family overrides of --pose-sigma, as JSON, e.g. "
                                                     "'{\"arms\": 0.3, \"legs\": 0}' (0: that family's misses "
                                                     "get no share)")
+    pose_near_share: float = field(1.0, "the most target weight a miss gets against a positive's 1 (its "
+                                        "exp(-d / sigma) is scaled by this): below 1, a step in similarity "
+                                        "between poses a caption is true of and the nearest misses")
     seed: int = field(0, "random seed (initialisation, batches, augmentation)")
     log_every: int = field(25, "steps between metrics.jsonl lines")
     eval_every: int = field(250, "steps between held-out evaluations and checkpoints")
@@ -65,6 +68,8 @@ class TrainConfig:
             raise AnyskillError("--steps must be at least 1 and --batch-size at least 2")
         if self.pose_sigma < 0:
             raise AnyskillError(f"--pose-sigma must be 0 (off) or a distance in metres, got {self.pose_sigma}")
+        if not 0.0 < self.pose_near_share <= 1.0:
+            raise AnyskillError(f"--pose-near-share must be in (0, 1], got {self.pose_near_share}")
         for fam, sigma in self.pose_sigma_family.items():
             if fam not in captioner.FAMILIES or not isinstance(sigma, (int, float)) or sigma < 0:
                 raise AnyskillError(f"--pose-sigma-family: {fam!r}: {sigma!r}; give families of {', '.join(captioner.FAMILIES)} "
@@ -74,6 +79,10 @@ class TrainConfig:
         if self.freeze_image and not self.init:
             raise AnyskillError("--freeze-image keeps the image tower of --init; give --init default or a humanoid-clip run")
 
+    def sigmas(self) -> dict[str, float]:
+        """The graded-target distance scale of each caption family (0: off)."""
+        return {fam: float(self.pose_sigma_family.get(fam, self.pose_sigma)) for fam in captioner.FAMILIES}
+
 
 @dataclass
 class TrainResult:
@@ -81,10 +90,6 @@ class TrainResult:
     step: int
     metrics: dict
     interrupted: bool = False
-
-    def sigmas(self) -> dict[str, float]:
-        """The graded-target distance scale of each caption family (0: off)."""
-        return {fam: float(self.pose_sigma_family.get(fam, self.pose_sigma)) for fam in captioner.FAMILIES}
 
     def summary(self) -> str:
         m = self.metrics
@@ -209,8 +214,9 @@ def run(cfg: TrainConfig, argv: list[str] | None = None) -> TrainResult:
                 else:
                     img = image_feats[torch.as_tensor(idx), torch.as_tensor(rng.random(len(idx)) < 0.5).long()]
                 txt = model.encode_text(txt_all[rows])
-                loss = contrastive_loss(img, txt, model.scale(), torch.as_tensor(pos, device=cfg.device),
-                                        None if near is None else torch.as_tensor(near, device=cfg.device))
+                if near is not None:
+                    near = torch.as_tensor(cfg.pose_near_share * near, device=cfg.device)
+                loss = contrastive_loss(img, txt, model.scale(), torch.as_tensor(pos, device=cfg.device), near)
                 opt.zero_grad(set_to_none=True)
                 loss.backward()
                 opt.step()
