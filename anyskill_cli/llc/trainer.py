@@ -89,7 +89,7 @@ class Trainer:
         actor_lr = cfg.lr
         if cfg.actor_desired_kl > 0:  # the adaptive lr starts inside its bounds
             actor_lr = min(max(cfg.lr, cfg.actor_lr_bounds[0]), cfg.actor_lr_bounds[1])
-        self.opt = torch.optim.Adam([
+        self.opt = ppo.adam([
             {"params": [*self.actor.parameters(), *self.encoder.parameters()], "lr": actor_lr},
             {"params": list(self.critic.parameters())},
             {"params": list(self.disc.parameters()), "lr": cfg.disc_lr or cfg.lr},
@@ -456,25 +456,25 @@ class Trainer:
         nd = cfg.disc_minibatch
         clips, end60, end10 = self.demo.sample(nd, self.gen)
         w10 = self.demo_windows(clips, end10, DISC_FRAMES).requires_grad_(True)
-        z_demo = self.encoder(self.demo_windows(clips, end60, ENC_FRAMES))
-        pos = self.disc(w10, z_demo)
         agent_w, agent_z = self._agent_negatives(batch, idx, z_idx, nd)
-        agent = self.disc(self.amp_norm(agent_w), agent_z)
-        if cfg.disc_loss == "ternary":
-            perm = torch.randperm(nd, generator=self.gen)
+        perm = torch.randperm(nd, generator=self.gen) if cfg.disc_loss == "ternary" else None
+        # Encoder regularisers on the same demo windows: alignment with a window up to 0.5 s away,
+        # encoded in the same pass as the demo latents.
+        shift = max(1, int(round(cfg.enc_align_max_dt / self.dt)))
+        end_b = self.table.shift_ends(clips, end60, shift, ENC_FRAMES, self.gen)
+        z_demo, z_b = self.encoder(self.demo_windows(torch.cat([clips, clips]), torch.cat([end60, end_b]),
+                                                     ENC_FRAMES)).split(nd)
+        pos = self.disc(w10, z_demo)
+        neg_w, neg_z = self.amp_norm(agent_w), agent_z
+        if perm is not None:  # the mismatched pairs go through the discriminator with the agent's
             other = (clips[perm] != clips).to(self.device)  # a latent from another clip: a mismatched pair
-            mis = self.disc(w10[other], z_demo[perm.to(self.device)][other])
-            d = L.ternary_disc_loss(pos, agent, mis)
-        else:
-            mis = pos.new_zeros(0)
-            d = L.binary_disc_loss(pos, agent)
+            neg_w = torch.cat([neg_w, w10.detach()[other]])
+            neg_z = torch.cat([neg_z, z_demo[perm.to(self.device)][other]])
+        agent, mis = self.disc(neg_w, neg_z).split([agent_w.shape[0], neg_w.shape[0] - agent_w.shape[0]])
+        d = L.ternary_disc_loss(pos, agent, mis) if perm is not None else L.binary_disc_loss(pos, agent)
         gp = L.gradient_penalty(pos, w10)
         logit_l2 = L.l2_sum([self.disc.logit.weight])
         wd = L.l2_sum(self.disc.weight_params())
-        # Encoder regularisers on the same demo windows: alignment with a window up to 0.5 s away.
-        shift = max(1, int(round(cfg.enc_align_max_dt / self.dt)))
-        end_b = self.table.shift_ends(clips, end60, shift, ENC_FRAMES, self.gen)
-        z_b = self.encoder(self.demo_windows(clips, end_b, ENC_FRAMES))
         align = L.alignment_loss(z_demo, z_b)
         unif = L.uniformity_loss(z_demo)
         disc_loss = d["loss"] + cfg.disc_logit_reg * logit_l2 + cfg.disc_grad_penalty * gp + cfg.disc_weight_decay * wd

@@ -121,6 +121,16 @@ def exploration_mask(probs: torch.Tensor, generator: torch.Generator | None = No
 
 # ---------------------------------------------------------------- the update loop
 
+def adam(groups: list[dict], lr: float) -> torch.optim.Optimizer:
+    """Adam with the fused kernel where this torch has it for the parameters' device (one pass
+    over each parameter for the whole step instead of several elementwise ops; the same update
+    up to float rounding), else the plain one."""
+    try:
+        return torch.optim.Adam(groups, lr=lr, fused=True)
+    except (RuntimeError, TypeError, ValueError):
+        return torch.optim.Adam(groups, lr=lr)
+
+
 @dataclass
 class PPOSettings:
     epochs: int
@@ -192,7 +202,9 @@ def ppo_update(opt: torch.optim.Optimizer, batch: dict[str, torch.Tensor], setti
                 loss = loss + e_loss
             with timer.section("update/backward_step"):
                 opt.zero_grad(set_to_none=True)
-                loss.backward()
+                # Only the parameters' gradients: none for inputs that require one for another
+                # term (the discriminator's demo windows, for its gradient penalty).
+                loss.backward(inputs=params)
                 gnorm = torch.nn.utils.clip_grad_norm_(params, s.max_grad_norm if s.max_grad_norm > 0 else math.inf)
                 opt.step()
             with torch.no_grad():
