@@ -237,6 +237,29 @@ def test_disc_coef_scales_the_discriminator_regularisers_too():
     assert totals[3.0] == pytest.approx(3.0 * totals[1.0], rel=1e-5)
 
 
+def test_lazy_gradient_penalty_runs_on_every_kth_minibatch_weighted_k_times():
+    from anyskill_cli.llc.trainer import Trainer
+
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, disc_grad_penalty_every=3))
+    trainer = Trainer(cfg, FakeEnv(4), _table())
+    batch = trainer._prepare(*trainer.rollout())
+    idx = torch.arange(batch["obs_n"].shape[0])
+    z = trainer.encode_sources(batch["src_clip"], batch["src_end"])
+    gps = []
+    for _ in range(6):
+        _, terms = trainer._disc_terms(batch, idx, z)
+        gps.append(float(terms["loss/grad_penalty"]))
+    assert gps[0] > 0 and gps[3] > 0 and gps[1] == gps[2] == gps[4] == gps[5] == 0.0
+    trainer._disc_steps, trainer.gen = 0, torch.Generator().manual_seed(7)
+    with_k = float(trainer._disc_terms(batch, idx, z)[1]["loss/grad_penalty"])
+    trainer.cfg = load_config(TrainLLCConfig, None, SMALL)
+    trainer._disc_steps, trainer.gen = 0, torch.Generator().manual_seed(7)
+    plain = float(trainer._disc_terms(batch, idx, z)[1]["loss/grad_penalty"])
+    assert with_k == pytest.approx(3.0 * plain, rel=1e-5)  # logged as the penalty it adds, k times
+    with pytest.raises(AnyskillError, match="disc_grad_penalty_every"):
+        load_config(TrainLLCConfig, None, dict(SMALL, disc_grad_penalty_every=0))
+
+
 def test_discriminator_negatives_take_latents_from_the_current_encoder():
     """Rollout and replay latents are re-encoded from their source windows: after the encoder moves,
     every agent negative's z is the moved encoder's encoding of a stored source, none a stale one."""

@@ -107,6 +107,9 @@ class TrainLLCConfig:
     disc_lr: float = field(0.0, "Adam learning rate of the discriminator (0: `lr`)")
     disc_logit_reg: float = field(0.01, "L2 on the logit layer's weights (inside disc_coef)")
     disc_grad_penalty: float = field(5.0, "gradient penalty on demo windows (inside disc_coef: 5 x 5 = 25 effective)")
+    disc_grad_penalty_every: int = field(1, "compute the gradient penalty on every k-th minibatch only, weighted k "
+                                            "times (lazy regularisation: the same penalty on average, without its "
+                                            "second backward pass on the other minibatches); 1: every minibatch")
     disc_weight_decay: float = field(1e-4, "L2 on all discriminator weight matrices (inside disc_coef)")
     disc_reward_scale: float = field(2.0, "r = -log(max(1 - sigmoid(D), 1e-4)) * scale")
     disc_minibatch: int = field(4096, "demo (and agent) samples per discriminator minibatch")
@@ -146,6 +149,7 @@ class TrainLLCConfig:
              "teacher_hold_steps must be [lo, hi] with 1 <= lo < hi")
         need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")
         need(self.minibatch >= 1 and self.disc_minibatch >= 2, "minibatch >= 1 and disc_minibatch >= 2")
+        need(self.disc_grad_penalty_every >= 1, "disc_grad_penalty_every must be at least 1 (every minibatch)")
         need(1 <= self.latent_steps_min < self.latent_steps_max, "need 1 <= latent_steps_min < latent_steps_max")
         need(0.0 <= self.replay_fraction <= 1.0, "replay_fraction must be in [0, 1]")
         need(self.lr > 0 and self.epochs >= 1, "lr > 0 and epochs >= 1")

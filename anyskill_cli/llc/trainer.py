@@ -94,6 +94,7 @@ class Trainer:
             {"params": list(self.critic.parameters())},
             {"params": list(self.disc.parameters()), "lr": cfg.disc_lr or cfg.lr},
         ], lr=cfg.lr)
+        self._disc_steps = 0  # discriminator minibatches in the current update
         self.demo = DemoBuffer(table, cfg.demo_buffer_size, ENC_FRAMES, DISC_FRAMES)
         self.demo.refresh(cfg.demo_buffer_size, self.gen)
         self.replay = ReplayBuffer(cfg.replay_buffer_size, DISC_FRAMES, amp, dev)
@@ -455,7 +456,10 @@ class Trainer:
         cfg = self.cfg
         nd = cfg.disc_minibatch
         clips, end60, end10 = self.demo.sample(nd, self.gen)
-        w10 = self.demo_windows(clips, end10, DISC_FRAMES).requires_grad_(True)
+        k_gp = cfg.disc_grad_penalty_every
+        with_gp = self._disc_steps % k_gp == 0
+        self._disc_steps += 1
+        w10 = self.demo_windows(clips, end10, DISC_FRAMES).requires_grad_(with_gp)
         agent_w, agent_z = self._agent_negatives(batch, idx, z_idx, nd)
         perm = torch.randperm(nd, generator=self.gen) if cfg.disc_loss == "ternary" else None
         # Encoder regularisers on the same demo windows: alignment with a window up to 0.5 s away,
@@ -472,18 +476,18 @@ class Trainer:
             neg_z = torch.cat([neg_z, z_demo[perm.to(self.device)][other]])
         agent, mis = self.disc(neg_w, neg_z).split([agent_w.shape[0], neg_w.shape[0] - agent_w.shape[0]])
         d = L.ternary_disc_loss(pos, agent, mis) if perm is not None else L.binary_disc_loss(pos, agent)
-        gp = L.gradient_penalty(pos, w10)
+        gp = L.gradient_penalty(pos, w10) if with_gp else pos.new_zeros(())
         logit_l2 = L.l2_sum([self.disc.logit.weight])
         wd = L.l2_sum(self.disc.weight_params())
         align = L.alignment_loss(z_demo, z_b)
         unif = L.uniformity_loss(z_demo)
-        disc_loss = d["loss"] + cfg.disc_logit_reg * logit_l2 + cfg.disc_grad_penalty * gp + cfg.disc_weight_decay * wd
+        disc_loss = d["loss"] + cfg.disc_logit_reg * logit_l2 + cfg.disc_grad_penalty * k_gp * gp + cfg.disc_weight_decay * wd
         total = cfg.disc_coef * disc_loss + cfg.enc_align_coef * align + cfg.enc_uniform_coef * unif
         with torch.no_grad():
             terms = {
                 "loss/disc": d["loss"], "loss/disc_demo": d["pos"], "loss/disc_agent": d["agent"],
                 "loss/disc_mismatch": d.get("mismatch", torch.zeros(())),
-                "loss/grad_penalty": gp, "loss/logit_l2": logit_l2, "loss/weight_decay": wd,
+                "loss/grad_penalty": gp * k_gp, "loss/logit_l2": logit_l2, "loss/weight_decay": wd,
                 "loss/enc_alignment": align, "loss/enc_uniformity": unif,
                 "disc/acc_demo": (pos > 0).float().mean(), "disc/acc_agent": (agent < 0).float().mean(),
                 "disc/acc_mismatch": (mis < 0).float().mean() if mis.numel() else torch.tensor(float("nan")),
@@ -503,6 +507,7 @@ class Trainer:
         def extra(idx: torch.Tensor, out: ppo.PolicyOutput) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
             return self._disc_terms(batch, idx, out.context)
 
+        self._disc_steps = 0  # minibatches of this update (disc_grad_penalty_every counts them)
         settings, group = self.ppo, self.opt.param_groups[0]
         held = self.counters["update"] < self.cfg.actor_warmup_updates
         if held:  # actor_warmup_updates: the critic learns the first policy's values before it moves
