@@ -463,11 +463,10 @@ class Trainer:
         agent_w, agent_z = self._agent_negatives(batch, idx, z_idx, nd)
         perm = torch.randperm(nd, generator=self.gen) if cfg.disc_loss == "ternary" else None
         # Encoder regularisers on the same demo windows: alignment with a window up to 0.5 s away,
-        # encoded in the same pass as the demo latents.
+        # encoded in the same pass as the demo latents (each distinct window once).
         shift = max(1, int(round(cfg.enc_align_max_dt / self.dt)))
         end_b = self.table.shift_ends(clips, end60, shift, ENC_FRAMES, self.gen)
-        z_demo, z_b = self.encoder(self.demo_windows(torch.cat([clips, clips]), torch.cat([end60, end_b]),
-                                                     ENC_FRAMES)).split(nd)
+        z_demo, z_b = self.encode_sources(torch.cat([clips, clips]), torch.cat([end60, end_b])).split(nd)
         pos = self.disc(w10, z_demo)
         neg_w, neg_z = self.amp_norm(agent_w), agent_z
         if perm is not None:  # the mismatched pairs go through the discriminator with the agent's
