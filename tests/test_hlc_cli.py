@@ -3,6 +3,7 @@ on a one-update controller, resume bit for bit, the general policy's observation
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -79,6 +80,63 @@ def test_general_policy_sees_the_text_feature(llc_run, tmp_path):
     env.close()
     assert x.shape == (2, 223 + scorer.feature_dim) and tr.policy.arch["in_dim"] == 223 + scorer.feature_dim
     torch.testing.assert_close(x[:, 223:], scorer.encode_texts(["a", "b"]))
+
+
+class _LaneScorer:
+    """A state scorer for the start search: the frames of env lane `lane` match the text (feature
+    e0), all others are orthogonal to it (e1), so the best demo latent is the one that lane held."""
+
+    from_states, is_random, feature_dim = True, False, 4
+
+    def __init__(self, lane: int):
+        self.lane = lane
+
+    def encode_texts(self, texts):
+        return torch.eye(4)[[0] * len(texts)]
+
+    def encode_states(self, q, eye):
+        f = torch.eye(4)[[1] * len(q)]
+        f[self.lane] = torch.eye(4)[0]
+        return f
+
+
+def test_start_search_starts_the_policy_at_the_best_scoring_demo_latent(llc_run, tmp_path, capsys):
+    from anyskill_cli.hlc.config import TrainHLCConfig
+    from anyskill_cli.hlc.trainer import HLCTrainer
+    from anyskill_cli.llc.policy import FrozenLLC
+    from anyskill_cli.render.camera import Camera
+    from anyskill_cli.stages.train_hlc import make_hlc_env
+
+    cfg = TrainHLCConfig(num_envs=3, llc_steps=2, start_search_steps=2, actor_hidden=[16], critic_hidden=[16],
+                         head_height=-1.0)
+    llc = FrozenLLC.load(llc_run)
+    bank = torch.nn.functional.normalize(torch.randn(7, llc.latent_dim, generator=torch.Generator().manual_seed(1)), dim=-1)
+    env = make_hlc_env(llc, cfg)
+    try:
+        tr = HLCTrainer(cfg, env, llc, _LaneScorer(lane=2), [TEXT], [1], bank, None, Camera.hlc())
+        before = tr.policy(torch.randn(5, env.obs_dim))
+        st = tr.search_start()
+        mean = tr.policy(torch.randn(5, env.obs_dim))
+    finally:
+        env.close()
+    # Rounds of 3 lanes: bank latents 0-2, 3-5, then 6 (repeated into all lanes). Lane 2 scores 1
+    # in every round: latents 2, 5 and 6 tie and the first of them is taken.
+    assert st == {"start/similarity": 1.0, "start/median": 0.0, "start/index": 2.0, "start/kept": 7.0}
+    cos = torch.nn.functional.cosine_similarity(mean, bank[2].expand_as(mean), dim=-1)
+    assert (cos > 0.95).all() and (mean.norm(dim=-1) > 1.5).all(), cos
+    assert torch.nn.functional.cosine_similarity(before, bank[2].expand_as(before), dim=-1).abs().max() < 0.8
+    # Latents that drop the head are left out; when all do, all are ranked.
+    env = make_hlc_env(llc, cfg)
+    try:
+        tr = HLCTrainer(dataclasses.replace(cfg, head_height=5.0), env, llc, _LaneScorer(lane=1), [TEXT], [1], bank,
+                        None, Camera.hlc())
+        st = tr.search_start()
+        assert st["start/index"] == 1.0 and st["start/kept"] == 0.0
+    finally:
+        env.close()
+    # Through the CLI it runs on a fresh run only, and says where it started.
+    assert _hlc(llc_run, tmp_path / "s", "--set", "max_updates=1", "--set", "start_search_steps=1") == 0
+    assert "start at demo latent" in capsys.readouterr().err
 
 
 def test_bad_input_is_one_line_and_writes_nothing(llc_run, tmp_path, capsys):

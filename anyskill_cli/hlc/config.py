@@ -76,6 +76,10 @@ class TrainHLCConfig:
     actor_hidden: list[int] = field([1024, 512], "policy hidden layers")
     critic_hidden: list[int] = field([1024, 512], "critic hidden layers")
     action_std: float = field(0.1, "fixed Gaussian noise std on the tanh latent before normalisation")
+    start_search_steps: int = field(0, "before training, hold each latent of the latent bank for this many "
+                                    "high-level steps (num_envs latents at a time) and start the policy's mean at "
+                                    "the one whose frames score highest for the text(s), those that drop the head "
+                                    "left out; 0: off, a random start (the paper)")
     # PPO
     lr: float = field(2e-5, "Adam learning rate")
     gamma: float = field(0.99, "discount (per high-level step)")
@@ -114,6 +118,7 @@ class TrainHLCConfig:
              "action_std > 0, lr > 0, epochs >= 1, minibatch >= 1")
         need(0.0 <= self.vlmrm_alpha <= 1.0, "vlmrm_alpha must be in [0, 1]")
         need(self.avgpool_frames >= 1 and self.latent_bank >= 1, "avgpool_frames and latent_bank must be >= 1")
+        need(self.start_search_steps >= 0, "start_search_steps must be >= 0 (0: off)")
         need(self.projection_drift_every >= 0, "projection_drift_every must be >= 0")
 
     @classmethod

@@ -18,6 +18,11 @@ from anyskill_cli.llc.networks import mlp
 from anyskill_cli.rl.ppo import gaussian_log_prob
 
 
+# The mean's norm a searched start is given (start_at): about that of a freshly initialised policy's
+# mean at these widths, so the N(0, 0.1) noise explores around it as it would around a random start.
+START_NORM = 2.0
+
+
 class HighLevelPolicy(nn.Module):
     def __init__(self, in_dim: int, hidden: list[int], latent_dim: int, action_std: float):
         super().__init__()
@@ -30,6 +35,15 @@ class HighLevelPolicy(nn.Module):
 
     def log_prob(self, mean: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         return gaussian_log_prob(mean, actions, self.log_std)
+
+    @torch.no_grad()
+    def start_at(self, z: torch.Tensor, norm: float = START_NORM) -> None:
+        """Make the mean about `norm * z` (z a unit latent) for every observation: the output bias
+        takes it (through atanh) and the output weights shrink 10x, so the observation still moves
+        the mean a little and the gradients stay alive."""
+        out = self.net[-1]
+        out.weight.mul_(0.1)
+        out.bias.copy_(torch.atanh((norm * z.to(out.bias)).clamp(-0.95, 0.95)))
 
     @staticmethod
     def to_latent(actions: torch.Tensor) -> torch.Tensor:

@@ -93,22 +93,23 @@ class HLCTrainer:
         self.text_left[ids] = torch.randint(self.cfg.text_steps_min, self.cfg.text_steps_max, (ids.numel(),),
                                             generator=self.gen)
 
-    def _frames_features(self, frames: list[np.ndarray], step: int = 0) -> torch.Tensor:
+    def _frames_features(self, frames: list[np.ndarray], step: int = 0, drift: bool = True) -> torch.Tensor:
         """qpos of F frames (each (N, 35)) -> unit features (F, N, D): rendered and scored, or, with a
-        state projection, predicted from the states (`step`: the run's high-level step, for drift checks)."""
+        state projection, predicted from the states (`step`: the run's high-level step, for drift
+        checks; `drift`: False for frames outside training, which are neither checked nor recorded)."""
         q = np.concatenate(frames)
         if self.from_states:
             with self.timer.section("project"):
                 feats = self.scorer.encode_states(q, np.asarray(self.camera.eye, dtype=np.float64)).float()
             every = self.cfg.projection_drift_every
-            if every and step % every == 0:
+            if drift and every and step % every == 0:
                 self._check_drift(q, feats.view(len(frames), self.env.num_envs, -1))
         else:
             with self.timer.section("render"):
                 images = self.renderer.render(q, self.camera)
             with self.timer.section("score"):
                 feats = self.scorer.encode_images(images).float()
-            if self.recorder is not None:
+            if drift and self.recorder is not None:
                 with self.timer.section("record"):
                     self._record(q, feats, len(frames))
         return feats.view(len(frames), self.env.num_envs, -1)
@@ -175,6 +176,40 @@ class HLCTrainer:
             terms["velocity"] = cfg.velocity_weight * R.velocity_reward(vel, fwd, cfg.target_speed)
         total = sum(terms.values())
         return total, terms, raw
+
+    @torch.no_grad()
+    def search_start(self) -> dict[str, float]:
+        """Start at the best demo latent (`start_search_steps` > 0): hold each latent of the bank for
+        that many high-level steps, `num_envs` at a time from a fresh reset, score the frames for the
+        texts (weighted), leave out those that drop the head below `head_height`, and move the
+        policy's mean to the best (`HighLevelPolicy.start_at`). The envs are reset afterwards.
+        Returns the best and the median mean similarity, and the best's index in the bank."""
+        cfg, env, n = self.cfg, self.env, self.env.num_envs
+        k_all = self.bank.shape[0]
+        weights = self.text_weights.float()
+        score, up = torch.empty(k_all), torch.ones(k_all, dtype=torch.bool)
+        for first in range(0, k_all, n):
+            idx = torch.arange(first, min(first + n, k_all))
+            z = self.bank[idx[torch.arange(n) % len(idx)]]  # the last round repeats latents to fill the envs
+            obs = env.reset()
+            total, fell = torch.zeros(n), torch.zeros(n, dtype=torch.bool)
+            for _ in range(cfg.start_search_steps):
+                for _ in range(cfg.llc_steps):
+                    obs, _, _, _ = env.step(self.llc.act(obs["obs"], z))
+                feats = self._frames_features([env.qpos()], drift=False)[0]  # (N, D)
+                total += (feats @ self.text_feat.T) @ weights
+                fell |= torch.as_tensor(env.body_states.body_pos[:, spec.HEAD_ID, 2]) < cfg.head_height
+            score[idx] = (total / cfg.start_search_steps)[:len(idx)]
+            if cfg.head_termination:
+                up[idx] = ~fell[:len(idx)]
+        kept = int(up.sum())
+        if not kept:  # every latent drops the head: rank them all
+            up[:] = True
+        best = int(torch.argmax(torch.where(up, score, -torch.inf)))
+        self.policy.start_at(self.bank[best])
+        self.obs = env.reset()
+        return {"start/similarity": float(score[best]), "start/median": float(score[up].median()),
+                "start/index": float(best), "start/kept": float(kept)}
 
     # ------------------------------------------------------------ rollout
 

@@ -249,6 +249,11 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
         exact = True
         if resume_state is not None:
             exact = trainer.load_state_dict(resume_state)
+        elif cfg.start_search_steps > 0:
+            st = trainer.search_start()
+            print(f"train-hlc: start at demo latent {int(st['start/index'])} of {len(bank)}: similarity "
+                  f"{st['start/similarity']:+.3f} over {cfg.start_search_steps} high-level steps (median "
+                  f"{st['start/median']:+.3f}; {int(st['start/kept'])} kept the head up)", file=sys.stderr)
         if cfg.record_states:
             from anyskill_cli.projection.recorder import StateRecorder
 
