@@ -18,8 +18,9 @@ from anyskill_cli.llc.networks import mlp
 from anyskill_cli.rl.ppo import gaussian_log_prob
 
 
-# The mean's norm a searched start is given (start_at): about that of a freshly initialised policy's
-# mean at these widths, so the N(0, 0.1) noise explores around it as it would around a random start.
+# The mean's norm a searched start is given (start_at). A freshly initialised policy's mean has a
+# norm of about 0.77 at the default widths, and the N(0, 0.1) noise on 64 numbers about 0.8, so
+# from a searched start the latents explore closer to the chosen skill than from a random one.
 START_NORM = 2.0
 
 
