@@ -97,6 +97,22 @@ def test_middle_window_latents_and_a_bad_latent_choice(tiny_run, bundled_library
     assert "--latent 'first'" in err and len(err.splitlines()) == 1 and not bad.exists()
 
 
+def test_spread_latents_give_each_env_of_a_clip_its_own_window():
+    """'spread': a clip's envs hold encodings of windows evenly spread over it, the middle one first
+    (one env: the middle window, as 'middle'); 'mean' and 'middle' repeat one latent per clip."""
+    import torch
+
+    from anyskill_cli.stages.play_llc import env_latents, spread_positions
+
+    enc = [torch.arange(11.0)[:, None].expand(11, 2), 100 + torch.arange(5.0)[:, None].expand(5, 2)]
+    assert spread_positions(4) == [0.375, 0.625, 0.125, 0.875]
+    z = env_latents(enc, "spread", 4)[:, 0].tolist()
+    assert z == [4.0, 6.0, 1.0, 9.0, 102.0, 102.0, 100.0, 104.0]  # window round(f * (M - 1)) of M
+    assert env_latents(enc, "spread", 1)[:, 0].tolist() == env_latents(enc, "middle", 1)[:, 0].tolist() == [5.0, 102.0]
+    assert env_latents(enc, "middle", 3)[:, 0].tolist() == [5.0] * 3 + [102.0] * 3
+    assert env_latents(enc, "mean", 2).shape == (4, 2)
+
+
 def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_library, tmp_path, capsys):
     from anyskill_cli.runs import checkpoint
 

@@ -1,8 +1,9 @@
 """The play-llc stage: roll a trained low-level controller out under each clip's latent.
 
 For clip k: z_k = normalise(mean of E(every 2-s window of clip k)) (or, with `latent = "middle"`,
-E(its middle window)); `envs_per_clip` envs start
-from the standing pose and act deterministically with z_k held (`eval.rollout`). Every `stride`
+E(its middle window)); `envs_per_clip` envs start from the standing pose and act
+deterministically with z_k held (`eval.rollout`). With `latent = "spread"` each of those envs holds
+the encoding of a different window, evenly spread over the clip. Every `stride`
 steps, once an env has 60 frames of its own motion, its window is encoded and matched to the
 nearest demo window encoding (`llc.evaluation.Retrieval`). Falls are the env's own rule, hand
 speed compares the rollouts' motion with the clip's, and `eval.fidelity` measures how closely they
@@ -36,9 +37,11 @@ class PlayLLCConfig:
     width: int = field(480, "video width (even)")
     height: int = field(360, "video height (even)")
     seed: int = field(0, "env seed")
-    latent: str = field("mean", "each clip's latent: 'mean' (the normalised mean of its 2-s windows' encodings) or "
+    latent: str = field("mean", "each clip's latent: 'mean' (the normalised mean of its 2-s windows' encodings), "
                                 "'middle' (the encoding of its middle window: a clip that starts and ends at rest, "
-                                "as a raise of the arms, has a mean latent close to rest)")
+                                "as a raise of the arms, has a mean latent close to rest) or 'spread' (each of a "
+                                "clip's envs a different window, evenly spread over the clip, the middle one first: "
+                                "deterministic rollouts under one latent are nearly one rollout)")
     export: str = field("", "also write the controller as a package to this folder: actor, encoder and normalisers "
                             "(policy.pt/json), its motion library (motions/) and a model card (README.md) with this "
                             "play's metrics (the shipped controller that `--llc default` loads is one, in anyskill_cli/data/)")
@@ -110,9 +113,33 @@ def write_sheet(lib: Any, references: list[Any], rollouts: Any, dt: float, path:
     return render_sheet(rows, 1.0 / dt, path, frames=8, size=200, labels=labels)
 
 
+LATENTS = ("mean", "middle", "spread")
+LATENT_WORDS = {"mean": "each clip's mean latent", "middle": "each clip's middle-window latent",
+                "spread": "the latents of windows spread over each clip, one per rollout"}
+
+
+def spread_positions(per: int) -> list[float]:
+    """Where in a clip (0: its first window, 1: its last) each of its `per` envs' windows is: evenly
+    spread, the one nearest the middle first (the videos and the sheet show a clip's first env)."""
+    return sorted(((j + 0.5) / per for j in range(per)), key=lambda f: (abs(f - 0.5), f))
+
+
+def env_latents(encodings: list[Any], latent: str, per: int) -> Any:
+    """(K * per, Z): the latent of each env, clip by clip (`PlayLLCConfig.latent`)."""
+    import torch
+
+    from anyskill_cli.llc.evaluation import clip_latents
+
+    if latent == "mean":
+        return clip_latents(encodings).repeat_interleave(per, dim=0)
+    if latent == "middle":
+        return torch.stack([e[len(e) // 2] for e in encodings]).repeat_interleave(per, dim=0)
+    return torch.cat([e[[round(f * (len(e) - 1)) for f in spread_positions(per)]] for e in encodings])
+
+
 def run(cfg: PlayLLCConfig) -> PlayLLCResult:
-    if cfg.latent not in ("mean", "middle"):
-        raise AnyskillError(f"--latent {cfg.latent!r}: use 'mean' or 'middle'")
+    if cfg.latent not in LATENTS:
+        raise AnyskillError(f"--latent {cfg.latent!r}: use {', '.join(LATENTS)}")
     import numpy as np
     import torch
 
@@ -120,7 +147,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     from anyskill_cli.envs.observations import AMP_HANDS
     from anyskill_cli.eval.fidelity import clip_fidelity, clip_qpos
     from anyskill_cli.eval.rollout import latent_policy, rollout
-    from anyskill_cli.llc.evaluation import Retrieval, clip_encodings, clip_hand_speeds, clip_latents, hand_speed
+    from anyskill_cli.llc.evaluation import Retrieval, clip_encodings, clip_hand_speeds, hand_speed
     from anyskill_cli.llc.policy import FrozenLLC
     from anyskill_cli.llc.setup import build_demo_table, make_play_env
     from anyskill_cli.progress import Progress
@@ -138,9 +165,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     table = build_demo_table(lib, float(env.control_dt))
     retrieval = Retrieval(clip_encodings(policy, table, cfg.stride))
     env_clip = torch.arange(k_clips).repeat_interleave(per)
-    per_clip = clip_latents(retrieval.encodings) if cfg.latent == "mean" else \
-        torch.stack([e[len(e) // 2] for e in retrieval.encodings])
-    z = per_clip[env_clip]
+    z = env_latents(retrieval.encodings, cfg.latent, per)
 
     def encode(t: int, obs: dict, info: dict) -> None:
         if (t + 1) % cfg.stride == 0 and t + 1 >= ENC_FRAMES:
@@ -245,7 +270,7 @@ train-hlc's latent bank reads), this card. It is not resumable (no critic, discr
 - Command (the last session's; see the run's config.json for every setting):
   `{command.splitlines()[-1] if command else ''}`
 
-## Measured by play-llc (deterministic actions, standing starts, each clip's {'middle-window' if latent == 'middle' else 'mean'} latent held)
+## Measured by play-llc (deterministic actions, standing starts, {LATENT_WORDS[latent]} held)
 
 ```
 {result.summary()}
