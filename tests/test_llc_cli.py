@@ -38,9 +38,6 @@ def test_bad_input_exits_2(tmp_path, capsys):
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "no_such_key=1"]) == 2
     assert "unknown key" in capsys.readouterr().err
     assert main(["play-llc", str(tmp_path)]) == 2
-    assert main(["train-llc", "--motions", str(tmp_path), "--out", str(tmp_path / "r2"),
-                 "--set", "env.ankle_feedback_kp=-1"]) == 2
-    assert "ankle_feedback_kp" in capsys.readouterr().err and not (tmp_path / "r2").exists()
 
 
 def test_two_update_smoke_run_resume_and_play(small_library, tmp_path, capsys):

@@ -6,7 +6,6 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from anyskill_cli.envs import balance
 from anyskill_cli.envs.observations import body_state, qpos_qvel_from_state
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import teacher
@@ -26,12 +25,12 @@ def _standing(shift_x: float = 0.0, lift: float = 0.0, vx: float = 0.0):
 
 
 def test_ankle_feedback_pushes_the_centre_of_mass_back_over_the_soles():
-    g = balance.BalanceGains(kp=6.0, kd=1.0)
+    g = teacher.BalanceGains(kp=6.0, kd=1.0)
     base = np.zeros((1, spec.NUM_DOFS))
-    still = balance.balance_targets(base, _standing(), g)
-    ahead = balance.balance_targets(base, _standing(shift_x=0.05), g)
-    moving = balance.balance_targets(base, _standing(vx=0.2), g)
-    p = balance.ANKLE_PITCH
+    still = teacher.balance_targets(base, _standing(), g)
+    ahead = teacher.balance_targets(base, _standing(shift_x=0.05), g)
+    moving = teacher.balance_targets(base, _standing(vx=0.2), g)
+    p = teacher.ANKLE_PITCH
     # the rest pose's centre of mass is 4.5 cm behind the soles' middle: toes up a little
     assert (still[0, p] < 0).all()
     # 5 cm further forward (all but the feet: the centre of mass moves by that share of the mass):
@@ -39,19 +38,18 @@ def test_ankle_feedback_pushes_the_centre_of_mass_back_over_the_soles():
     share = 1.0 - spec.MASSES[list(spec.FOOT_IDS)].sum() / spec.TOTAL_MASS
     np.testing.assert_allclose(ahead[0, p] - still[0, p], 6.0 * 0.05 * share, atol=1e-6)
     np.testing.assert_allclose(moving[0, p] - still[0, p], 0.2, atol=1e-6)
-    np.testing.assert_allclose(still[0, balance.ANKLE_ROLL], 0.0, atol=1e-6)  # centred sideways
-    others = [i for i in range(spec.NUM_DOFS) if i not in p + balance.ANKLE_ROLL]
+    np.testing.assert_allclose(still[0, teacher.ANKLE_ROLL], 0.0, atol=1e-6)  # centred sideways
+    others = [i for i in range(spec.NUM_DOFS) if i not in p + teacher.ANKLE_ROLL]
     assert (ahead[0, others] == 0).all()
-    flight = balance.balance_targets(base, _standing(lift=0.2, shift_x=0.05), g)
+    flight = teacher.balance_targets(base, _standing(lift=0.2, shift_x=0.05), g)
     assert (flight == 0).all()  # no foot on the floor: nothing to push with
-    far = balance.balance_targets(base, _standing(shift_x=1.0), g)
+    far = teacher.balance_targets(base, _standing(shift_x=1.0), g)
     assert (far[0, p] == spec.DOF_UPPER[p]).all()  # kept in range
 
 
 def test_the_teacher_holds_squat_frames_that_the_servos_alone_drop(bundled_library):
     """Frames of the bundled squat, held 5 s from rest: with PD targets alone some fall; with the
-    ankle feedback every one stands (measured: 3 of 8 and 8 of 8 over 10 s), whether the teacher
-    adds it or the env does (`ankle_feedback_kp`, the pose alone as the action)."""
+    ankle feedback every one stands (measured: 3 of 8 and 8 of 8 over 10 s)."""
     from anyskill_cli.envs.config import EnvConfig
     from anyskill_cli.envs.mujoco_env import make_mujoco_env
     from anyskill_cli.motion.library import MotionLibrary
@@ -59,24 +57,23 @@ def test_the_teacher_holds_squat_frames_that_the_servos_alone_drop(bundled_libra
     lib = MotionLibrary.load(bundled_library)
     k = list(lib.names).index("squat")
     frames = np.linspace(0, int(lib.durations[k] * 30) - 1, 8).astype(int)
+    env = make_mujoco_env(EnvConfig(num_envs=8, num_threads=1, terminate=False, init_ref_prob=0.0,
+                                    init_fall_prob=0.0, recovery_episode_prob=0.0), lib)
     pose = lib.state(np.full(8, k), frames / 30.0)
     qpos, qvel = qpos_qvel_from_state(pose)
     up = {}
-    for name, gains, reflex in (("servos", None, 0.0), ("teacher", balance.BalanceGains(), 0.0), ("env", None, 6.0)):
-        env = make_mujoco_env(EnvConfig(num_envs=8, num_threads=1, terminate=False, init_ref_prob=0.0,
-                                        init_fall_prob=0.0, recovery_episode_prob=0.0,
-                                        ankle_feedback_kp=reflex, ankle_feedback_kd=reflex / 6.0), lib)
-        try:
+    try:
+        for name, gains in (("servos", None), ("teacher", teacher.BalanceGains())):
             env.reset()
             env.set_states(np.arange(8), qpos, np.zeros_like(qvel))
             fell = np.zeros(8, bool)
             for _ in range(150):
-                dof = pose.dof_pos if gains is None else balance.balance_targets(pose.dof_pos, env.body_states, gains)
+                dof = pose.dof_pos if gains is None else teacher.balance_targets(pose.dof_pos, env.body_states, gains)
                 fell |= env.step(spec.pose_action(dof))[3]["fallen"]
             up[name] = int((~fell).sum())
-        finally:
-            env.close()
-    assert up["teacher"] == 8 and up["env"] == 8 and up["servos"] <= 6, up
+    finally:
+        env.close()
+    assert up["teacher"] == 8 and up["servos"] <= 6, up
 
 
 def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
@@ -106,7 +103,7 @@ def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
             a = trainer.actor(trainer.obs_norm(obs).expand(2, -1), trainer.encode_sources(clips, ends))
         before = (a[0] - a[1]).abs().max()
         rounds = []
-        fit = teacher.distil(trainer, fit_env, rounds=2, steps=40, fit_steps=150, lr=3e-3, gains=balance.BalanceGains(), batch=64,
+        fit = teacher.distil(trainer, fit_env, rounds=2, steps=40, fit_steps=150, lr=3e-3, gains=teacher.BalanceGains(), batch=64,
                              progress=lambda r, falls, mse, n: rounds.append((r, n)))
     finally:
         train_env.close()
@@ -119,24 +116,3 @@ def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
         a = trainer.actor(trainer.obs_norm(obs).expand(2, -1), trainer.encode_sources(clips, ends))
     after = (a[0] - a[1]).abs().max()
     assert after > 0.1 and after > 3 * before, (before, after)  # arms up vs knees bent from the same state
-
-
-def test_the_teacher_runs_on_to_the_clip_end_or_repeats_the_window():
-    """A window of frames 40-99 of a 130-frame clip, followed for 200 steps: by default the teacher
-    runs on to frame 129 and holds it; with `loop` it goes 40..99, 40..99, ... (never past 99)."""
-    from anyskill_cli.llc.buffers import DemoTable
-
-    table = DemoTable([torch.zeros(130, 3)], torch.ones(1), ["clip"])
-    seen = {}
-    for loop in (False, True):
-        src = teacher.Sources(table, None, 1, 1 / 30, torch.Generator().manual_seed(0), np.random.default_rng(0),
-                              hold=(500, 501), loop=loop)
-        src.clip[:], src.end[:] = 0, 99
-        src.first[:], src.frame[:] = 40, 40
-        frames = []
-        for _ in range(200):
-            frames.append(min(int(src.frame[0]), 129))  # the pose is the clip's last past its end
-            src.advance()
-        seen[loop] = frames
-    assert seen[False][:60] == list(range(40, 100)) and seen[False][89:] == [129] * 111
-    assert seen[True][:120] == list(range(40, 100)) * 2 and max(seen[True]) == 99

@@ -7,8 +7,7 @@ within `contact_tolerance`) while its origin is below `termination_height` (`hea
 for the head), after `termination_grace_steps` control steps. It is computed from the kinematic
 state, so both engines (and reference motions) are judged by the same rule.
 
-A step: the actions become PD targets (with the ankle feedback of envs/balance.py added when
-`ankle_feedback_kp` > 0), the backend steps, terminations and timeouts are judged on the new body states, done envs
+A step: the backend steps, terminations and timeouts are judged on the new body states, done envs
 are placed at new initial states, and then the frames of the N stepped characters (which become
 info["final_obs"]) and of the k restarted ones are computed in one batched call. Observation arrays
 are new each step and never modified once handed out. The histories are shifted into new arrays:
@@ -24,7 +23,6 @@ import numpy as np
 
 from anyskill_cli.envs import observations as O
 from anyskill_cli.envs import resets
-from anyskill_cli.envs.balance import BalanceGains, balance_targets
 from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.interface import AMP_DIM, DISC_FRAMES, ENC_FRAMES, NUM_ACTIONS, OBS_DIM
 from anyskill_cli.humanoid import spec
@@ -95,7 +93,6 @@ class HumanoidVecEnv:
         self.rng = np.random.default_rng(cfg.seed)
         self.action_scale, self.action_offset = spec.action_scale_offset()
         self._heights = termination_heights(cfg)
-        self._gains = BalanceGains(cfg.ankle_feedback_kp, cfg.ankle_feedback_kd) if cfg.ankle_feedback_kp > 0 else None
         self.fall_states: tuple[np.ndarray, np.ndarray] | None = None
         n = self.num_envs
         self.progress = np.zeros(n, dtype=np.int64)
@@ -129,10 +126,7 @@ class HumanoidVecEnv:
         if self._needs_reset:
             self.reset()
         a = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
-        targets = self.action_offset + self.action_scale * a
-        if self._gains is not None:  # the balance reflex, on the state the action was chosen in
-            targets = balance_targets(targets, self.backend.body_state(), self._gains)
-        self.backend.step(targets, self.cfg.substeps)
+        self.backend.step(self.action_offset + self.action_scale * a, self.cfg.substeps)
         st = self.backend.body_state()
         self.progress += 1
 

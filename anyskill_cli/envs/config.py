@@ -34,10 +34,6 @@ class EnvConfig:
                                   "info['fallen'] and keep going")
     recovery_steps: int = field(60, "length of a recovery window: a fallen env is not reset and must get up")
     recovery_episode_prob: float = field(0.2, "probability that a fall starts a recovery window instead of ending the episode")
-    # A balance reflex under the controller (envs/balance.py): off in the published method.
-    ankle_feedback_kp: float = field(0.0, "add ankle feedback to every action: ankle target change (rad) per m of "
-                                          "centre-of-mass offset from the soles; 0 = off")
-    ankle_feedback_kd: float = field(0.0, "the ankle feedback's change (rad) per m/s of centre-of-mass velocity")
     # Solver settings (chosen with `anyskill crosscheck`; see envs/mujoco_env.py and pybullet_env.py).
     mj_solver: str = field("newton", "MuJoCo constraint solver: newton | cg | pgs")
     mj_iterations: int = field(10, "MuJoCo solver iterations")
@@ -52,8 +48,6 @@ class EnvConfig:
             raise AnyskillError("num_envs, substeps and episode_length must be at least 1")
         if not (0.0 <= self.init_ref_prob and 0.0 <= self.init_fall_prob and self.init_ref_prob + self.init_fall_prob <= 1.0):
             raise AnyskillError("init_ref_prob and init_fall_prob must be >= 0 and sum to at most 1")
-        if self.ankle_feedback_kp < 0 or self.ankle_feedback_kd < 0:
-            raise AnyskillError("ankle_feedback_kp and ankle_feedback_kd must be >= 0 (0: no feedback)")
         if self.mj_solver not in ("newton", "cg", "pgs"):
             raise AnyskillError(f"mj_solver {self.mj_solver!r} is not newton, cg or pgs")
 

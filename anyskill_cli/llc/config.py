@@ -66,9 +66,6 @@ class TrainLLCConfig:
     teacher_hold_steps: list[int] = field([30, 300], "actor_init 'teacher': an env runs each source window for U[lo, hi) "
                                                      "control steps (from its first frame on along the clip, then its last "
                                                      "frame held) before it draws another")
-    teacher_loop_window: bool = field(False, "actor_init 'teacher': past the source window's last frame the teacher "
-                                              "starts the window again (its motion repeated) instead of running on to "
-                                              "the clip's end and holding it")
     teacher_kp: float = field(6.0, "actor_init 'teacher': ankle target change (rad) per m of centre-of-mass offset from the soles")
     teacher_kd: float = field(1.0, "actor_init 'teacher': ankle target change (rad) per m/s of centre-of-mass velocity")
     # PPO

@@ -1,10 +1,12 @@
 """A balance teacher for the low-level controller's first fit (`actor_init = "teacher"`).
 
-The teacher performs each clip in physics: the clip's pose one frame per control step as PD
-targets, plus ankle feedback on the centre of mass (`envs/balance.py`), which alone makes every
-frame of the bundled squat and raise_arms stand for 10 s. When the env itself adds that feedback
-to every action (`ankle_feedback_kp` > 0), the teacher's action is the clip's pose alone and the
-controller learns the pose, the env balancing under it.
+Held by the PD servos alone, most clip frames fall within 1-2 s: the joints sag under gravity
+and nothing moves the centre of mass back over the feet (measured on the bundled squat and
+raise_arms: 3 of 8 and 5 of 8 frames stood for 10 s; a replay of the clip's targets, 2 and 1 of
+8). The teacher adds the simplest balance feedback people use, the ankle strategy: the ankles'
+pitch and roll targets move in proportion to how far the centre of mass is from the middle of
+the soles that touch the floor, and to how fast it moves, in the heading frame. With gains of
+6 rad/m and 1 rad/(m/s) every one of those frames stood for 10 s, held or replayed.
 
 The controller is then fitted to the teacher by DAgger: round 0 rolls the teacher out and
 records (observation, source window, teacher action); later rounds roll the controller itself
@@ -20,29 +22,63 @@ PPO then refines the result with the adversarial (and tracking) reward.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import torch
 
-from anyskill_cli.envs.balance import BalanceGains, balance_targets
 from anyskill_cli.envs.interface import ENC_FRAMES
-from anyskill_cli.envs.observations import qpos_qvel_from_state
-from anyskill_cli.humanoid import spec
+from anyskill_cli.envs.observations import BodyState, qpos_qvel_from_state
+from anyskill_cli.humanoid import kinematics, spec
+
+ANKLE_PITCH = [spec.DOF_NAMES.index(f"{s}_ankle_y") for s in ("right", "left")]
+ANKLE_ROLL = [spec.DOF_NAMES.index(f"{s}_ankle_x") for s in ("right", "left")]
+SOLE_CONTACT_M = 0.03  # a foot whose lowest point is below this supports the body
+
+
+@dataclass
+class BalanceGains:
+    kp: float = 6.0  # rad of ankle target per m of centre-of-mass offset
+    kd: float = 1.0  # rad per m/s of centre-of-mass velocity
+
+
+def balance_targets(dof: np.ndarray, st: BodyState, gains: BalanceGains) -> np.ndarray:
+    """PD targets (n, 28): `dof` with the ankle strategy added (see the module doc), in range.
+
+    A positive ankle pitch points the toes down, which pushes the centre of pressure forward and
+    the body back; roll does the same sideways with the opposite sign. With no foot on the floor
+    (flight) the targets are unchanged."""
+    com = kinematics.centre_of_mass(st.body_pos, st.body_rot)
+    vel = kinematics.centre_of_mass_velocity(st.body_rot, st.body_lin_vel, st.body_ang_vel)
+    feet = list(spec.FOOT_IDS)
+    sole = st.body_pos[:, feet] + np.einsum("nfij,j->nfi", st.body_rot[:, feet], spec.FOOT_BOX_CENTER)
+    touching = kinematics.lowest_points(st.body_pos, st.body_rot)[:, feet] < SOLE_CONTACT_M
+    weight = touching.astype(np.float64)
+    n_touch = weight.sum(1)
+    centre = np.einsum("nf,nfi->ni", weight, sole) / np.maximum(n_touch, 1.0)[:, None]
+    fwd = st.body_rot[:, 0, :2, 0]
+    fwd = fwd / np.maximum(np.linalg.norm(fwd, axis=-1, keepdims=True), 1e-9)
+    left = np.stack([-fwd[:, 1], fwd[:, 0]], axis=-1)
+    err, v = com[:, :2] - centre[:, :2], vel[:, :2]
+    pitch = gains.kp * np.sum(err * fwd, -1) + gains.kd * np.sum(v * fwd, -1)
+    roll = -(gains.kp * np.sum(err * left, -1) + gains.kd * np.sum(v * left, -1))
+    on = n_touch > 0
+    out = dof.copy()
+    out[:, ANKLE_PITCH] += np.where(on, pitch, 0.0)[:, None]
+    out[:, ANKLE_ROLL] += np.where(on, roll, 0.0)[:, None]
+    return np.clip(out, spec.DOF_LOWER, spec.DOF_UPPER)
 
 
 class Sources:
     """Per env: the source window (clip, end frame) whose latent it runs, and the clip frame the
-    teacher follows (the window's first frame when drawn, one frame per control step). Past the
-    window's last frame the teacher runs on to the clip's end and holds it, or with `loop` starts
-    the window again from its first frame (the motion the latent was encoded from, repeated)."""
+    teacher follows (the window's first frame when drawn, one frame per control step)."""
 
     def __init__(self, table: Any, lib: Any, n: int, dt: float, gen: torch.Generator, rng: np.random.Generator,
-                 hold: tuple[int, int] = (30, 300), loop: bool = False):
-        self.table, self.lib, self.dt, self.gen, self.rng, self.hold, self.loop = table, lib, dt, gen, rng, hold, loop
+                 hold: tuple[int, int] = (30, 300)):
+        self.table, self.lib, self.dt, self.gen, self.rng, self.hold = table, lib, dt, gen, rng, hold
         self.clip = torch.zeros(n, dtype=torch.long)
         self.end = torch.zeros(n, dtype=torch.long)
-        self.first = np.zeros(n, dtype=np.int64)
         self.frame = np.zeros(n, dtype=np.int64)
         self.left = np.zeros(n, dtype=np.int64)
 
@@ -52,15 +88,8 @@ class Sources:
         t = torch.from_numpy(ids)
         clips, ends = self.table.sample_latent_sources(len(ids), ENC_FRAMES, self.gen)
         self.clip[t], self.end[t] = clips, ends
-        self.first[ids] = np.maximum(ends.numpy() - (ENC_FRAMES - 1), 0)
-        self.frame[ids] = self.first[ids]
+        self.frame[ids] = np.maximum(ends.numpy() - (ENC_FRAMES - 1), 0)
         self.left[ids] = self.rng.integers(self.hold[0], self.hold[1], len(ids))
-
-    def _next(self) -> np.ndarray:
-        nxt = self.frame + 1
-        if self.loop:
-            nxt = np.where(nxt > self.end.numpy(), self.first, nxt)
-        return nxt
 
     def start_states(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Reference states (qpos, qvel) at each env's current teacher frame."""
@@ -70,25 +99,24 @@ class Sources:
     def targets(self) -> np.ndarray:
         """The clip pose (n, 28) one step ahead of each env's teacher frame (held at the clip's end)."""
         c = self.clip.numpy()
-        return self.lib.state(c, np.minimum(self._next() * self.dt, self.lib.durations[c])).dof_pos
+        return self.lib.state(c, np.minimum((self.frame + 1) * self.dt, self.lib.durations[c])).dof_pos
 
     def advance(self) -> np.ndarray:
         """One control step on; returns the envs whose window ran out (drawn again by the caller)."""
-        self.frame = self._next()
+        self.frame += 1
         self.left -= 1
         return np.flatnonzero(self.left <= 0)
 
 
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 300),
-           loop: bool = False, progress: Any = None) -> dict[str, float]:
+           progress: Any = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
-    source's reference state. An env with its own ankle feedback gets the clip's pose alone. Returns the fit's metrics (also logged with the first update)."""
+    source's reference state. Returns the fit's metrics (also logged with the first update)."""
     lib, n = env.motion_lib, env.num_envs
-    reflex = env.cfg.ankle_feedback_kp > 0
     rng = np.random.default_rng(trainer.cfg.seed + 2)
-    src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold, loop)
+    src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold)
     opt = torch.optim.Adam([*trainer.actor.parameters(), *trainer.encoder.parameters()], lr=lr)
     obs_all, clip_all, end_all, act_all = [], [], [], []
     metrics: dict[str, float] = {}
@@ -102,8 +130,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             z = trainer.encode_sources(src.clip, src.end)
         for _ in range(steps):
             obs = env.observe()["obs"]
-            pose = src.targets()
-            teacher = spec.pose_action(pose if reflex else balance_targets(pose, env.body_states, gains))
+            teacher = spec.pose_action(balance_targets(src.targets(), env.body_states, gains))
             if r == 0:
                 act = teacher
             else:

@@ -90,8 +90,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
     try:
         teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
                        teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd),
-                       hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]), loop=cfg.teacher_loop_window,
-                       progress=report)
+                       hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]), progress=report)
     finally:
         fit_env.close()
     # recorded beside the updates' counters (checkpoints, the exported controller's model card)
