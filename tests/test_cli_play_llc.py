@@ -119,7 +119,8 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     run = tmp_path / "teach"
     assert cli.main(["train-llc", "--motions", str(bundled_library), "--config", str(REPO / "pipelines" / "llc_tiny.toml"),
                      "--out", str(run), "--set", "max_updates=1", "--set", "actor_init=teacher", "--set", "teacher_rounds=2",
-                     "--set", "teacher_steps=6", "--set", "teacher_fit_steps=3", "--set", "update_normalizers=false"]) == 0
+                     "--set", "teacher_steps=6", "--set", "teacher_fit_steps=3", "--set", "update_normalizers=false",
+                     "--set", "snapshot_every=1"]) == 0
     _, meta = checkpoint.load(run, "llc")
     counters = meta["counters"]
     assert counters["fit_steps"] == 2 * 6 * 4 and counters["fit_seconds"] > 0  # rounds x steps x envs
@@ -131,3 +132,8 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     card = (pkg / "README.md").read_text()
     assert "fitted by DAgger to the balance teacher" in card and "2 rounds of 6 steps" in card
     assert "actor_init = teacher" in card and "update_normalizers = False" in card
+    assert "Updates 1," in card and "No PPO update" not in card
+    fit_only = tmp_path / "pkg0"  # the snapshot taken before the first update: the fit alone
+    assert cli.main(["play-llc", str(run / "checkpoints" / "policy_000000.pt"), "--out", str(tmp_path / "play0"),
+                     "--steps", "4", "--envs-per-clip", "1", "--no-video", "--export", str(fit_only)]) == 0
+    assert "No PPO update" in (fit_only / "README.md").read_text()

@@ -63,7 +63,7 @@ class TrainLLCConfig:
     teacher_rounds: int = field(4, "actor_init 'teacher': DAgger rounds (round 0 rolls out the teacher, later ones the actor)")
     teacher_steps: int = field(300, "actor_init 'teacher': control steps per round, in every env")
     teacher_fit_steps: int = field(1500, "actor_init 'teacher': minibatch steps of the fit after each round")
-    teacher_hold_steps: list[int] = field([30, 300], "actor_init 'teacher': an env runs each source window for U[lo, hi) "
+    teacher_hold_steps: list[int] = field([30, 60], "actor_init 'teacher': an env runs each source window for U[lo, hi) "
                                                      "control steps (from its first frame on along the clip, then its last "
                                                      "frame held) before it draws another")
     teacher_kp: float = field(6.0, "actor_init 'teacher': ankle target change (rad) per m of centre-of-mass offset from the soles")

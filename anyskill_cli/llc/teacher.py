@@ -14,9 +14,12 @@ out under the latents of its windows and label the states it visits with the tea
 there, so that it learns to recover from its own mistakes; each round refits actor and encoder
 on everything gathered so far. Each env follows a 2-s source window of a clip from the window's
 first frame to the clip's end, holding its last frame, and draws a new window (of any clip,
-without a reset) after U[30, 300) steps (`teacher_hold_steps`; 1-10 s): the switches between
-latents that a high-level policy makes, and latents held as long as play-llc holds them. (With
-1-3 s, the distilled squat latent held the squat for 3 s, then fell backwards.)
+without a reset) after U[30, 60) steps (`teacher_hold_steps`; 1-2 s): the switches between
+latents that a high-level policy makes. A latent then stands for its own window's motion, seen
+from its first frame on; with holds of 1-10 s most of its labels came from the rest of the clip
+and its held last frame, the controller has no phase to tell them apart, and 4-5 of 8 squat
+windows' latents tipped the character over when held from standing (1-2 of 8 with 1-2 s;
+docs/results/2026-12-18, session 14).
 PPO then refines the result with the adversarial (and tracking) reward.
 """
 
@@ -75,7 +78,7 @@ class Sources:
     teacher follows (the window's first frame when drawn, one frame per control step)."""
 
     def __init__(self, table: Any, lib: Any, n: int, dt: float, gen: torch.Generator, rng: np.random.Generator,
-                 hold: tuple[int, int] = (30, 300)):
+                 hold: tuple[int, int] = (30, 60)):
         self.table, self.lib, self.dt, self.gen, self.rng, self.hold = table, lib, dt, gen, rng, hold
         self.clip = torch.zeros(n, dtype=torch.long)
         self.end = torch.zeros(n, dtype=torch.long)
@@ -109,7 +112,7 @@ class Sources:
 
 
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
-           gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 300),
+           gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
            progress: Any = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new

@@ -248,6 +248,12 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
         fit = (f"\n- Before the first update, fitted by DAgger to the balance teacher (the clips' PD targets plus "
                f"ankle feedback; `anyskill_cli/llc/teacher.py`): {cfg.get('teacher_rounds')} rounds of "
                f"{cfg.get('teacher_steps')} steps in every env, {took}.")
+    if c.get("update", 1) == 0:
+        updates = "- No PPO update: the controller is the fit below, as it came out of it."
+    else:
+        updates = (f"- Updates {c.get('update', '?')}, control steps {c.get('steps', '?'):,}, "
+                   f"{float(c.get('seconds', 0)) / 3600:.2f} h of training\n  on a 2-core CPU (the time of the "
+                   "updates; resumed across sessions).")
     return f"""# Low-level controller `default`: model card
 
 The controller `--llc default` loads (train-hlc, play-llc, eval, crosscheck). Files: `policy.pt`
@@ -264,8 +270,7 @@ train-hlc's latent bank reads), this card. It is not resumable (no critic, discr
 |---|---|---|---|
 {clips}
 
-- Updates {c.get('update', '?')}, control steps {c.get('steps', '?'):,}, {float(c.get('seconds', 0)) / 3600:.2f} h of training
-  on a 2-core CPU (the time of the updates; resumed across sessions).{fit}
+{updates}{fit}
 - Settings: {settings}.
 - Command (the last session's; see the run's config.json for every setting):
   `{command.splitlines()[-1] if command else ''}`
