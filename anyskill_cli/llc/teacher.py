@@ -20,7 +20,8 @@ from its first frame on; with holds of 1-10 s most of its labels came from the r
 and its held last frame, the controller has no phase to tell them apart, and 4-5 of 8 squat
 windows' latents tipped the character over when held from standing (1-2 of 8 with 1-2 s;
 docs/results/2026-12-18, session 14).
-PPO then refines the result with the adversarial (and tracking) reward.
+PPO can then refine the result with the adversarial (and tracking) reward; at CPU scale 150-400
+updates did not improve it, and the shipped controller is the fit alone.
 """
 
 from __future__ import annotations
