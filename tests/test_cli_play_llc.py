@@ -135,5 +135,23 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     assert "Updates 1," in card and "No PPO update" not in card
     fit_only = tmp_path / "pkg0"  # the snapshot taken before the first update: the fit alone
     assert cli.main(["play-llc", str(run / "checkpoints" / "policy_000000.pt"), "--out", str(tmp_path / "play0"),
-                     "--steps", "4", "--envs-per-clip", "1", "--no-video", "--export", str(fit_only)]) == 0
-    assert "No PPO update" in (fit_only / "README.md").read_text()
+                     "--steps", "4", "--envs-per-clip", "1", "--no-video", "--latent", "track", "--export", str(fit_only)]) == 0
+    card0 = (fit_only / "README.md").read_text()
+    assert "No PPO update" in card0 and "teacher_fit_steps = 3" in card0 and "actor_lr_bounds" not in card0
+    assert "latents that follow each clip" in card0
+
+
+def test_track_latents_follow_the_clip_from_its_current_frame():
+    """'track': every `every` steps an env's latent becomes the window starting at the clip's
+    current frame (looped); a clip's envs switch at staggered steps; short clips clamp the end."""
+    from anyskill_cli.stages.play_llc import track_ends
+
+    ends = track_ends([100, 40], per=2, every=30, steps=130, frames=60)
+    assert ends.shape == (130, 4)
+    first = ends[:, 0]  # clip 0, env 0: switches at 0, 30, 60, ...
+    assert first[0] == first[29] == 59 and first[30] == first[59] == 89
+    assert first[60] == 99  # frame 60's window runs past the clip's end: clamped
+    assert first[100] == 99 and first[120] == 20 + 59  # step 120 is clip frame 20 (looped)
+    second = ends[:, 1]  # clip 0, env 1: first switch at step 15
+    assert second[0] == second[14] == 59 and second[15] == 59 + 15 and second[44] == 74 and second[45] == 99
+    assert set(ends[:, 2:].ravel().tolist()) == {39}  # a 40-frame clip has one window

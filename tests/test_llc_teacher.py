@@ -116,3 +116,20 @@ def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
         a = trainer.actor(trainer.obs_norm(obs).expand(2, -1), trainer.encode_sources(clips, ends))
     after = (a[0] - a[1]).abs().max()
     assert after > 0.1 and after > 3 * before, (before, after)  # arms up vs knees bent from the same state
+
+
+def test_going_on_along_a_clip_takes_the_window_that_starts_at_the_teachers_frame():
+    """teacher_continue_prob: an env that goes on keeps its clip and frame, and its latent's window
+    is the one starting at that frame (clamped to the clip's end); a held last frame cannot go on."""
+    from types import SimpleNamespace
+
+    table = SimpleNamespace(lengths=torch.tensor([100, 50]))
+    src = teacher.Sources(table, None, 3, 1 / 30, torch.Generator(), np.random.default_rng(0), hold=(30, 60))
+    src.clip[:] = torch.tensor([0, 1, 1])
+    src.frame[:] = [10, 20, 49]
+    src.end[:] = torch.tensor([5, 6, 7])
+    ids = np.array([0, 1])
+    src.go_on(ids)
+    assert src.end.tolist() == [69, 49, 7] and src.frame.tolist() == [10, 20, 49]
+    assert src.clip.tolist() == [0, 1, 1] and all(30 <= h < 60 for h in src.left[ids])
+    assert src.can_go_on(np.arange(3)).tolist() == [True, True, False]

@@ -66,6 +66,10 @@ class TrainLLCConfig:
     teacher_hold_steps: list[int] = field([30, 60], "actor_init 'teacher': an env runs each source window for U[lo, hi) "
                                                      "control steps (from its first frame on along the clip, then its last "
                                                      "frame held) before it draws another")
+    teacher_continue_prob: float = field(0.0, "actor_init 'teacher': the chance that an env whose hold ran out goes on "
+                                              "along the same clip, under the latent of the window that starts at its "
+                                              "current frame (as a high-level policy or `play-llc --latent track` "
+                                              "drives it), instead of drawing a new window")
     teacher_kp: float = field(6.0, "actor_init 'teacher': ankle target change (rad) per m of centre-of-mass offset from the soles")
     teacher_kd: float = field(1.0, "actor_init 'teacher': ankle target change (rad) per m/s of centre-of-mass velocity")
     # PPO
@@ -147,6 +151,7 @@ class TrainLLCConfig:
              "teacher_rounds >= 1, teacher_steps >= 1 and teacher_fit_steps >= 0")
         need(len(self.teacher_hold_steps) == 2 and 1 <= self.teacher_hold_steps[0] < self.teacher_hold_steps[1],
              "teacher_hold_steps must be [lo, hi] with 1 <= lo < hi")
+        need(0.0 <= self.teacher_continue_prob <= 1.0, "teacher_continue_prob must be in [0, 1]")
         need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")
         need(self.minibatch >= 1 and self.disc_minibatch >= 2, "minibatch >= 1 and disc_minibatch >= 2")
         need(self.disc_grad_penalty_every >= 1, "disc_grad_penalty_every must be at least 1 (every minibatch)")

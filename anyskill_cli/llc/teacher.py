@@ -105,6 +105,21 @@ class Sources:
         c = self.clip.numpy()
         return self.lib.state(c, np.minimum((self.frame + 1) * self.dt, self.lib.durations[c])).dof_pos
 
+    def go_on(self, ids: np.ndarray) -> None:
+        """Continue along the same clip from the current teacher frame, under the latent of the window
+        that starts there (its end clamped to the clip's last frame), for a new hold."""
+        if len(ids) == 0:
+            return
+        t = torch.from_numpy(ids)
+        last = self.table.lengths[self.clip[t]] - 1
+        self.end[t] = torch.minimum(torch.from_numpy(self.frame[ids]) + (ENC_FRAMES - 1), last)
+        self.left[ids] = self.rng.integers(self.hold[0], self.hold[1], len(ids))
+
+    def can_go_on(self, ids: np.ndarray) -> np.ndarray:
+        """Whether each env's teacher frame is still inside its clip (not holding the last frame)."""
+        last = self.table.lengths[self.clip[torch.from_numpy(ids)]].numpy() - 1
+        return self.frame[ids] < last
+
     def advance(self) -> np.ndarray:
         """One control step on; returns the envs whose window ran out (drawn again by the caller)."""
         self.frame += 1
@@ -114,7 +129,7 @@ class Sources:
 
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
-           progress: Any = None) -> dict[str, float]:
+           continue_prob: float = 0.0, progress: Any = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. Returns the fit's metrics (also logged with the first update)."""
@@ -149,8 +164,13 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             _, _, _, info = env.step(act)
             fell = np.flatnonzero(info["fallen"])
             falls += len(fell)
-            redraw = np.union1d(src.advance(), fell)
+            expired = np.setdiff1d(src.advance(), fell)
+            go_on = expired[(rng.random(len(expired)) < continue_prob) & src.can_go_on(expired)] if continue_prob > 0 \
+                else expired[:0]
+            src.go_on(go_on)
+            redraw = np.union1d(np.setdiff1d(expired, go_on), fell)
             src.draw(redraw)
+            redraw = np.union1d(redraw, go_on)
             if len(redraw):
                 with torch.no_grad():
                     t = torch.from_numpy(redraw)

@@ -3,7 +3,11 @@
 For clip k: z_k = normalise(mean of E(every 2-s window of clip k)) (or, with `latent = "middle"`,
 E(its middle window)); `envs_per_clip` envs start from the standing pose and act
 deterministically with z_k held (`eval.rollout`). With `latent = "spread"` each of those envs holds
-the encoding of a different window, evenly spread over the clip. Every `stride`
+the encoding of a different window, evenly spread over the clip. With `latent = "track"` the latent
+follows the clip instead, as a high-level policy would drive it: every `track_every` steps it is
+set to the encoding of the window that starts at the clip's current frame (the clip looped from
+its first frame at step 0; a clip's envs switch at staggered steps), which is what a latent stands
+for in the teacher fit (the window's motion from its first frame). Every `stride`
 steps, once an env has 60 frames of its own motion, its window is encoded and matched to the
 nearest demo window encoding (`llc.evaluation.Retrieval`). Falls are the env's own rule, hand
 speed compares the rollouts' motion with the clip's, and `eval.fidelity` measures how closely they
@@ -41,7 +45,10 @@ class PlayLLCConfig:
                                 "'middle' (the encoding of its middle window: a clip that starts and ends at rest, "
                                 "as a raise of the arms, has a mean latent close to rest) or 'spread' (each of a "
                                 "clip's envs a different window, evenly spread over the clip, the middle one first: "
-                                "deterministic rollouts under one latent are nearly one rollout)")
+                                "deterministic rollouts under one latent are nearly one rollout) or 'track' (the "
+                                "latent follows the clip: every --track-every steps the encoding of the window that "
+                                "starts at the clip's current frame, the clip looped: how a high-level policy drives it)")
+    track_every: int = field(30, "with --latent track: steps between latent switches (30: 1 s)")
     export: str = field("", "also write the controller as a package to this folder: actor, encoder and normalisers "
                             "(policy.pt/json), its motion library (motions/) and a model card (README.md) with this "
                             "play's metrics (the shipped controller that `--llc default` loads is one, in anyskill_cli/data/)")
@@ -113,9 +120,10 @@ def write_sheet(lib: Any, references: list[Any], rollouts: Any, dt: float, path:
     return render_sheet(rows, 1.0 / dt, path, frames=8, size=200, labels=labels)
 
 
-LATENTS = ("mean", "middle", "spread")
-LATENT_WORDS = {"mean": "each clip's mean latent", "middle": "each clip's middle-window latent",
-                "spread": "the latents of windows spread over each clip, one per rollout"}
+LATENTS = ("mean", "middle", "spread", "track")
+LATENT_WORDS = {"mean": "each clip's mean latent held", "middle": "each clip's middle-window latent held",
+                "spread": "the latents of windows spread over each clip, one per rollout, held",
+                "track": "latents that follow each clip, switched every second to the window starting at its current frame"}
 
 
 def spread_positions(per: int) -> list[float]:
@@ -137,9 +145,43 @@ def env_latents(encodings: list[Any], latent: str, per: int) -> Any:
     return torch.cat([e[[round(f * (len(e) - 1)) for f in spread_positions(per)]] for e in encodings])
 
 
+def track_ends(lengths: list[int], per: int, every: int, steps: int, frames: int) -> Any:
+    """(steps, K * per) window ends for `latent = "track"`, clip by clip: env j of clip k (n frames)
+    last switched at step t0 = t - (t + j * every // per) % every (0 before its first switch), to the
+    `frames`-frame window that starts at clip frame t0 mod n (its end clamped to the clip's last frame)."""
+    import numpy as np
+
+    t = np.arange(steps)[:, None]
+    out = []
+    for n in lengths:
+        offset = (np.arange(per) * every) // per
+        t0 = np.maximum(t - (t + offset[None, :]) % every, 0)
+        out.append(np.minimum(t0 % n + frames - 1, n - 1))
+    return np.concatenate(out, axis=1)
+
+
+def tracking_policy(policy: Any, table: Any, per: int, every: int, steps: int) -> Any:
+    """Act(t, obs) for `latent = "track"`: each env's latent at step t from `track_ends`."""
+    import torch
+
+    from anyskill_cli.envs.interface import ENC_FRAMES
+
+    lengths = [int(n) for n in table.lengths]
+    ends = torch.from_numpy(track_ends(lengths, per, every, steps, ENC_FRAMES))
+    clips = torch.arange(len(lengths)).repeat_interleave(per)
+    with torch.no_grad():  # every window a clip can give, once: (sum of lengths, Z)
+        bank = torch.cat([policy.encode(table.windows(torch.full((n,), k), torch.arange(n), ENC_FRAMES))
+                          for k, n in enumerate(lengths)])
+    first = torch.tensor([0, *lengths[:-1]]).cumsum(0)
+    rows = first[clips][None, :] + ends  # (steps, N) rows of the bank
+    return lambda t, obs: policy.act(obs["obs"], bank[rows[min(t, steps - 1)]])
+
+
 def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     if cfg.latent not in LATENTS:
         raise AnyskillError(f"--latent {cfg.latent!r}: use {', '.join(LATENTS)}")
+    if cfg.track_every < 1:
+        raise AnyskillError(f"--track-every {cfg.track_every}: use a whole number of steps >= 1")
     import numpy as np
     import torch
 
@@ -165,7 +207,8 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     table = build_demo_table(lib, float(env.control_dt))
     retrieval = Retrieval(clip_encodings(policy, table, cfg.stride))
     env_clip = torch.arange(k_clips).repeat_interleave(per)
-    z = env_latents(retrieval.encodings, cfg.latent, per)
+    act = (tracking_policy(policy, table, per, cfg.track_every, cfg.steps) if cfg.latent == "track"
+           else latent_policy(policy, env_latents(retrieval.encodings, cfg.latent, per)))
 
     def encode(t: int, obs: dict, info: dict) -> None:
         if (t + 1) % cfg.stride == 0 and t + 1 >= ENC_FRAMES:
@@ -173,7 +216,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
 
     try:
         with Progress(cfg.steps, "play-llc", "steps") as bar:
-            traj = rollout(env, latent_policy(policy, z), cfg.steps, on_step=encode, progress=bar)
+            traj = rollout(env, act, cfg.steps, on_step=encode, progress=bar)
     finally:
         env.close()
 
@@ -238,9 +281,12 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
     command = (run_dir / "command.txt").read_text().strip() if run_dir and (run_dir / "command.txt").is_file() else "(not recorded)"
     clips = "\n".join(f"| {n} | {lib.entries[k].get('primary', '')} | {float(lib.durations[k]):.1f} s "
                        f"| {float(lib.weights[k]):.3f} |" for k, n in enumerate(lib.names))
-    settings = ", ".join(f"{k} = {cfg[k]}" for k in ("num_envs", "horizon", "lr", "actor_lr_bounds", "track_reward_weight",
-                                                     "ref_start_latent", "disc_loss", "log_std", "actor_init",
-                                                     "update_normalizers", "actor_warmup_updates") if k in cfg)
+    fit_only = c.get("update", 1) == 0
+    keys = (("num_envs", "log_std", "actor_init", "teacher_rounds", "teacher_steps", "teacher_fit_steps",
+             "teacher_hold_steps", "teacher_continue_prob", "imitate_lr") if fit_only else
+            ("num_envs", "horizon", "lr", "actor_lr_bounds", "track_reward_weight", "ref_start_latent", "disc_loss",
+             "log_std", "actor_init", "update_normalizers", "actor_warmup_updates"))
+    settings = ", ".join(f"{k} = {cfg[k]}" for k in keys if k in cfg)
     fit = ""
     if cfg.get("actor_init") == "teacher":
         took = (f"{c['fit_steps']:,} control steps and {float(c['fit_seconds']) / 3600:.2f} h" if "fit_seconds" in c
@@ -248,7 +294,7 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
         fit = (f"\n- Before the first update, fitted by DAgger to the balance teacher (the clips' PD targets plus "
                f"ankle feedback; `anyskill_cli/llc/teacher.py`): {cfg.get('teacher_rounds')} rounds of "
                f"{cfg.get('teacher_steps')} steps in every env, {took}.")
-    if c.get("update", 1) == 0:
+    if fit_only:
         updates = "- No PPO update: the controller is the fit below, as it came out of it."
     else:
         updates = (f"- Updates {c.get('update', '?')}, control steps {c.get('steps', '?'):,}, "
@@ -275,7 +321,7 @@ train-hlc's latent bank reads), this card. It is not resumable (no critic, discr
 - Command (the last session's; see the run's config.json for every setting):
   `{command.splitlines()[-1] if command else ''}`
 
-## Measured by play-llc (deterministic actions, standing starts, {LATENT_WORDS[latent]} held)
+## Measured by play-llc (deterministic actions, standing starts, {LATENT_WORDS[latent]})
 
 ```
 {result.summary()}

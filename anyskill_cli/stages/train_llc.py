@@ -90,7 +90,8 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
     try:
         teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
                        teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd),
-                       hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]), progress=report)
+                       hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
+                       continue_prob=cfg.teacher_continue_prob, progress=report)
     finally:
         fit_env.close()
     # recorded beside the updates' counters (checkpoints, the exported controller's model card)
