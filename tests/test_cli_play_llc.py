@@ -143,15 +143,27 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
 
 def test_track_latents_follow_the_clip_from_its_current_frame():
     """'track': every `every` steps an env's latent becomes the window starting at the clip's
-    current frame (looped); a clip's envs switch at staggered steps; short clips clamp the end."""
+    current frame (looped); a clip's envs switch at staggered steps; near the end the window runs
+    past the clip (its last frame held)."""
     from anyskill_cli.stages.play_llc import track_ends
 
     ends = track_ends([100, 40], per=2, every=30, steps=130, frames=60)
     assert ends.shape == (130, 4)
     first = ends[:, 0]  # clip 0, env 0: switches at 0, 30, 60, ...
     assert first[0] == first[29] == 59 and first[30] == first[59] == 89
-    assert first[60] == 99  # frame 60's window runs past the clip's end: clamped
-    assert first[100] == 99 and first[120] == 20 + 59  # step 120 is clip frame 20 (looped)
+    assert first[60] == 119 and first[100] == 90 + 59  # past the clip's end: the last frame held
+    assert first[120] == 20 + 59  # step 120 is clip frame 20 (looped)
     second = ends[:, 1]  # clip 0, env 1: first switch at step 15
-    assert second[0] == second[14] == 59 and second[15] == 59 + 15 and second[44] == 74 and second[45] == 99
-    assert set(ends[:, 2:].ravel().tolist()) == {39}  # a 40-frame clip has one window
+    assert second[0] == second[14] == 59 and second[15] == 59 + 15 and second[45] == 59 + 45
+    assert ends[45, 2] == 30 + 59 and ends[65, 2] == 60 % 40 + 59  # the 40-frame clip loops too
+
+
+def test_windows_past_a_clips_end_hold_its_last_frame():
+    """The windows that tracking and the fit's going on use near a clip's end."""
+    import torch
+
+    from anyskill_cli.llc.buffers import DemoTable
+
+    table = DemoTable([torch.arange(10.0)[:, None]], torch.ones(1))
+    w = table.windows(torch.tensor([0]), torch.tensor([12]), 5)[0, :, 0]
+    assert w.tolist() == [8.0, 9.0, 9.0, 9.0, 9.0]

@@ -120,7 +120,8 @@ def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
 
 def test_going_on_along_a_clip_takes_the_window_that_starts_at_the_teachers_frame():
     """teacher_continue_prob: an env that goes on keeps its clip and frame, and its latent's window
-    is the one starting at that frame (clamped to the clip's end); a held last frame cannot go on."""
+    is the one starting at that frame (past the clip's end: its last frame held); a held last frame
+    cannot go on."""
     from types import SimpleNamespace
 
     table = SimpleNamespace(lengths=torch.tensor([100, 50]))
@@ -130,6 +131,6 @@ def test_going_on_along_a_clip_takes_the_window_that_starts_at_the_teachers_fram
     src.end[:] = torch.tensor([5, 6, 7])
     ids = np.array([0, 1])
     src.go_on(ids)
-    assert src.end.tolist() == [69, 49, 7] and src.frame.tolist() == [10, 20, 49]
+    assert src.end.tolist() == [69, 79, 7] and src.frame.tolist() == [10, 20, 49]
     assert src.clip.tolist() == [0, 1, 1] and all(30 <= h < 60 for h in src.left[ids])
     assert src.can_go_on(np.arange(3)).tolist() == [True, True, False]

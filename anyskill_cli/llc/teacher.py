@@ -107,12 +107,12 @@ class Sources:
 
     def go_on(self, ids: np.ndarray) -> None:
         """Continue along the same clip from the current teacher frame, under the latent of the window
-        that starts there (its end clamped to the clip's last frame), for a new hold."""
+        that starts there, for a new hold. Near the clip's end that window runs past it and holds
+        the last frame (`DemoTable.windows` repeats it), as the teacher does."""
         if len(ids) == 0:
             return
         t = torch.from_numpy(ids)
-        last = self.table.lengths[self.clip[t]] - 1
-        self.end[t] = torch.minimum(torch.from_numpy(self.frame[ids]) + (ENC_FRAMES - 1), last)
+        self.end[t] = torch.from_numpy(self.frame[ids]) + (ENC_FRAMES - 1)
         self.left[ids] = self.rng.integers(self.hold[0], self.hold[1], len(ids))
 
     def can_go_on(self, ids: np.ndarray) -> np.ndarray:

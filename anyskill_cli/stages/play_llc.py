@@ -148,7 +148,8 @@ def env_latents(encodings: list[Any], latent: str, per: int) -> Any:
 def track_ends(lengths: list[int], per: int, every: int, steps: int, frames: int) -> Any:
     """(steps, K * per) window ends for `latent = "track"`, clip by clip: env j of clip k (n frames)
     last switched at step t0 = t - (t + j * every // per) % every (0 before its first switch), to the
-    `frames`-frame window that starts at clip frame t0 mod n (its end clamped to the clip's last frame)."""
+    `frames`-frame window that starts at clip frame t0 mod n (near the clip's end it runs past it:
+    `DemoTable.windows` holds the last frame, as the teacher fit does)."""
     import numpy as np
 
     t = np.arange(steps)[:, None]
@@ -156,7 +157,7 @@ def track_ends(lengths: list[int], per: int, every: int, steps: int, frames: int
     for n in lengths:
         offset = (np.arange(per) * every) // per
         t0 = np.maximum(t - (t + offset[None, :]) % every, 0)
-        out.append(np.minimum(t0 % n + frames - 1, n - 1))
+        out.append(t0 % n + frames - 1)
     return np.concatenate(out, axis=1)
 
 
@@ -169,10 +170,10 @@ def tracking_policy(policy: Any, table: Any, per: int, every: int, steps: int) -
     lengths = [int(n) for n in table.lengths]
     ends = torch.from_numpy(track_ends(lengths, per, every, steps, ENC_FRAMES))
     clips = torch.arange(len(lengths)).repeat_interleave(per)
-    with torch.no_grad():  # every window a clip can give, once: (sum of lengths, Z)
-        bank = torch.cat([policy.encode(table.windows(torch.full((n,), k), torch.arange(n), ENC_FRAMES))
-                          for k, n in enumerate(lengths)])
-    first = torch.tensor([0, *lengths[:-1]]).cumsum(0)
+    with torch.no_grad():  # every window a clip can give (ends 0 .. n + frames - 2), once
+        bank = torch.cat([policy.encode(table.windows(torch.full((n + ENC_FRAMES - 1,), k), torch.arange(n + ENC_FRAMES - 1),
+                                                      ENC_FRAMES)) for k, n in enumerate(lengths)])
+    first = torch.tensor([0, *[n + ENC_FRAMES - 1 for n in lengths[:-1]]]).cumsum(0)
     rows = first[clips][None, :] + ends  # (steps, N) rows of the bank
     return lambda t, obs: policy.act(obs["obs"], bank[rows[min(t, steps - 1)]])
 
