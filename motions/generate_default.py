@@ -64,45 +64,71 @@ def idle(t: float) -> dict:
 
 
 WALK_PERIOD = 1.1  # s per stride (two steps)
+WALK_STANCE = 0.6  # share of the stride a foot is planted: 10% double support at each step
+WALK_HALF_STEP = 26.0  # cm: the planted ankle goes from this far in front of the hip to this far behind
+WALK_LIFT = 9.0  # cm: the swinging foot's highest lift above the floor
+WALK_SPEED = 2 * WALK_HALF_STEP / (WALK_STANCE * WALK_PERIOD)  # cm/s: the planted foot's speed back
+WALK_LEG = 0.997 * (THIGH + SHIN)  # hip-to-ankle distance of the straightest leg (knee bent 9 degrees)
 
 
-def _walk_leg(p: float) -> tuple[float, float]:
-    """Hip flexion and knee bend (degrees) of a leg at phase p: swing while cos p > 0."""
-    flex = 22 * math.sin(p)
-    knee = 55 * max(0.0, math.cos(p)) ** 2 + 4
-    return flex, knee
+def _walk_ankle(u: float) -> tuple[float, float, bool]:
+    """Ankle forward offset from the hip (cm), lift above its planted height (cm) and whether the
+    foot is planted, at phase u in [0, 1) of its stride (planted first)."""
+    u %= 1.0
+    if u < WALK_STANCE:  # planted: moves back at the walking speed, so it stays still on the floor
+        return WALK_HALF_STEP * (1 - 2 * u / WALK_STANCE), 0.0, True
+    s = (u - WALK_STANCE) / (1 - WALK_STANCE)  # swing: a cubic from behind to in front whose speed
+    # at both ends is the planted foot's (it leaves and meets the floor without sliding)
+    m = -2 * WALK_HALF_STEP * (1 - WALK_STANCE) / WALK_STANCE  # d(offset)/ds of a planted foot
+    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+    x = -WALK_HALF_STEP * h00 + m * h10 + WALK_HALF_STEP * h01 + m * h11
+    return x, WALK_LIFT * math.sin(math.pi * s), False  # lifted at once: no dragging toe
 
 
-def _walk_root(t: float) -> tuple[float, float]:
-    """Root height and forward position that keep the stance foot still on the floor."""
-    def stance(ph: float) -> float:
-        return ph if math.cos(ph) <= 0 else ph + math.pi
+def _leg_ik(x: float, y: float) -> tuple[float, float]:
+    """Hip flexion and knee bend (degrees) that put the ankle at (forward x, up y) from the hip."""
+    d = min(math.hypot(x, y), 0.999 * (THIGH + SHIN))
+    knee = math.pi - math.acos((THIGH**2 + SHIN**2 - d * d) / (2 * THIGH * SHIN))
+    thigh = math.acos((THIGH**2 + d * d - SHIN**2) / (2 * THIGH * d))  # between thigh and hip-ankle line
+    return math.degrees(math.atan2(x, -y) + thigh), math.degrees(knee)
 
-    steps = max(1, int(t * 600))
-    dt = t / steps
-    z = 0.0
-    for k in range(steps):  # forward speed = how fast the stance foot moves back relative to the hip
-        ph = stance(2 * math.pi * (k + 0.5) * dt / WALK_PERIOD)
-        f0 = leg(*_walk_leg(ph))[0]
-        f1 = leg(*_walk_leg(ph + 2 * math.pi * dt / WALK_PERIOD))[0]
-        z += max(0.0, f0 - f1)
-    fwd, up = leg(*_walk_leg(stance(2 * math.pi * t / WALK_PERIOD)))
-    return ANKLE_H - up, z
+
+def _walk_reach(u: float) -> float:
+    """The highest the hips can be at stride phase u: every planted ankle on the floor, the swinging
+    one at its lift."""
+    return min(math.sqrt(WALK_LEG**2 - x * x) + lift for x, lift, _ in (_walk_ankle(u), _walk_ankle(u + 0.5)))
+
+
+def _walk_bob(u: float) -> float:
+    """The hips' rise and fall (cm): two per stride, lowest in the middle of each double support."""
+    return -WALK_BOB * math.cos(4 * math.pi * (u - (1 - WALK_STANCE) / 4))
+
+
+WALK_BOB = 2.0  # cm: half the hips' rise and fall (about 2.6 m/s^2 at the top and bottom)
+_WALK_BOB_OFFSET = min(_walk_reach(k / 600) - _walk_bob(k / 600) for k in range(600))
+
+
+def _walk_height(t: float) -> float:
+    """Hips height: a smooth rise and fall, as high as it can be while every leg reaches its ankle."""
+    return _walk_bob(t / WALK_PERIOD) + _WALK_BOB_OFFSET + ANKLE_H
 
 
 def walk(t: float) -> dict:
+    """A walk at constant speed: planted feet still (they move back under the hips at the speed the
+    hips move forward), swinging feet lifted clear and set down without sliding, 10% double support."""
     ph = 2 * math.pi * t / WALK_PERIOD
-    height, forward = _walk_root(t)
-    out = {"Hips": (0, 0, 4 * math.sin(ph)), "pos": (0, height, forward)}
-    for side, sign in (("Left", 1), ("Right", -1)):
-        p = ph if sign > 0 else ph + math.pi
-        flex, knee = _walk_leg(p)
+    height = _walk_height(t)
+    out = {"Hips": (0, 0, 4 * math.sin(ph)), "pos": (0, height, WALK_SPEED * t)}
+    for side, sign, shift in (("Left", 1, 0.0), ("Right", -1, 0.5)):
+        x, lift, down = _walk_ankle(t / WALK_PERIOD + shift)
+        flex, knee = _leg_ik(x, -(height - ANKLE_H - lift))
+        toes = 0.0 if down else 10 * math.sin(math.pi * (((t / WALK_PERIOD + shift) % 1.0) - WALK_STANCE) / (1 - WALK_STANCE))
         out[f"{side}UpLeg"] = (0, -flex, 0)
         out[f"{side}Leg"] = (0, knee, 0)
-        swing = max(0.0, math.cos(p))
-        out[f"{side}Foot"] = (0, flex - knee + 10 * swing, 0)  # flat in stance, toes up in swing
-        out[f"{side}Arm"] = (sign * 7, 18 * math.sin(p), 0)
-        out[f"{side}ForeArm"] = (0, -20 - 8 * max(0.0, -math.sin(p)), 0)
+        out[f"{side}Foot"] = (0, flex - knee + toes, 0)  # flat when planted, toes up in the swing
+        arm = 2 * math.pi * (t / WALK_PERIOD + shift)  # arms swing against the legs
+        out[f"{side}Arm"] = (sign * 7, -18 * math.cos(arm), 0)
+        out[f"{side}ForeArm"] = (0, -20 - 8 * max(0.0, math.cos(arm)), 0)
     out["Spine"] = (0, 3, -3 * math.sin(ph))
     return out
 

@@ -28,3 +28,16 @@ def test_planted_feet_are_flat(bundled_library):
             tilt = np.degrees(np.arccos(np.clip(rot[planted, foot, 2, 2], -1.0, 1.0)))
             # (a jump's take-off and landing frames stand on the toes)
             assert planted.any() and np.percentile(tilt, 90) < 3.0, (path.name, k, tilt)
+
+
+def test_the_walk_moves_like_a_walk(bundled_library):
+    """Planted feet stay put and the hips move smoothly: the generator's walk once dragged its
+    swinging feet along the floor (1.1 m/s of foot sliding) and stopped the hips at every step."""
+    from anyskill_cli.eval.metrics import clip_motion_metrics
+
+    walk = clip_motion_metrics(bundled_library / "clips" / "walk.npz")
+    assert walk["foot_skating_mps"] < 0.15 and walk["mean_jerk_mps3"] < 100.0, walk
+    clip = load_clip(bundled_library / "clips" / "walk.npz")
+    speed = np.linalg.norm(np.diff(clip.body_pos[:, 0, :2], axis=0), axis=-1) * clip.fps
+    assert 0.6 < speed.mean() < 1.2 and speed.min() > 0.5 * speed.mean()  # a steady pace, no stops
+    assert clip.contacts.any(axis=1).all() and clip.contacts.all(axis=1).mean() > 0.1  # never airborne; double support
