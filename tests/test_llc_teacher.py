@@ -134,3 +134,14 @@ def test_going_on_along_a_clip_takes_the_window_that_starts_at_the_teachers_fram
     assert src.end.tolist() == [69, 79, 7] and src.frame.tolist() == [10, 20, 49]
     assert src.clip.tolist() == [0, 1, 1] and all(30 <= h < 60 for h in src.left[ids])
     assert src.can_go_on(np.arange(3)).tolist() == [True, True, False]
+
+
+def test_height_feedback_straightens_the_legs_of_a_body_that_sinks_below_the_clip():
+    """teacher_kh: leg pitch targets scale toward straight by 1 - kh x (pelvis below the clip's);
+    a pelvis at or above the clip's keeps the clip's targets; no other joint moves."""
+    dof = np.full((3, spec.NUM_DOFS), 0.8)
+    out = teacher.height_targets(dof, np.array([0.30, 0.40, 0.50]), np.array([0.40, 0.40, 0.40]), kh=5.0)
+    legs = teacher.LEG_PITCH
+    assert np.allclose(out[0, legs], 0.8 * 0.5) and np.allclose(out[1:, legs], 0.8)
+    others = [i for i in range(spec.NUM_DOFS) if i not in legs]
+    assert np.allclose(out[:, others], 0.8) and np.allclose(teacher.height_targets(dof, out[:, 0], dof[:, 0] + 1, 0.0), dof)

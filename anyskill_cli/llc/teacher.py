@@ -41,10 +41,27 @@ ANKLE_ROLL = [spec.DOF_NAMES.index(f"{s}_ankle_x") for s in ("right", "left")]
 SOLE_CONTACT_M = 0.03  # a foot whose lowest point is below this supports the body
 
 
+LEG_PITCH = [spec.DOF_NAMES.index(f"{s}_{j}") for s in ("right", "left") for j in ("hip_y", "knee_y", "ankle_y")]
+
+
 @dataclass
 class BalanceGains:
     kp: float = 6.0  # rad of ankle target per m of centre-of-mass offset
     kd: float = 1.0  # rad per m/s of centre-of-mass velocity
+    kh: float = 0.0  # per m of pelvis height below the clip's: the legs' pitch targets scaled toward straight
+
+
+def height_targets(dof: np.ndarray, pelvis: np.ndarray, ref_pelvis: np.ndarray, kh: float) -> np.ndarray:
+    """PD targets (n, 28) with the legs' pitch angles (hips, knees, ankles) scaled by
+    1 - kh * (how far the pelvis is below the clip's, m; 0 when it is not), so a body that sinks
+    under gravity further than the clip straightens its legs toward standing. One-sided: a pelvis
+    above the clip's (a squat begun from standing) is left to the clip's targets, which bring it
+    down at the clip's pace (bending further there tipped 4-5 of 8 squat windows over)."""
+    out = dof.copy()
+    if kh:
+        below = np.maximum(np.asarray(ref_pelvis) - np.asarray(pelvis), 0.0)
+        out[:, LEG_PITCH] *= np.clip(1.0 - kh * below, 0.0, 1.0)[:, None]
+    return out
 
 
 def balance_targets(dof: np.ndarray, st: BodyState, gains: BalanceGains) -> np.ndarray:
@@ -100,10 +117,12 @@ class Sources:
         c = self.clip[torch.from_numpy(ids)].numpy()
         return qpos_qvel_from_state(self.lib.state(c, np.minimum(self.frame[ids] * self.dt, self.lib.durations[c])))
 
-    def targets(self) -> np.ndarray:
-        """The clip pose (n, 28) one step ahead of each env's teacher frame (held at the clip's end)."""
+    def targets(self) -> tuple[np.ndarray, np.ndarray]:
+        """The clip pose (n, 28) and pelvis height (n,) one step ahead of each env's teacher frame
+        (held at the clip's end)."""
         c = self.clip.numpy()
-        return self.lib.state(c, np.minimum((self.frame + 1) * self.dt, self.lib.durations[c])).dof_pos
+        st = self.lib.state(c, np.minimum((self.frame + 1) * self.dt, self.lib.durations[c]))
+        return st.dof_pos, st.root_pos[:, 2]
 
     def go_on(self, ids: np.ndarray) -> None:
         """Continue along the same clip from the current teacher frame, under the latent of the window
@@ -149,7 +168,10 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             z = trainer.encode_sources(src.clip, src.end)
         for _ in range(steps):
             obs = env.observe()["obs"]
-            teacher = spec.pose_action(balance_targets(src.targets(), env.body_states, gains))
+            pose, ref_pelvis = src.targets()
+            st = env.body_states
+            pose = height_targets(pose, st.body_pos[:, 0, 2], ref_pelvis, gains.kh)
+            teacher = spec.pose_action(balance_targets(pose, st, gains))
             if r == 0:
                 act = teacher
             else:

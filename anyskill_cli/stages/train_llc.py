@@ -89,7 +89,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
     t0 = time.perf_counter()
     try:
         teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
-                       teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd),
+                       teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh),
                        hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
                        continue_prob=cfg.teacher_continue_prob, progress=report)
     finally:
