@@ -138,7 +138,7 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
                      "--steps", "4", "--envs-per-clip", "1", "--no-video", "--latent", "track", "--export", str(fit_only)]) == 0
     card0 = (fit_only / "README.md").read_text()
     assert "No PPO update" in card0 and "teacher_fit_steps = 3" in card0 and "actor_lr_bounds" not in card0
-    assert "latents that follow each clip" in card0
+    assert "latents that follow each clip, switched every 5 steps" in card0
 
 
 def test_track_latents_follow_the_clip_from_its_current_frame():

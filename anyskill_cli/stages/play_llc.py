@@ -4,8 +4,8 @@ For clip k: z_k = normalise(mean of E(every 2-s window of clip k)) (or, with `la
 E(its middle window)); `envs_per_clip` envs start from the standing pose and act
 deterministically with z_k held (`eval.rollout`). With `latent = "spread"` each of those envs holds
 the encoding of a different window, evenly spread over the clip. With `latent = "track"` the latent
-follows the clip instead, as a high-level policy would drive it: every `track_every` steps it is
-set to the encoding of the window that starts at the clip's current frame (the clip looped from
+follows the clip instead, as a high-level policy would drive it: every `track_every` steps (5: the
+high-level policy's cadence) it is set to the encoding of the window that starts at the clip's current frame (the clip looped from
 its first frame at step 0; a clip's envs switch at staggered steps), which is what a latent stands
 for in the teacher fit (the window's motion from its first frame). Every `stride`
 steps, once an env has 60 frames of its own motion, its window is encoded and matched to the
@@ -48,7 +48,7 @@ class PlayLLCConfig:
                                 "deterministic rollouts under one latent are nearly one rollout) or 'track' (the "
                                 "latent follows the clip: every --track-every steps the encoding of the window that "
                                 "starts at the clip's current frame, the clip looped: how a high-level policy drives it)")
-    track_every: int = field(30, "with --latent track: steps between latent switches (30: 1 s)")
+    track_every: int = field(5, "with --latent track: steps between latent switches (5: the high-level policy's 6 Hz)")
     export: str = field("", "also write the controller as a package to this folder: actor, encoder and normalisers "
                             "(policy.pt/json), its motion library (motions/) and a model card (README.md) with this "
                             "play's metrics (the shipped controller that `--llc default` loads is one, in anyskill_cli/data/)")
@@ -123,7 +123,7 @@ def write_sheet(lib: Any, references: list[Any], rollouts: Any, dt: float, path:
 LATENTS = ("mean", "middle", "spread", "track")
 LATENT_WORDS = {"mean": "each clip's mean latent held", "middle": "each clip's middle-window latent held",
                 "spread": "the latents of windows spread over each clip, one per rollout, held",
-                "track": "latents that follow each clip, switched every second to the window starting at its current frame"}
+                "track": "latents that follow each clip, switched every {every} steps to the window starting at its current frame"}
 
 
 def spread_positions(per: int) -> list[float]:
@@ -322,7 +322,7 @@ train-hlc's latent bank reads), this card. It is not resumable (no critic, discr
 - Command (the last session's; see the run's config.json for every setting):
   `{command.splitlines()[-1] if command else ''}`
 
-## Measured by play-llc (deterministic actions, standing starts, {LATENT_WORDS[latent]})
+## Measured by play-llc (deterministic actions, standing starts, {LATENT_WORDS[latent].format(every=result.info["config"]["track_every"])})
 
 ```
 {result.summary()}
