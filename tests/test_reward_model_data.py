@@ -110,8 +110,11 @@ def test_clip_frames_carry_their_source_and_category(tmp_path, bundled_library):
     frames = list(dataset.iter_frames(out))
     assert frames and all("@" in f.source for f in frames)
     walk = [f for f in frames if "/walk@" in f.source]
-    for f in walk:
-        assert any("walk" in c for c in f.captions)
+    others = [f for f in frames if "/walk@" not in f.source]
+    # The clip's category is named in half the captions that name a body part too (compose), so
+    # not necessarily in each frame's few: across the walk frames, and never elsewhere.
+    assert walk and any("walk" in c for f in walk for c in f.captions)
+    assert not any("walk" in c for f in others for c in f.captions)
 
 
 def test_missing_dataset_folder_is_a_one_line_error(tmp_path):
