@@ -1,4 +1,4 @@
-"""Session 15 probe: the shipped controller drives the squat under --latent track to step T, then the balance teacher (the clip's last frame held, height and ankle feedback, plus HIP rad/m of hip pitch per m of centre-of-mass offset ahead of the soles) takes over the squat envs.
+"""Session 15 probe: the shipped controller drives the squat under --latent track to step T, then the balance teacher (the clip from frame T + 1 on, at its own pace, height and ankle feedback, plus HIP rad/m of hip pitch per m of centre-of-mass offset ahead of the soles) takes over the squat envs.
     python docs/results/2026-12-18/squat_takeover_probe.py CHECKPOINT T HIP   (reads runs/lib4)"""
 import sys, numpy as np, torch
 from anyskill_cli.llc.policy import FrozenLLC
@@ -19,7 +19,7 @@ mine = slice(k * per, (k + 1) * per)
 for t in range(steps):
     a = act(min(t, n - 1) if t >= T else t, obs)   # after T the student would hold the clip's end
     if t >= T:
-        st = lib.state(np.full(env.num_envs, k), np.full(env.num_envs, (n - 1) / 30))
+        st = lib.state(np.full(env.num_envs, k), np.full(env.num_envs, min(t + 1, n - 1) / 30))  # the clip at its own pace
         tgt = teacher.height_targets(st.dof_pos, env.body_states.body_pos[:, 0, 2], st.root_pos[:, 2], 5.0)
         from anyskill_cli.humanoid import kinematics
         bs = env.body_states
