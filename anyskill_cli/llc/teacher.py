@@ -13,13 +13,17 @@ records (observation, source window, teacher action); later rounds roll the cont
 out under the latents of its windows and label the states it visits with the teacher's action
 there, so that it learns to recover from its own mistakes; each round refits actor and encoder
 on everything gathered so far. Each env follows a 2-s source window of a clip from the window's
-first frame to the clip's end, holding its last frame, and draws a new window (of any clip,
-without a reset) after U[30, 60) steps (`teacher_hold_steps`; 1-2 s): the switches between
-latents that a high-level policy makes. A latent then stands for its own window's motion, seen
-from its first frame on; with holds of 1-10 s most of its labels came from the rest of the clip
-and its held last frame, the controller has no phase to tell them apart, and 4-5 of 8 squat
-windows' latents tipped the character over when held from standing (1-2 of 8 with 1-2 s;
-docs/results/2026-12-18, session 14).
+first frame to the clip's end, holding its last frame, and after U[lo, hi) steps
+(`teacher_hold_steps`; llc_cpu.toml: 5-30) either goes on along the same clip under the latent of
+the window that starts at its current frame (`teacher_continue_prob`), which is how a high-level
+policy drives the controller, or draws a new window of any clip without a reset. A latent then
+stands for its own window's motion, seen from its first frame on; with holds of 1-10 s most of its
+labels came from the rest of the clip and its held last frame, the controller has no phase to tell
+them apart, and 4-5 of 8 squat windows' latents tipped the character over when held from standing
+(docs/results/2026-12-18, session 14). With short holds and going on, a squat driven along its clip
+at 6 Hz stays up for 10 s in 4-6 of 8 rollouts, against none with 1-2-s holds (session 15).
+`height_targets` (`teacher_kh`) adds a height strategy to the ankle strategy: held joints sag
+under the body's weight, so a squat otherwise goes deeper than the clip's.
 PPO can then refine the result with the adversarial (and tracking) reward; at CPU scale 150-400
 updates did not improve it, and the shipped controller is the fit alone.
 """
