@@ -69,20 +69,21 @@ WALK_HALF_STEP = 26.0  # cm: the planted ankle goes from this far in front of th
 WALK_LIFT = 9.0  # cm: the swinging foot's highest lift above the floor
 WALK_SPEED = 2 * WALK_HALF_STEP / (WALK_STANCE * WALK_PERIOD)  # cm/s: the planted foot's speed back
 WALK_LEG = 0.997 * (THIGH + SHIN)  # hip-to-ankle distance of the straightest leg (knee bent 9 degrees)
+WALK_BOB = 2.0  # cm: half the hips' rise and fall (about 2.6 m/s^2 at the top and bottom)
 
 
-def _walk_ankle(u: float) -> tuple[float, float, bool]:
-    """Ankle forward offset from the hip (cm), lift above its planted height (cm) and whether the
-    foot is planted, at phase u in [0, 1) of its stride (planted first)."""
+def _walk_ankle(u: float) -> tuple[float, float, float | None]:
+    """Ankle forward offset from the hip (cm), lift above its planted height (cm) and how far
+    through its swing the foot is (0-1; None while planted), at phase u of its stride (planted first)."""
     u %= 1.0
     if u < WALK_STANCE:  # planted: moves back at the walking speed, so it stays still on the floor
-        return WALK_HALF_STEP * (1 - 2 * u / WALK_STANCE), 0.0, True
+        return WALK_HALF_STEP * (1 - 2 * u / WALK_STANCE), 0.0, None
     s = (u - WALK_STANCE) / (1 - WALK_STANCE)  # swing: a cubic from behind to in front whose speed
     # at both ends is the planted foot's (it leaves and meets the floor without sliding)
     m = -2 * WALK_HALF_STEP * (1 - WALK_STANCE) / WALK_STANCE  # d(offset)/ds of a planted foot
     h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
     x = -WALK_HALF_STEP * h00 + m * h10 + WALK_HALF_STEP * h01 + m * h11
-    return x, WALK_LIFT * math.sin(math.pi * s), False  # lifted at once: no dragging toe
+    return x, WALK_LIFT * math.sin(math.pi * s), s  # lifted at once: no dragging toe
 
 
 def _leg_ik(x: float, y: float) -> tuple[float, float]:
@@ -104,7 +105,6 @@ def _walk_bob(u: float) -> float:
     return -WALK_BOB * math.cos(4 * math.pi * (u - (1 - WALK_STANCE) / 4))
 
 
-WALK_BOB = 2.0  # cm: half the hips' rise and fall (about 2.6 m/s^2 at the top and bottom)
 _WALK_BOB_OFFSET = min(_walk_reach(k / 600) - _walk_bob(k / 600) for k in range(600))
 
 
@@ -120,9 +120,9 @@ def walk(t: float) -> dict:
     height = _walk_height(t)
     out = {"Hips": (0, 0, 4 * math.sin(ph)), "pos": (0, height, WALK_SPEED * t)}
     for side, sign, shift in (("Left", 1, 0.0), ("Right", -1, 0.5)):
-        x, lift, down = _walk_ankle(t / WALK_PERIOD + shift)
+        x, lift, swing = _walk_ankle(t / WALK_PERIOD + shift)
         flex, knee = _leg_ik(x, -(height - ANKLE_H - lift))
-        toes = 0.0 if down else 10 * math.sin(math.pi * (((t / WALK_PERIOD + shift) % 1.0) - WALK_STANCE) / (1 - WALK_STANCE))
+        toes = 0.0 if swing is None else 10 * math.sin(math.pi * swing)
         out[f"{side}UpLeg"] = (0, -flex, 0)
         out[f"{side}Leg"] = (0, knee, 0)
         out[f"{side}Foot"] = (0, flex - knee + toes, 0)  # flat when planted, toes up in the swing

@@ -194,9 +194,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             go_on = expired[(rng.random(len(expired)) < continue_prob) & src.can_go_on(expired)] if continue_prob > 0 \
                 else expired[:0]
             src.go_on(go_on)
-            redraw = np.union1d(np.setdiff1d(expired, go_on), fell)
-            src.draw(redraw)
-            redraw = np.union1d(redraw, go_on)
+            src.draw(np.union1d(np.setdiff1d(expired, go_on), fell))
+            redraw = np.union1d(expired, fell)  # every env whose latent changed
             if len(redraw):
                 with torch.no_grad():
                     t = torch.from_numpy(redraw)

@@ -5,9 +5,10 @@ E(its middle window)); `envs_per_clip` envs start from the standing pose and act
 deterministically with z_k held (`eval.rollout`). With `latent = "spread"` each of those envs holds
 the encoding of a different window, evenly spread over the clip. With `latent = "track"` the latent
 follows the clip instead, as a high-level policy would drive it: every `track_every` steps (5: the
-high-level policy's cadence) it is set to the encoding of the window that starts at the clip's current frame (the clip looped from
-its first frame at step 0; a clip's envs switch at staggered steps), which is what a latent stands
-for in the teacher fit (the window's motion from its first frame). Every `stride`
+high-level policy's cadence) it is set to the encoding of the window that starts at the clip's
+current frame (the clip looped from its first frame at step 0; a clip's envs switch at staggered
+steps), which is what a latent stands for in the teacher fit (the window's motion from its first
+frame). Every `stride`
 steps, once an env has 60 frames of its own motion, its window is encoded and matched to the
 nearest demo window encoding (`llc.evaluation.Retrieval`). Falls are the env's own rule, hand
 speed compares the rollouts' motion with the clip's, and `eval.fidelity` measures how closely they
