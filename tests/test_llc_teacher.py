@@ -76,6 +76,10 @@ def test_the_teacher_holds_squat_frames_that_the_servos_alone_drop(bundled_libra
     assert up["teacher"] == 8 and up["servos"] <= 6, up
 
 
+TOY = dict(num_envs=4, horizon=8, enc_hidden=[32], style_hidden=[16], style_dim=8, actor_hidden=[64], critic_hidden=[16],
+           disc_hidden=[16], latent_dim=16, actor_init="teacher", log_std=-4.4)
+
+
 def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
     """Two rounds on the bundled clips at toy size: the fit's error falls below what the actor
     started with, and the actor's actions then follow its latent."""
@@ -88,9 +92,7 @@ def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
     from anyskill_cli.motion.library import MotionLibrary
 
     lib = MotionLibrary.load(bundled_library)
-    cfg = load_config(TrainLLCConfig, None, dict(num_envs=4, horizon=8, enc_hidden=[32], style_hidden=[16], style_dim=8,
-                                                 actor_hidden=[64], critic_hidden=[16], disc_hidden=[16], latent_dim=16,
-                                                 actor_init="teacher", log_std=-4.4))
+    cfg = load_config(TrainLLCConfig, None, TOY)
     env_cfg = dict(num_threads=1, init_fall_prob=0.0)
     train_env = make_mujoco_env(EnvConfig(num_envs=4, **env_cfg), lib)
     fit_env = make_mujoco_env(EnvConfig(num_envs=8, terminate=False, init_ref_prob=0.0, recovery_episode_prob=0.0, **env_cfg), lib)
@@ -145,3 +147,68 @@ def test_height_feedback_straightens_the_legs_of_a_body_that_sinks_below_the_cli
     assert np.allclose(out[0, legs], 0.8 * 0.5) and np.allclose(out[1:, legs], 0.8)
     others = [i for i in range(spec.NUM_DOFS) if i not in legs]
     assert np.allclose(out[:, others], 0.8) and np.allclose(teacher.height_targets(dof, out[:, 0], dof[:, 0] + 1, 0.0), dof)
+
+
+def test_followed_windows_pair_each_rollout_window_with_the_clip_window_it_followed():
+    """teacher_align_coef: only envs that followed one clip for a full window (plus the settling
+    steps) make pairs; a pair's rollout window is that env's last 60 recorded frames, oldest first,
+    and its clip window ends at the teacher's frame of the newest one."""
+    from anyskill_cli.envs.interface import ENC_FRAMES
+
+    steps, n, a = ENC_FRAMES + 10, 3, 2
+    frames = torch.arange(steps * n * a, dtype=torch.float32).view(steps, n, a)
+    runs = np.tile(np.arange(steps)[:, None], (1, n))
+    runs[:, 1] = 0  # env 1 drew a new window at every step: never a pair
+    runs[:, 2] -= 3  # env 2 started 3 steps later
+    clips = torch.tensor([4, 5, 6]).repeat(steps)
+    ends = np.tile(np.arange(steps)[:, None] + 100, (1, n))
+    fw = teacher.FollowedWindows.gather(frames, runs, clips, ends)
+    first = ENC_FRAMES + teacher.ALIGN_SETTLE
+    assert len(fw) == (steps - first) + (steps - first - 3)
+    assert set(fw.clips.tolist()) == {4, 6}
+    k = int(torch.nonzero((fw.clips == 6) & (fw.ends == 100 + steps - 1))[0])
+    w = fw.rollout_windows(torch.tensor([k]))[0]
+    assert torch.equal(w, frames[steps - ENC_FRAMES:, 2])
+
+
+
+def test_the_alignment_term_pulls_rollout_encodings_onto_the_clip_windows_they_followed(bundled_library):
+    """fit_actor with FollowedWindows: rollout windows that are the clip's frames seen through a
+    shift (the simulator's motion is not the clip's, frame for frame) end up encoded close to the
+    clip windows they pair with, and closer than a fit without the term leaves them."""
+    from anyskill_cli.config import load_config
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.interface import ENC_FRAMES
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.llc import losses as L
+    from anyskill_cli.llc.config import TrainLLCConfig
+    from anyskill_cli.llc.setup import build_demo_table
+    from anyskill_cli.llc.trainer import Trainer
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    env = make_mujoco_env(EnvConfig(num_envs=4, num_threads=1, init_fall_prob=0.0), lib)
+    try:
+        table = build_demo_table(lib, 1 / 30)
+        k = list(lib.names).index("wave")
+        n = int(table.lengths[k])
+        gaps = {}
+        for coef in (0.0, 1.0):
+            trainer = Trainer(load_config(TrainLLCConfig, None, TOY), env, table)
+            trainer.amp_norm.update(table.data)
+            frames = trainer.amp_norm(table.data[table.starts[k]:table.starts[k] + n]) * 0.7 + 0.3
+            fw = teacher.FollowedWindows.gather(frames[:, None], np.arange(n)[:, None], torch.full((n,), k),
+                                                np.arange(n)[:, None])
+            assert len(fw) == n - ENC_FRAMES - teacher.ALIGN_SETTLE
+            ids = torch.arange(len(fw))
+            obs = torch.zeros(n, trainer.obs_norm.mean.shape[0])
+            opt = torch.optim.Adam([*trainer.actor.parameters(), *trainer.encoder.parameters()], lr=3e-3)
+            mse, align = trainer.fit_actor(opt, obs, torch.full((n,), k), torch.arange(n), torch.zeros(n, spec.NUM_DOFS), 150, 32,
+                                           followed=fw, align_coef=coef)
+            assert len(mse) == 150 and len(align) == (150 if coef else 0)
+            with torch.no_grad():
+                gaps[coef] = float(L.alignment_loss(trainer.encoder(fw.rollout_windows(ids)),
+                                                    trainer.encode_sources(fw.clips, fw.ends)))
+    finally:
+        env.close()
+    assert gaps[1.0] < 0.01 and gaps[1.0] < gaps[0.0] / 10, gaps

@@ -74,6 +74,9 @@ class TrainLLCConfig:
     teacher_kd: float = field(1.0, "actor_init 'teacher': ankle target change (rad) per m/s of centre-of-mass velocity")
     teacher_kh: float = field(0.0, "actor_init 'teacher': the legs' pitch targets scaled toward straight by 1 - kh x the "
                                    "pelvis's height below the clip's (m), so a sagging squat rises (0: off)")
+    teacher_align_coef: float = field(0.0, "actor_init 'teacher': weight of a term in the fit that pulls the encoding of "
+                                           "each rollout's last 60 frames toward the encoding of the clip window they "
+                                           "followed, so the encoder reads a performed motion as the clip's (0: off)")
     # PPO
     lr: float = field(2e-5, "Adam learning rate (all networks; see actor_desired_kl and disc_lr)")
     gamma: float = field(0.99, "discount")
@@ -155,6 +158,7 @@ class TrainLLCConfig:
              "teacher_hold_steps must be [lo, hi] with 1 <= lo < hi")
         need(0.0 <= self.teacher_continue_prob <= 1.0, "teacher_continue_prob must be in [0, 1]")
         need(self.teacher_kh >= 0.0, "teacher_kh must be >= 0")
+        need(self.teacher_align_coef >= 0.0, "teacher_align_coef must be >= 0")
         need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")
         need(self.minibatch >= 1 and self.disc_minibatch >= 2, "minibatch >= 1 and disc_minibatch >= 2")
         need(self.disc_grad_penalty_every >= 1, "disc_grad_penalty_every must be at least 1 (every minibatch)")

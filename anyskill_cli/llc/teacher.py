@@ -24,6 +24,10 @@ them apart, and 4-5 of 8 squat windows' latents tipped the character over when h
 at 6 Hz stays up for 10 s in 4-6 of 8 rollouts, against none with 1-2-s holds (session 15).
 `height_targets` (`teacher_kh`) adds a height strategy to the ankle strategy: held joints sag
 under the body's weight, so a squat otherwise goes deeper than the clip's.
+`FollowedWindows` (`teacher_align_coef`) gives the encoder its own lesson: the action loss alone
+left the encoding of a rollout that performs a clip nearly orthogonal to that of the clip window
+it performed (latent retrieval 0.48), so the fit also pulls the one toward the other (0.85-0.89
+held, session 16).
 PPO can then refine the result with the adversarial (and tracking) reward; at CPU scale 150-400
 updates did not improve it, and the shipped controller is the fit alone.
 """
@@ -150,28 +154,71 @@ class Sources:
         return np.flatnonzero(self.left <= 0)
 
 
+ALIGN_SETTLE = 5  # steps after a new window before a rollout's frames count as following it
+
+
+@dataclass
+class FollowedWindows:
+    """The fit's rollout windows paired with the clip windows they followed (`teacher_align_coef`):
+    pair k is the rollout's last 60 frames at one recorded step of one env that followed the same
+    clip, one frame per step, for all of them, and the clip's window ending at the teacher's frame
+    then (a window that runs past the clip's end holds the last frame, as the teacher does)."""
+
+    frames: torch.Tensor  # (S * n, A) normalised motion frames of every recorded step, step-major
+    n: int  # envs per step
+    rows: torch.Tensor  # (P,) row of each pair's newest rollout frame (step * n + env)
+    clips: torch.Tensor  # (P,) the clip it followed
+    ends: torch.Tensor  # (P,) the clip frame at that step: the demo window's last frame
+
+    @classmethod
+    def gather(cls, frames: torch.Tensor, runs: np.ndarray, clips: torch.Tensor, ends: np.ndarray) -> "FollowedWindows":
+        """From (S, n, A) normalised frames, (S, n) steps each env had followed its clip by then,
+        and the (S * n,) clips and clip frames of every recorded step."""
+        s, n = runs.shape
+        rows = torch.from_numpy(np.flatnonzero(runs.reshape(-1) >= ENC_FRAMES + ALIGN_SETTLE))
+        return cls(frames.reshape(s * n, -1), n, rows, clips[rows], torch.from_numpy(ends.reshape(-1))[rows])
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def rollout_windows(self, k: torch.Tensor) -> torch.Tensor:
+        """(B,) pair ids -> (B, 60, A) rollout windows, oldest frame first."""
+        rows = self.rows[k][:, None] + self.n * torch.arange(-(ENC_FRAMES - 1), 1)[None, :]
+        return torch.index_select(self.frames, 0, rows.reshape(-1)).view(len(k), ENC_FRAMES, -1)
+
+
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
-           continue_prob: float = 0.0, progress: Any = None) -> dict[str, float]:
+           continue_prob: float = 0.0, align_coef: float = 0.0, progress: Any = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
-    source's reference state. Returns the fit's metrics (also logged with the first update)."""
+    source's reference state. `align_coef` weighs the pull of each rollout window's encoding toward
+    its followed clip window's (`FollowedWindows`). Returns the fit's metrics (also logged with the
+    first update)."""
     lib, n = env.motion_lib, env.num_envs
     rng = np.random.default_rng(trainer.cfg.seed + 2)
     src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold)
     opt = torch.optim.Adam([*trainer.actor.parameters(), *trainer.encoder.parameters()], lr=lr)
     obs_all, clip_all, end_all, act_all = [], [], [], []
+    amp_all, frame_all, run_all = [], [], []  # for align_coef only
+    run = np.zeros(n, dtype=np.int64)  # steps each env has followed its clip, one frame per step
     metrics: dict[str, float] = {}
     all_ids = np.arange(n)
     env.reset()
     for r in range(rounds):
         src.draw(all_ids)
         env.set_states(all_ids, *src.start_states(all_ids))
+        run[:] = 0
         falls = 0
         with torch.no_grad():  # the encoder is fixed during a rollout: encode on each draw only
             z = trainer.encode_sources(src.clip, src.end)
         for _ in range(steps):
-            obs = env.observe()["obs"]
+            o = env.observe()
+            obs = o["obs"]
+            if align_coef:
+                amp_all.append(o["amp"].copy())
+                frame_all.append(src.frame.copy())
+                run_all.append(run.copy())
             pose, ref_pelvis = src.targets()
             st = env.body_states
             pose = height_targets(pose, st.body_pos[:, 0, 2], ref_pelvis, gains.kh)
@@ -194,7 +241,10 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             go_on = expired[(rng.random(len(expired)) < continue_prob) & src.can_go_on(expired)] if continue_prob > 0 \
                 else expired[:0]
             src.go_on(go_on)
-            src.draw(np.union1d(np.setdiff1d(expired, go_on), fell))
+            drawn = np.union1d(np.setdiff1d(expired, go_on), fell)
+            src.draw(drawn)
+            run += 1
+            run[drawn] = 0
             redraw = np.union1d(expired, fell)  # every env whose latent changed
             if len(redraw):
                 with torch.no_grad():
@@ -207,8 +257,16 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             trainer.obs_norm.update(obs_t)
             trainer.amp_norm.update(trainer.table.data)
         target = torch.as_tensor(np.concatenate(act_all), device=trainer.device)
-        losses = trainer.fit_actor(opt, trainer.obs_norm(obs_t), torch.cat(clip_all), torch.cat(end_all), target,
-                                   fit_steps, batch)
+        followed = None
+        if align_coef:
+            with torch.no_grad():
+                frames = trainer.amp_norm(torch.as_tensor(np.stack(amp_all), device=trainer.device))
+            followed = FollowedWindows.gather(frames, np.stack(run_all), torch.cat(clip_all), np.stack(frame_all))
+        losses, align = trainer.fit_actor(opt, trainer.obs_norm(obs_t), torch.cat(clip_all), torch.cat(end_all), target,
+                                          fit_steps, batch, followed=followed, align_coef=align_coef)
+        if followed is not None:
+            metrics[f"teacher/round{r}_align"] = float(np.mean(align[-50:])) if align else float("nan")
+            metrics[f"teacher/round{r}_align_pairs"] = float(len(followed))
         rate = falls / max(steps * n, 1) * 1000.0
         metrics[f"teacher/round{r}_falls_per_1k_steps"] = rate
         metrics[f"teacher/round{r}_mse"] = float(np.mean(losses[-50:])) if losses else float("nan")

@@ -255,30 +255,40 @@ class Trainer:
         self.amp_norm.update(self.table.data)
         obs_n = self.obs_norm(obs_t)
         opt = torch.optim.Adam([*self.actor.parameters(), *self.encoder.parameters()], lr=lr)
-        losses = self.fit_actor(opt, obs_n, clips, ends, target_t, steps, batch, paired=False)
+        losses, _ = self.fit_actor(opt, obs_n, clips, ends, target_t, steps, batch, paired=False)
         head, tail = losses[:50] or [float("nan")], losses[-50:] or [float("nan")]
         fit = {"imitate/mse_first": float(np.mean(head)), "imitate/mse_last": float(np.mean(tail))}
         self.finish_fit(fit)
         return fit
 
     def fit_actor(self, opt: torch.optim.Optimizer, obs_n: torch.Tensor, clips: torch.Tensor, ends: torch.Tensor,
-                  target: torch.Tensor, steps: int, batch: int, paired: bool = True) -> list[float]:
+                  target: torch.Tensor, steps: int, batch: int, paired: bool = True, followed: Any = None,
+                  align_coef: float = 0.0) -> tuple[list[float], list[float]]:
         """Regress the actor's mean under z = E(window (clips, ends)) onto `target` actions, plus the
-        encoder's uniformity term; returns each step's action MSE. `paired`: sample k's state goes
-        with sample k's window (the teacher fit); else states and windows are drawn independently
-        (the 'imitate' fit, whose targets belong to the windows)."""
+        encoder's uniformity term; returns each step's action MSE and alignment loss. `paired`:
+        sample k's state goes with sample k's window (the teacher fit); else states and windows are
+        drawn independently (the 'imitate' fit, whose targets belong to the windows). `followed`
+        (teacher.FollowedWindows): rollout windows whose encodings are pulled toward those of the
+        clip windows they followed, weighted by `align_coef`."""
         losses: list[float] = []
+        aligns: list[float] = []
         for _ in range(steps):
             i = torch.randint(0, len(obs_n), (batch,), generator=self.gen)  # states
             j = i if paired else torch.randint(0, len(target), (batch,), generator=self.gen)  # windows
             z = self.encode_sources(clips[j], ends[j])
             mse = (self.actor(obs_n[i.to(self.device)], z) - target[j.to(self.device)]).pow(2).mean()
             loss = mse + self.cfg.enc_uniform_coef * L.uniformity_loss(z)
+            if followed is not None and align_coef and len(followed):
+                k = torch.randint(0, len(followed), (batch,), generator=self.gen)
+                align = L.alignment_loss(self.encoder(followed.rollout_windows(k)),
+                                         self.encode_sources(followed.clips[k], followed.ends[k]))
+                loss = loss + align_coef * align
+                aligns.append(float(align.detach()))
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()
             losses.append(float(mse.detach()))
-        return losses
+        return losses, aligns
 
     def finish_fit(self, metrics: dict[str, float]) -> None:
         """After a fit before the first update: the motion normaliser may have moved, the envs'

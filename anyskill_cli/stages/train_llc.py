@@ -91,7 +91,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
         teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
                        teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh),
                        hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
-                       continue_prob=cfg.teacher_continue_prob, progress=report)
+                       continue_prob=cfg.teacher_continue_prob, align_coef=cfg.teacher_align_coef, progress=report)
     finally:
         fit_env.close()
     # recorded beside the updates' counters (checkpoints, the exported controller's model card)
