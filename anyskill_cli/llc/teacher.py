@@ -26,8 +26,8 @@ at 6 Hz stays up for 10 s in 4-6 of 8 rollouts, against none with 1-2-s holds (s
 under the body's weight, so a squat otherwise goes deeper than the clip's.
 `FollowedWindows` (`teacher_align_coef`) gives the encoder its own lesson: the action loss alone
 left the encoding of a rollout that performs a clip nearly orthogonal to that of the clip window
-it performed (latent retrieval 0.48), so the fit also pulls the one toward the other (0.85-0.89
-held, session 16).
+it performed (latent retrieval 0.35-0.58), so the fit also pulls the one toward the other
+(0.85-0.91 held, session 16).
 PPO can then refine the result with the adversarial (and tracking) reward; at CPU scale 150-400
 updates did not improve it, and the shipped controller is the fit alone.
 """
