@@ -184,7 +184,7 @@ class FollowedWindows:
     def rollout_windows(self, k: torch.Tensor) -> torch.Tensor:
         """(B,) pair ids -> (B, 60, A) rollout windows, oldest frame first."""
         rows = self.rows[k][:, None] + self.n * torch.arange(-(ENC_FRAMES - 1), 1)[None, :]
-        return torch.index_select(self.frames, 0, rows.reshape(-1)).view(len(k), ENC_FRAMES, -1)
+        return torch.index_select(self.frames, 0, rows.reshape(-1).to(self.frames.device)).view(len(k), ENC_FRAMES, -1)
 
 
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
