@@ -275,13 +275,17 @@ class Trainer:
         for _ in range(steps):
             i = torch.randint(0, len(obs_n), (batch,), generator=self.gen)  # states
             j = i if paired else torch.randint(0, len(target), (batch,), generator=self.gen)  # windows
-            z = self.encode_sources(clips[j], ends[j])
+            aligned = bool(followed is not None and align_coef and len(followed))
+            if aligned:  # the actor's windows and the pairs' clip windows in one encoder pass
+                k = torch.randint(0, len(followed), (batch,), generator=self.gen)
+                both = self.encode_sources(torch.cat([clips[j], followed.clips[k]]), torch.cat([ends[j], followed.ends[k]]))
+                z, followed_z = both[:batch], both[batch:]
+            else:
+                z = self.encode_sources(clips[j], ends[j])
             mse = (self.actor(obs_n[i.to(self.device)], z) - target[j.to(self.device)]).pow(2).mean()
             loss = mse + self.cfg.enc_uniform_coef * L.uniformity_loss(z)
-            if followed is not None and align_coef and len(followed):
-                k = torch.randint(0, len(followed), (batch,), generator=self.gen)
-                align = L.alignment_loss(self.encoder(followed.rollout_windows(k)),
-                                         self.encode_sources(followed.clips[k], followed.ends[k]))
+            if aligned:
+                align = L.alignment_loss(self.encoder(followed.rollout_windows(k)), followed_z)
                 loss = loss + align_coef * align
                 aligns.append(float(align.detach()))
             opt.zero_grad(set_to_none=True)
