@@ -212,3 +212,76 @@ def test_the_alignment_term_pulls_rollout_encodings_onto_the_clip_windows_they_f
     finally:
         env.close()
     assert gaps[1.0] < 0.01 and gaps[1.0] < gaps[0.0] / 10, gaps
+
+
+def _toy_trainer(lib):
+    from anyskill_cli.config import load_config
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.llc.config import TrainLLCConfig
+    from anyskill_cli.llc.setup import build_demo_table
+    from anyskill_cli.llc.trainer import Trainer
+
+    cfg = load_config(TrainLLCConfig, None, dict(TOY, threads=1))
+    env = make_mujoco_env(EnvConfig(num_envs=4, num_threads=1, init_fall_prob=0.0), lib)
+    return Trainer(cfg, env, build_demo_table(lib, 1 / 30)), env
+
+
+def weights(trainer) -> dict[str, torch.Tensor]:
+    return {f"{name}.{k}": v.clone() for name, m in (("actor", trainer.actor), ("encoder", trainer.encoder))
+            for k, v in m.state_dict().items()}
+
+
+def test_keeping_the_best_round_restores_the_actor_and_encoder_of_the_round_that_fell_least(bundled_library):
+    """teacher_keep_best: with a validation that reports 5, 1 and 3 falls after rounds 0-2, the fit
+    ends with round 1's actor and encoder; with a tie, the later round's."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    for falls, kept in (([5, 1, 3], 1), ([2, 0, 0], 2)):
+        trainer, env = _toy_trainer(lib)
+        fit_env = make_mujoco_env(EnvConfig(num_envs=4, num_threads=1, terminate=False, init_ref_prob=0.0,
+                                            recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
+        seen = []
+
+        def validate():
+            seen.append(weights(trainer))
+            r = len(seen) - 1
+            return {"held": falls[r] // 2, "tracked": falls[r] - falls[r] // 2}
+
+        try:
+            fit = teacher.distil(trainer, fit_env, rounds=3, steps=10, fit_steps=20, lr=3e-3, gains=teacher.BalanceGains(),
+                                 batch=16, validate=validate)
+        finally:
+            env.close()
+            fit_env.close()
+        assert fit["teacher/kept_round"] == kept and fit["teacher/round1_val_held_falls"] == falls[1] // 2
+        now = weights(trainer)
+        assert all(torch.equal(now[k], seen[kept][k]) for k in now)
+        assert not all(torch.equal(seen[0][k], seen[2][k]) for k in now)  # the rounds' fits differ
+
+
+def test_the_fit_validation_counts_the_falls_of_held_and_tracked_rollouts(bundled_library, monkeypatch):
+    """The validation behind teacher_keep_best, on an actor that holds one pose whatever its latent:
+    the rest pose stands in every rollout; every joint at its lower limit crumples in every one."""
+    from anyskill_cli.humanoid import spec
+    from anyskill_cli.motion.library import MotionLibrary
+    from anyskill_cli.stages import train_llc
+
+    monkeypatch.setattr(train_llc, "VALIDATE_STEPS", 90)
+    lib = MotionLibrary.load(bundled_library)
+    trainer, env = _toy_trainer(lib)
+    try:
+        validate = train_llc._fit_validator(trainer.cfg, trainer, lib)
+        out = {}
+        for name, pose in (("rest", np.zeros(spec.NUM_DOFS)), ("limits", spec.DOF_LOWER)):
+            with torch.no_grad():
+                trainer.actor.net[-1].weight.zero_()
+                trainer.actor.net[-1].bias.copy_(torch.as_tensor(spec.pose_action(pose), dtype=torch.float32))
+            out[name] = validate()
+    finally:
+        env.close()
+    n = lib.num_clips * train_llc.VALIDATE_ENVS_PER_CLIP
+    assert out["rest"] == {"held": 0, "tracked": 0} and out["limits"] == {"held": n, "tracked": n}, out

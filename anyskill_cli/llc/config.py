@@ -70,6 +70,10 @@ class TrainLLCConfig:
                                               "along the same clip, under the latent of the window that starts at its "
                                               "current frame (as a high-level policy or `play-llc --latent track` "
                                               "drives it), instead of drawing a new window")
+    teacher_keep_best: bool = field(False, "actor_init 'teacher': after each round's fit, roll the actor out from standing "
+                                          "for 10 s under held and tracked latents (play-llc's 'spread' and 'track', 4 "
+                                          "rollouts per clip each) and keep the round whose actor fell least (a tie: the "
+                                          "later round)")
     teacher_kp: float = field(6.0, "actor_init 'teacher': ankle target change (rad) per m of centre-of-mass offset from the soles")
     teacher_kd: float = field(1.0, "actor_init 'teacher': ankle target change (rad) per m/s of centre-of-mass velocity")
     teacher_kh: float = field(0.0, "actor_init 'teacher': the legs' pitch targets scaled toward straight by 1 - kh x the "

@@ -34,8 +34,9 @@ updates did not improve it, and the shipped controller is the fit alone.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 import torch
@@ -189,12 +190,15 @@ class FollowedWindows:
 
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
-           continue_prob: float = 0.0, align_coef: float = 0.0, progress: Any = None) -> dict[str, float]:
+           continue_prob: float = 0.0, align_coef: float = 0.0, progress: Any = None,
+           validate: Callable[[], dict[str, int]] | None = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. `align_coef` weighs the pull of each rollout window's encoding toward
-    its followed clip window's (`FollowedWindows`). Returns the fit's metrics (also logged with the
-    first update)."""
+    its followed clip window's (`FollowedWindows`). With `validate` (falls of the actor as fitted
+    so far, by kind: {"held": n, "tracked": m}), called after each round's fit, the actor and
+    encoder of the round with the fewest falls in all are kept (a tie: the later round). Returns the
+    fit's metrics (also logged with the first update)."""
     lib, n = env.motion_lib, env.num_envs
     rng = np.random.default_rng(trainer.cfg.seed + 2)
     src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold)
@@ -203,6 +207,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     amp_all, frame_all, run_all = [], [], []  # for align_coef only
     run = np.zeros(n, dtype=np.int64)  # steps each env has followed its clip, one frame per step
     metrics: dict[str, float] = {}
+    best: tuple[int, int, dict, dict] | None = None  # (falls, round, actor, encoder) with validate
     all_ids = np.arange(n)
     env.reset()
     for r in range(rounds):
@@ -272,5 +277,16 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         metrics[f"teacher/round{r}_mse"] = float(np.mean(losses[-50:])) if losses else float("nan")
         if progress is not None:
             progress(r, rate, metrics[f"teacher/round{r}_mse"], len(target))
+        if validate is not None:
+            falls_by_kind = validate()
+            for kind, count in falls_by_kind.items():
+                metrics[f"teacher/round{r}_val_{kind}_falls"] = float(count)
+            score = sum(falls_by_kind.values())
+            if best is None or score <= best[0]:
+                best = (score, r, copy.deepcopy(trainer.actor.state_dict()), copy.deepcopy(trainer.encoder.state_dict()))
+    if best is not None:
+        _, metrics["teacher/kept_round"], actor, encoder = best
+        trainer.actor.load_state_dict(actor)
+        trainer.encoder.load_state_dict(encoder)
     trainer.finish_fit(metrics)
     return metrics

@@ -70,6 +70,43 @@ def save_checkpoint(trainer: Trainer, run_dir: Path, name: str = "latest", full:
     return checkpoint.save(run_dir / "checkpoints" / name, tensors, meta, "llc")
 
 
+VALIDATE_ENVS_PER_CLIP = 4  # teacher_keep_best: rollouts per clip and kind (play-llc's reports use 8)
+VALIDATE_STEPS = 300  # 10 s
+
+
+def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
+    """teacher_keep_best: a function that rolls the actor as fitted so far out from standing, every
+    clip under held latents (windows spread over the clip) and under latents that track the clip
+    (switched every 5 steps, as a high-level policy drives it), and returns the falls of each kind.
+    Its own env: the fit's random draws are not touched."""
+    from anyskill_cli.eval.rollout import latent_policy, rollout
+    from anyskill_cli.llc.evaluation import clip_encodings
+    from anyskill_cli.llc.policy import FrozenLLC
+    from anyskill_cli.llc.setup import make_play_env
+    from anyskill_cli.stages.play_llc import env_latents, tracking_policy
+
+    per, saved = VALIDATE_ENVS_PER_CLIP, config_to_dict(cfg)
+    done = [0]
+
+    def validate() -> dict[str, int]:
+        policy = FrozenLLC(trainer.actor, trainer.encoder, trainer.obs_norm, trainer.amp_norm, {}, device=trainer.device)
+        env = make_play_env(saved, lib, lib.num_clips * per, VALIDATE_STEPS, cfg.seed)
+        try:
+            held = env_latents(clip_encodings(policy, trainer.table, 10), "spread", per)
+            falls = {"held": int(rollout(env, latent_policy(policy, held), VALIDATE_STEPS, record_qpos=False).fell.sum()),
+                     "tracked": int(rollout(env, tracking_policy(policy, trainer.table, per, 5, VALIDATE_STEPS),
+                                            VALIDATE_STEPS, record_qpos=False).fell.sum())}
+        finally:
+            env.close()
+        done[0] += 1
+        if cfg.progress:
+            print(f"train-llc: teacher round {done[0]}/{cfg.teacher_rounds} validation: {falls['held']} held and "
+                  f"{falls['tracked']} tracked of {lib.num_clips * per} rollouts each fell in 10 s", file=sys.stderr)
+        return falls
+
+    return validate
+
+
 def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
     """actor_init 'teacher': DAgger on the balance teacher (llc/teacher.py) in a second,
     non-terminating env over the same library, before the first update."""
@@ -88,12 +125,15 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
 
     t0 = time.perf_counter()
     try:
-        teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
+        fit = teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
                        teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh),
                        hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
-                       continue_prob=cfg.teacher_continue_prob, align_coef=cfg.teacher_align_coef, progress=report)
+                       continue_prob=cfg.teacher_continue_prob, align_coef=cfg.teacher_align_coef, progress=report,
+                       validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None)
     finally:
         fit_env.close()
+    if "teacher/kept_round" in fit and cfg.progress:
+        print(f"train-llc: kept the actor of teacher round {int(fit['teacher/kept_round']) + 1}", file=sys.stderr)
     # recorded beside the updates' counters (checkpoints, the exported controller's model card)
     trainer.counters["fit_seconds"] = time.perf_counter() - t0
     trainer.counters["fit_steps"] = cfg.teacher_rounds * cfg.teacher_steps * fit_env.num_envs
