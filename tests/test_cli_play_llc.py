@@ -113,24 +113,28 @@ def test_spread_latents_give_each_env_of_a_clip_its_own_window():
     assert env_latents(enc, "mean", 2).shape == (4, 2)
 
 
-def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_library, tmp_path, capsys):
+def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_library, tmp_path, capsys, monkeypatch):
     from anyskill_cli.runs import checkpoint
+    from anyskill_cli.stages import train_llc
 
+    monkeypatch.setattr(train_llc, "VALIDATE_STEPS", 20)  # teacher_keep_best's rollouts, shortened
     run = tmp_path / "teach"
     assert cli.main(["train-llc", "--motions", str(bundled_library), "--config", str(REPO / "pipelines" / "llc_tiny.toml"),
                      "--out", str(run), "--set", "max_updates=1", "--set", "actor_init=teacher", "--set", "teacher_rounds=2",
                      "--set", "teacher_steps=6", "--set", "teacher_fit_steps=3", "--set", "update_normalizers=false",
-                     "--set", "snapshot_every=1"]) == 0
+                     "--set", "snapshot_every=1", "--set", "teacher_keep_best=true"]) == 0
     _, meta = checkpoint.load(run, "llc")
     counters = meta["counters"]
     assert counters["fit_steps"] == 2 * 6 * 4 and counters["fit_seconds"] > 0  # rounds x steps x envs
     rows = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
-    assert {"teacher/round0_falls_per_1k_steps", "teacher/round1_mse"} <= set(rows[0])
+    assert {"teacher/round0_falls_per_1k_steps", "teacher/round1_mse", "teacher/round1_val_tracked_falls"} <= set(rows[0])
+    assert counters["fit_kept_round"] == rows[0]["teacher/kept_round"] in (0, 1)
     pkg = tmp_path / "pkg"
     assert cli.main(["play-llc", str(run), "--out", str(tmp_path / "play"), "--steps", "4", "--envs-per-clip", "1",
                      "--no-video", "--export", str(pkg)]) == 0
     card = (pkg / "README.md").read_text()
     assert "fitted by DAgger to the balance teacher" in card and "2 rounds of 6 steps" in card
+    assert f"those of round {counters['fit_kept_round'] + 1}, whose actor fell least" in card
     assert "actor_init = teacher" in card and "update_normalizers = False" in card
     assert "Updates 1," in card and "No PPO update" not in card
     fit_only = tmp_path / "pkg0"  # the snapshot taken before the first update: the fit alone

@@ -297,6 +297,9 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
         fit = (f"\n- Before the first update, fitted by DAgger to the balance teacher (the clips' PD targets plus "
                f"ankle feedback; `anyskill_cli/llc/teacher.py`): {cfg.get('teacher_rounds')} rounds of "
                f"{cfg.get('teacher_steps')} steps in every env, {took}.")
+        if "fit_kept_round" in c:
+            fit += (f" The actor and encoder are those of round {int(c['fit_kept_round']) + 1}, whose actor fell least in "
+                    f"the validation after each round (`teacher_keep_best`).")
     if fit_only:
         updates = "- No PPO update: the controller is the fit below, as it came out of it."
     else:

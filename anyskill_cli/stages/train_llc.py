@@ -132,8 +132,10 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
                        validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None)
     finally:
         fit_env.close()
-    if "teacher/kept_round" in fit and cfg.progress:
-        print(f"train-llc: kept the actor of teacher round {int(fit['teacher/kept_round']) + 1}", file=sys.stderr)
+    if "teacher/kept_round" in fit:
+        trainer.counters["fit_kept_round"] = int(fit["teacher/kept_round"])  # for the model card
+        if cfg.progress:
+            print(f"train-llc: kept the actor of teacher round {int(fit['teacher/kept_round']) + 1}", file=sys.stderr)
     # recorded beside the updates' counters (checkpoints, the exported controller's model card)
     trainer.counters["fit_seconds"] = time.perf_counter() - t0
     trainer.counters["fit_steps"] = cfg.teacher_rounds * cfg.teacher_steps * fit_env.num_envs
