@@ -246,9 +246,9 @@ def test_keeping_the_best_round_restores_the_actor_and_encoder_of_the_round_that
                                             recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
         seen = []
 
-        def validate():
+        def validate(r):
             seen.append(weights(trainer))
-            r = len(seen) - 1
+            assert r == len(seen) - 1
             return {"held": falls[r] // 2, "tracked": falls[r] - falls[r] // 2}
 
         try:
@@ -276,11 +276,11 @@ def test_the_fit_validation_counts_the_falls_of_held_and_tracked_rollouts(bundle
     try:
         validate = train_llc._fit_validator(trainer.cfg, trainer, lib)
         out = {}
-        for name, pose in (("rest", np.zeros(spec.NUM_DOFS)), ("limits", spec.DOF_LOWER)):
+        for r, (name, pose) in enumerate((("rest", np.zeros(spec.NUM_DOFS)), ("limits", spec.DOF_LOWER))):
             with torch.no_grad():
                 trainer.actor.net[-1].weight.zero_()
                 trainer.actor.net[-1].bias.copy_(torch.as_tensor(spec.pose_action(pose), dtype=torch.float32))
-            out[name] = validate()
+            out[name] = validate(r)
     finally:
         env.close()
     n = lib.num_clips * train_llc.VALIDATE_ENVS_PER_CLIP

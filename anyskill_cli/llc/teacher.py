@@ -191,12 +191,12 @@ class FollowedWindows:
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
            continue_prob: float = 0.0, align_coef: float = 0.0, progress: Any = None,
-           validate: Callable[[], dict[str, int]] | None = None) -> dict[str, float]:
+           validate: Callable[[int], dict[str, int]] | None = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. `align_coef` weighs the pull of each rollout window's encoding toward
-    its followed clip window's (`FollowedWindows`). With `validate` (falls of the actor as fitted
-    so far, by kind: {"held": n, "tracked": m}), called after each round's fit, the actor and
+    its followed clip window's (`FollowedWindows`). With `validate` (round -> falls of the actor as
+    fitted so far, by kind: {"held": n, "tracked": m}), called after each round's fit, the actor and
     encoder of the round with the fewest falls in all are kept (a tie: the later round). Returns the
     fit's metrics (also logged with the first update)."""
     lib, n = env.motion_lib, env.num_envs
@@ -278,7 +278,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         if progress is not None:
             progress(r, rate, metrics[f"teacher/round{r}_mse"], len(target))
         if validate is not None:
-            falls_by_kind = validate()
+            falls_by_kind = validate(r)
             for kind, count in falls_by_kind.items():
                 metrics[f"teacher/round{r}_val_{kind}_falls"] = float(count)
             score = sum(falls_by_kind.values())

@@ -75,10 +75,11 @@ VALIDATE_STEPS = 300  # 10 s
 
 
 def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
-    """teacher_keep_best: a function that rolls the actor as fitted so far out from standing, every
-    clip under held latents (windows spread over the clip) and under latents that track the clip
-    (switched every 5 steps, as a high-level policy drives it), and returns the falls of each kind.
-    Its own env: the fit's random draws are not touched."""
+    """teacher_keep_best: a function of the round that rolls the actor as fitted so far out from
+    standing, every clip under held latents (windows spread over the clip) and under latents that
+    track the clip (switched every 5 steps, as a high-level policy drives it), and returns the falls
+    of each kind. Each call makes its own play env, so every round starts from the same states (a
+    reused env's reset turns the bodies to new headings) and the fit's random draws are untouched."""
     from anyskill_cli.eval.rollout import latent_policy, rollout
     from anyskill_cli.llc.evaluation import clip_encodings
     from anyskill_cli.llc.policy import FrozenLLC
@@ -86,10 +87,9 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
     from anyskill_cli.stages.play_llc import env_latents, tracking_policy
 
     per, saved = VALIDATE_ENVS_PER_CLIP, config_to_dict(cfg)
-    done = [0]
+    policy = FrozenLLC(trainer.actor, trainer.encoder, trainer.obs_norm, trainer.amp_norm, {}, device=trainer.device)
 
-    def validate() -> dict[str, int]:
-        policy = FrozenLLC(trainer.actor, trainer.encoder, trainer.obs_norm, trainer.amp_norm, {}, device=trainer.device)
+    def validate(r: int) -> dict[str, int]:
         env = make_play_env(saved, lib, lib.num_clips * per, VALIDATE_STEPS, cfg.seed)
         try:
             held = env_latents(clip_encodings(policy, trainer.table, 10), "spread", per)
@@ -98,9 +98,8 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
                                             VALIDATE_STEPS, record_qpos=False).fell.sum())}
         finally:
             env.close()
-        done[0] += 1
         if cfg.progress:
-            print(f"train-llc: teacher round {done[0]}/{cfg.teacher_rounds} validation: {falls['held']} held and "
+            print(f"train-llc: teacher round {r + 1}/{cfg.teacher_rounds} validation: {falls['held']} held and "
                   f"{falls['tracked']} tracked of {lib.num_clips * per} rollouts each fell in 10 s", file=sys.stderr)
         return falls
 
@@ -126,10 +125,10 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
     t0 = time.perf_counter()
     try:
         fit = teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
-                       teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh),
-                       hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
-                       continue_prob=cfg.teacher_continue_prob, align_coef=cfg.teacher_align_coef, progress=report,
-                       validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None)
+                             teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh),
+                             hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
+                             continue_prob=cfg.teacher_continue_prob, align_coef=cfg.teacher_align_coef, progress=report,
+                             validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None)
     finally:
         fit_env.close()
     if "teacher/kept_round" in fit:
