@@ -38,6 +38,14 @@ def test_bad_input_exits_2(tmp_path, capsys):
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "no_such_key=1"]) == 2
     assert "unknown key" in capsys.readouterr().err
     assert main(["play-llc", str(tmp_path)]) == 2
+    capsys.readouterr()
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_sampling=sometimes", "--out", str(tmp_path / "s")]) == 2
+    err = capsys.readouterr().err
+    assert "teacher_sampling must be one of off, auto, all" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "s").exists()
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_sampling=auto", "--set", "backend=pybullet",
+                 "--out", str(tmp_path / "s")]) == 2
+    assert "use backend mujoco" in capsys.readouterr().err and not (tmp_path / "s").exists()
 
 
 def test_two_update_smoke_run_resume_and_play(small_library, tmp_path, capsys):

@@ -21,6 +21,7 @@ TRAINER_OWNED = ("backend", "num_envs", "seed")
 
 
 ACTOR_INITS = ("zero", "standing", "motion_mean", "imitate", "teacher")
+TEACHER_SAMPLING = ("off", "auto", "all")
 TRACK_MODES = ("nearest", "timed")
 
 
@@ -70,6 +71,14 @@ class TrainLLCConfig:
                                               "along the same clip, under the latent of the window that starts at its "
                                               "current frame (as a high-level policy or `play-llc --latent track` "
                                               "drives it), instead of drawing a new window")
+    teacher_sampling: str = field("off", "actor_init 'teacher': 'auto' gives the clips the balance teacher falls on "
+                                         "(walking, jumping) to a sampling teacher that plans PD targets by simulating "
+                                         "them (llc/mpc.py), 'all' gives it every clip, 'off' none; MuJoCo only")
+    teacher_samples: int = field(16, "teacher_sampling: plans simulated per body, step and iteration")
+    teacher_horizon: int = field(15, "teacher_sampling: control steps each plan is simulated (15: 0.5 s)")
+    teacher_sigma: float = field(0.15, "teacher_sampling: spread (rad) of a plan's PD-target offset")
+    teacher_iterations: int = field(2, "teacher_sampling: sampling rounds per step, each around the best quarter's mean "
+                                       "of the last with half its spread")
     teacher_keep_best: bool = field(False, "actor_init 'teacher': after each round's fit, roll the actor out from standing "
                                           "for 10 s under held and tracked latents (play-llc's 'spread' and 'track', 4 "
                                           "rollouts per clip each) and keep the round whose actor fell least (a tie: the "
@@ -163,6 +172,11 @@ class TrainLLCConfig:
         need(0.0 <= self.teacher_continue_prob <= 1.0, "teacher_continue_prob must be in [0, 1]")
         need(self.teacher_kh >= 0.0, "teacher_kh must be >= 0")
         need(self.teacher_align_coef >= 0.0, "teacher_align_coef must be >= 0")
+        need(self.teacher_sampling in TEACHER_SAMPLING, f"teacher_sampling must be one of {', '.join(TEACHER_SAMPLING)}")
+        need(self.teacher_sampling == "off" or self.backend == "mujoco",
+             f"teacher_sampling={self.teacher_sampling} plans in MuJoCo: use backend mujoco or teacher_sampling=off")
+        need(self.teacher_samples >= 2 and self.teacher_horizon >= 1 and self.teacher_iterations >= 1 and self.teacher_sigma >= 0,
+             "teacher_samples >= 2, teacher_horizon >= 1, teacher_iterations >= 1 and teacher_sigma >= 0")
         need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")
         need(self.minibatch >= 1 and self.disc_minibatch >= 2, "minibatch >= 1 and disc_minibatch >= 2")
         need(self.disc_grad_penalty_every >= 1, "disc_grad_penalty_every must be at least 1 (every minibatch)")

@@ -43,6 +43,7 @@ import torch
 
 from anyskill_cli.envs.interface import ENC_FRAMES
 from anyskill_cli.envs.observations import BodyState, qpos_qvel_from_state
+from anyskill_cli.geometry.rotations import quat_to_matrix
 from anyskill_cli.humanoid import kinematics, spec
 
 ANKLE_PITCH = [spec.DOF_NAMES.index(f"{s}_ankle_y") for s in ("right", "left")]
@@ -133,6 +134,19 @@ class Sources:
         st = self.lib.state(c, np.minimum((self.frame + 1) * self.dt, self.lib.durations[c]))
         return st.dof_pos, st.root_pos[:, 2]
 
+    def ahead(self, ids: np.ndarray, h: int) -> tuple[np.ndarray, np.ndarray]:
+        """The clip pose (k, 28) and body positions (k, 15, 3) h + 1 steps ahead of the teacher frames
+        of envs `ids` (the clip's end held)."""
+        c = self.clip.numpy()[ids]
+        st = self.lib.state(c, np.minimum((self.frame[ids] + 1 + h) * self.dt, self.lib.durations[c]))
+        return st.dof_pos, st.body_pos
+
+    def roots(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The clip's root position (k, 3) and rotation (k, 3, 3) at the teacher frames of `ids`."""
+        c = self.clip.numpy()[ids]
+        st = self.lib.state(c, np.minimum(self.frame[ids] * self.dt, self.lib.durations[c]))
+        return st.root_pos, quat_to_matrix(st.root_quat)
+
     def go_on(self, ids: np.ndarray) -> None:
         """Continue along the same clip from the current teacher frame, under the latent of the window
         that starts there, for a new hold. Near the clip's end that window runs past it and holds
@@ -153,6 +167,34 @@ class Sources:
         self.frame += 1
         self.left -= 1
         return np.flatnonzero(self.left <= 0)
+
+
+def unbalanced_clips(env: Any, lib: Any, dt: float, gains: BalanceGains, per: int = 4, steps: int = ENC_FRAMES) -> np.ndarray:
+    """(K,) bool: the clips the balance teacher cannot perform. From the reference states of `per`
+    frames spread over each clip it follows the clip for `steps` steps (its end held); a clip is
+    unbalanced where any of those bodies falls (`teacher_sampling = "auto"` gives them to the
+    sampling teacher, llc/mpc.py). `env`: a non-terminating env over `lib` (its states are left
+    wherever the rollouts end)."""
+    n = env.num_envs
+    pairs = [(k, round((j + 0.5) / per * (int(lib.num_frames[k]) - 1))) for k in range(lib.num_clips) for j in range(per)]
+    out = np.zeros(lib.num_clips, dtype=bool)
+    for lo in range(0, len(pairs), n):
+        chunk = np.array(pairs[lo:lo + n])
+        m = len(chunk)
+        clip = np.zeros(n, dtype=np.int64)
+        frame = np.zeros(n, dtype=np.int64)
+        clip[:m], frame[:m] = chunk[:, 0], chunk[:, 1]
+        ids = np.arange(n)
+        env.set_states(ids, *qpos_qvel_from_state(lib.state(clip, frame * dt)))
+        fell = np.zeros(n, dtype=bool)
+        for _ in range(steps):
+            ref = lib.state(clip, np.minimum((frame + 1) * dt, lib.durations[clip]))
+            st = env.body_states
+            pose = height_targets(ref.dof_pos, st.body_pos[:, 0, 2], ref.root_pos[:, 2], gains.kh)
+            fell |= env.step(spec.pose_action(balance_targets(pose, st, gains)))[3]["fallen"]
+            frame += 1
+        np.logical_or.at(out, clip[:m], fell[:m])
+    return out
 
 
 ALIGN_SETTLE = 5  # steps after a new window before a rollout's frames count as following it
@@ -191,7 +233,8 @@ class FollowedWindows:
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
            continue_prob: float = 0.0, align_coef: float = 0.0, progress: Any = None,
-           validate: Callable[[int], dict[str, int]] | None = None) -> dict[str, float]:
+           validate: Callable[[int], dict[str, int]] | None = None, sampler: Any = None,
+           sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. `align_coef` weighs the pull of each rollout window's encoding toward
@@ -209,10 +252,19 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     metrics: dict[str, float] = {}
     best: tuple[int, int, dict, dict] | None = None  # (falls, round, actor, encoder) with validate
     all_ids = np.arange(n)
+    sampled = np.zeros(lib.num_clips, dtype=bool) if sampled_clips is None or sampler is None else np.asarray(sampled_clips)
+
+    def started(ids: np.ndarray) -> None:  # envs on a new window: the sampler follows it from where they stand
+        if sampled.any() and len(ids):
+            st = env.body_states
+            sampler.forget(ids)
+            sampler.anchor.set(ids, st.body_pos[ids, 0], st.body_rot[ids, 0], *src.roots(ids))
+
     env.reset()
     for r in range(rounds):
         src.draw(all_ids)
         env.set_states(all_ids, *src.start_states(all_ids))
+        started(all_ids)
         run[:] = 0
         falls = 0
         with torch.no_grad():  # the encoder is fixed during a rollout: encode on each draw only
@@ -227,7 +279,12 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             pose, ref_pelvis = src.targets()
             st = env.body_states
             pose = height_targets(pose, st.body_pos[:, 0, 2], ref_pelvis, gains.kh)
-            teacher = spec.pose_action(balance_targets(pose, st, gains))
+            targets = balance_targets(pose, st, gains)
+            by_sampler = np.flatnonzero(sampled[src.clip.numpy()])
+            if len(by_sampler):
+                qpos, qvel = env.backend.qpos_qvel()
+                targets[by_sampler] = sampler.targets(by_sampler, qpos[by_sampler], qvel[by_sampler], src.ahead)
+            teacher = spec.pose_action(targets)
             if r == 0:
                 act = teacher
             else:
@@ -257,6 +314,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                     z[t.to(z.device)] = trainer.encode_sources(src.clip[t], src.end[t])
             if len(fell):  # a fall restarts at the new source's reference state
                 env.set_states(fell, *src.start_states(fell))
+            started(drawn)
+            if tick is not None:
+                tick()
         obs_t = torch.as_tensor(np.concatenate(obs_all), device=trainer.device)
         if r == 0:  # the normalisers from the teacher's own states and the demo frames
             trainer.obs_norm.update(obs_t)

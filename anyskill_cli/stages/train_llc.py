@@ -106,6 +106,27 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
     return validate
 
 
+def _sampling_teacher(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: Any, gains: Any) -> tuple[Any, Any]:
+    """teacher_sampling: the sampling teacher (llc/mpc.py) and the clips it performs (K,) bool: every
+    clip ('all') or those the balance teacher falls on ('auto', `teacher.unbalanced_clips`)."""
+    import numpy as np
+
+    from anyskill_cli.llc import mpc, teacher
+
+    if cfg.teacher_sampling == "all":
+        sampled = np.ones(lib.num_clips, dtype=bool)
+    else:
+        sampled = teacher.unbalanced_clips(fit_env, lib, trainer.dt, gains)
+    names = [n for n, s in zip(lib.names, sampled) if s]
+    if cfg.progress:
+        why = "every clip" if cfg.teacher_sampling == "all" else "the balance teacher fell on them"
+        print(f"train-llc: the sampling teacher performs {', '.join(names) if names else 'no clip'}"
+              f"{f' ({why})' if names else ' (the balance teacher stood on every clip)'}", file=sys.stderr)
+    gain = mpc.SamplingGains(cfg.teacher_samples, cfg.teacher_horizon, cfg.teacher_sigma, cfg.teacher_iterations)
+    rng = np.random.default_rng(cfg.seed + 3)
+    return mpc.SamplingTeacher(fit_env.cfg, fit_env.num_envs, gain, rng), sampled
+
+
 def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
     """actor_init 'teacher': DAgger on the balance teacher (llc/teacher.py) in a second,
     non-terminating env over the same library, before the first update."""
@@ -123,13 +144,26 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
                   f"{falls:.1f} falls per 1k steps, fit MSE {mse:.4f} on {samples} samples", file=sys.stderr)
 
     t0 = time.perf_counter()
+    gains = teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh)
+    sampler, sampled = None, None
+    bar = None
     try:
+        if cfg.teacher_sampling != "off":
+            sampler, sampled = _sampling_teacher(cfg, trainer, fit_env, lib, gains)
+            if sampled.any() and cfg.progress:
+                from anyskill_cli.progress import Progress
+
+                bar = Progress(cfg.teacher_rounds * cfg.teacher_steps, "teacher fit", unit="step")
         fit = teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
-                             teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh),
-                             hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
+                             gains, hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
                              continue_prob=cfg.teacher_continue_prob, align_coef=cfg.teacher_align_coef, progress=report,
-                             validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None)
+                             validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None,
+                             sampler=sampler, sampled_clips=sampled, tick=None if bar is None else bar.update)
     finally:
+        if bar is not None:
+            bar.close()
+        if sampler is not None:
+            sampler.close()
         fit_env.close()
     if "teacher/kept_round" in fit:
         trainer.counters["fit_kept_round"] = int(fit["teacher/kept_round"])  # for the model card

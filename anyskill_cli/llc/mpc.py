@@ -1,0 +1,164 @@
+"""A sampling teacher for clips the balance teacher cannot perform (walking, jumping).
+
+The balance teacher (llc/teacher.py) plays a clip's joint angles as PD targets and moves the ankles
+to keep the centre of mass over the feet: enough for standing gestures and squats, not for a walk,
+whose balance comes from where the feet land. This teacher is predictive sampling, the simplest
+model-predictive controller: at every control step it copies each body's simulator state into
+`samples` bodies of a second MuJoCo model, perturbs the clip's PD targets over the next `horizon`
+steps by one random offset per plan (plan 0: the previous step's best plan, shifted by a step),
+simulates all plans, and scores them by how close their bodies stayed to the clip (body positions
+in the world, the pelvis height 4x on top, a fall 10x). With `iterations` > 1 it samples again
+around the mean of the best quarter, at half the spread. It applies the first step of the best plan
+and keeps that plan as the next step's plan 0. The DAgger fit (llc/teacher.py, `teacher_sampling`)
+labels the states its rollouts visit with it, as with the balance teacher.
+
+The clip is followed where the body is: when an env starts a window away from the clip's own
+placement (a window drawn without a reset), the clip is moved on the floor and turned about the
+vertical so that the window's first frame stands where the body's pelvis stands and faces where it
+faces (`Anchor`).
+
+Measured (docs/results/2026-12-22): from the bundled walk's first frame, its PD targets alone fall
+in 1.3 s; with 16 plans of 15 steps (0.5 s), offsets of 0.15 rad and 2 iterations, 8 of 8 bodies
+walked for 5 s, 11 cm from the clip on average. A 10-step horizon or a single iteration let bodies
+fall. It simulates samples x horizon x iterations control steps (480) per step it labels, which is
+almost all physics.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from anyskill_cli.envs.base import fallen, termination_heights
+from anyskill_cli.humanoid import spec
+
+FALL_COST = 10.0  # a plan whose body falls pays its step's cost this many times over
+HEIGHT_WEIGHT = 4.0  # the pelvis height error counts this much on top of its share in the positions
+
+
+@dataclass(frozen=True)
+class SamplingGains:
+    samples: int = 16  # plans per body, step and iteration (plan 0: the carried one)
+    horizon: int = 15  # control steps each plan is simulated
+    sigma: float = 0.15  # rad: spread of a plan's PD-target offset (one offset per plan, all steps)
+    iterations: int = 2  # > 1: each further round samples around the mean of the best quarter, spread halved
+
+
+def heading(rot: np.ndarray) -> np.ndarray:
+    """(n,) yaw of root rotations (n, 3, 3): the direction of the local x axis on the floor."""
+    return np.arctan2(rot[:, 1, 0], rot[:, 0, 0])
+
+
+def yaw_matrices(yaw: np.ndarray) -> np.ndarray:
+    c, s = np.cos(yaw), np.sin(yaw)
+    out = np.zeros((len(yaw), 3, 3))
+    out[:, 0, 0], out[:, 0, 1], out[:, 1, 0], out[:, 1, 1], out[:, 2, 2] = c, -s, s, c, 1.0
+    return out
+
+
+@dataclass
+class Anchor:
+    """Per env: the clip is turned by `rot` about the vertical and moved by `shift` on the floor."""
+
+    rot: np.ndarray  # (n, 3, 3)
+    shift: np.ndarray  # (n, 3), zero height
+
+    @classmethod
+    def identity(cls, n: int) -> "Anchor":
+        return cls(np.repeat(np.eye(3)[None], n, 0), np.zeros((n, 3)))
+
+    def set(self, ids: np.ndarray, body_root_pos: np.ndarray, body_root_rot: np.ndarray,
+            clip_root_pos: np.ndarray, clip_root_rot: np.ndarray) -> None:
+        """Anchor `ids` so that the clip's root (pos, rot) maps onto the body's on the floor."""
+        r = yaw_matrices(heading(body_root_rot) - heading(clip_root_rot))
+        moved = np.einsum("nij,nj->ni", r, clip_root_pos)
+        self.rot[ids] = r
+        self.shift[ids] = np.concatenate([body_root_pos[:, :2] - moved[:, :2], np.zeros((len(ids), 1))], -1)
+
+    def apply(self, ids: np.ndarray, body_pos: np.ndarray) -> np.ndarray:
+        """(k, 15, 3) clip body positions of envs `ids`, placed by their anchors."""
+        return np.einsum("nij,nbj->nbi", self.rot[ids], body_pos) + self.shift[ids][:, None]
+
+
+def tracking_cost(body_pos: np.ndarray, ref_pos: np.ndarray) -> np.ndarray:
+    """(n,) mean squared body-position error (m^2) plus the pelvis height's, weighted."""
+    d = body_pos - ref_pos
+    return (d ** 2).sum(-1).mean(-1) + HEIGHT_WEIGHT * d[:, 0, 2] ** 2
+
+
+class SamplingTeacher:
+    """Predictive sampling for up to `capacity` bodies at a time (more are done in chunks)."""
+
+    def __init__(self, env_cfg: Any, num_envs: int, gains: SamplingGains, rng: np.random.Generator,
+                 capacity: int = 8):
+        self.gains, self.rng, self.capacity, self.env_cfg = gains, rng, capacity, env_cfg
+        self.substeps = env_cfg.substeps
+        self._sims: dict[int, Any] = {}  # bodies per chunk -> a MuJoCo model of that many x samples
+        self.heights = termination_heights(env_cfg)
+        self.tolerance = env_cfg.contact_tolerance
+        self.plans = np.zeros((num_envs, gains.horizon, spec.NUM_DOFS))  # carried best plan per env
+        self.anchor = Anchor.identity(num_envs)
+
+    def forget(self, ids: np.ndarray) -> None:
+        """Envs that start a new window: no carried plan."""
+        self.plans[ids] = 0.0
+
+    def targets(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any) -> np.ndarray:
+        """PD targets (k, 28) for envs `ids` at states (qpos, qvel) (k rows). `ref(ids, h)` gives the
+        clip's (dof_pos (k, 28), body_pos (k, 15, 3)) h + 1 steps ahead of each env's frame, in the
+        clip's own placement (the anchor moves it here)."""
+        out = np.zeros((len(ids), spec.NUM_DOFS))
+        for lo in range(0, len(ids), self.capacity):
+            part = slice(lo, min(lo + self.capacity, len(ids)))
+            out[part] = self._chunk(ids[part], qpos[part], qvel[part], ref)
+        return out
+
+    def _sim(self, k: int) -> Any:
+        if k not in self._sims:
+            from anyskill_cli.envs.mujoco_env import MuJoCoBackend
+
+            self._sims[k] = MuJoCoBackend(dataclasses.replace(self.env_cfg, num_envs=k * self.gains.samples))
+        return self._sims[k]
+
+    def _chunk(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any) -> np.ndarray:
+        g, k = self.gains, len(ids)
+        s = g.samples
+        refs = [ref(ids, h) for h in range(g.horizon)]
+        refs = [(np.repeat(dof, s, 0), np.repeat(self.anchor.apply(ids, pos), s, 0)) for dof, pos in refs]
+        centre, sigma = self.plans[ids], g.sigma
+        best, best_cost = centre, np.full(k, np.inf)
+        for _ in range(g.iterations):
+            offsets = self.rng.standard_normal((k, s, 1, spec.NUM_DOFS)) * sigma
+            offsets[:, 0] = 0.0
+            plans = centre[:, None] + offsets  # (k, s, H, 28)
+            cost = self._rollouts(k, qpos, qvel, plans, refs).reshape(k, s)
+            order = np.argsort(cost, 1)
+            top = plans[np.arange(k), order[:, 0]]
+            better = cost[np.arange(k), order[:, 0]] < best_cost
+            best = np.where(better[:, None, None], top, best)
+            best_cost = np.minimum(best_cost, cost[np.arange(k), order[:, 0]])
+            elite = order[:, : max(1, s // 4)]
+            centre = plans[np.arange(k)[:, None], elite].mean(1)
+            sigma = sigma * 0.5
+        self.plans[ids] = np.concatenate([best[:, 1:], best[:, -1:]], 1)
+        return np.clip(refs[0][0][::s] + best[:, 0], spec.DOF_LOWER, spec.DOF_UPPER)
+
+    def _rollouts(self, k: int, qpos: np.ndarray, qvel: np.ndarray, plans: np.ndarray, refs: list) -> np.ndarray:
+        """(k * samples,) cost of each plan simulated from its body's state."""
+        s = self.gains.samples
+        sim = self._sim(k)
+        sim.set_state(np.arange(k * s), np.repeat(qpos, s, 0), np.repeat(qvel, s, 0))
+        cost = np.zeros(k * s)
+        for h, (dof, pos) in enumerate(refs):
+            sim.step(np.clip(dof + plans[:, :, h].reshape(k * s, -1), spec.DOF_LOWER, spec.DOF_UPPER), self.substeps)
+            st = sim.body_state()
+            c = tracking_cost(st.body_pos, pos)
+            cost += c * (1.0 + FALL_COST * fallen(st, self.heights, self.tolerance))
+        return cost
+
+    def close(self) -> None:
+        for sim in self._sims.values():
+            sim.close()

@@ -1,0 +1,201 @@
+"""The sampling teacher (teacher_sampling, llc/mpc.py): the clip placed where the body stands, the
+plan search, that it walks the bundled walk where the balance teacher falls, and which clips the
+fit hands to it."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from anyskill_cli.envs.base import fallen, termination_heights
+from anyskill_cli.envs.config import EnvConfig
+from anyskill_cli.envs.observations import qpos_qvel_from_state
+from anyskill_cli.geometry.rotations import quat_to_matrix
+from anyskill_cli.humanoid import spec
+from anyskill_cli.llc import mpc, teacher
+
+DT = 1 / 30
+
+
+def test_the_anchor_puts_the_clips_root_where_the_body_stands_and_turns_it_the_way_it_faces():
+    a = mpc.Anchor.identity(2)
+    clip_pos = np.array([[1.0, 2.0, 0.9], [0.0, 0.0, 0.9]])
+    clip_rot = np.repeat(np.eye(3)[None], 2, 0)
+    body_pos = np.array([[1.0, 2.0, 0.85], [3.0, -1.0, 0.8]])
+    body_rot = mpc.yaw_matrices(np.array([0.0, np.pi / 2]))
+    a.set(np.arange(2), body_pos, body_rot, clip_pos, clip_rot)
+    np.testing.assert_allclose(a.rot[0], np.eye(3), atol=1e-12)  # already there: unchanged
+    np.testing.assert_allclose(a.shift[0], 0.0, atol=1e-12)
+    # env 1: the clip's root lands on the body's floor position (its own height kept), and a body
+    # part 1 m ahead of the clip's root (+x) lands 1 m ahead of the body, which faces +y
+    pts = np.array([[[0.0, 0.0, 0.9], [1.0, 0.0, 0.5]]])
+    out = a.apply(np.array([1]), pts)
+    np.testing.assert_allclose(out[0, 0], [3.0, -1.0, 0.9], atol=1e-12)
+    np.testing.assert_allclose(out[0, 1], [3.0, 0.0, 0.5], atol=1e-12)
+    np.testing.assert_allclose(mpc.heading(body_rot), [0.0, np.pi / 2], atol=1e-12)
+
+
+def test_the_tracking_cost_is_zero_on_the_clip_and_weighs_the_pelvis_height():
+    ref = np.random.default_rng(0).normal(size=(1, spec.NUM_BODIES, 3))
+    assert mpc.tracking_cost(ref, ref)[0] == 0.0
+    up = ref.copy()
+    up[:, :, 2] += 0.1  # every body 10 cm higher: 0.01 mean, plus the pelvis height's 4 x 0.01
+    np.testing.assert_allclose(mpc.tracking_cost(up, ref), [0.01 + mpc.HEIGHT_WEIGHT * 0.01])
+    side = ref.copy()
+    side[:, :, 0] += 0.1  # sideways: no height term
+    np.testing.assert_allclose(mpc.tracking_cost(side, ref), [0.01])
+
+
+def _walk(bundled_library):
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    return lib, list(lib.names).index("walk")
+
+
+def test_with_no_spread_the_teacher_plays_the_clips_targets_and_carries_its_plan(bundled_library):
+    lib, k = _walk(bundled_library)
+    cfg = EnvConfig(num_envs=2, num_threads=1)
+    t = mpc.SamplingTeacher(cfg, 2, mpc.SamplingGains(samples=4, horizon=3, sigma=0.0, iterations=2),
+                            np.random.default_rng(0))
+    try:
+        q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.zeros(2)))
+
+        def ahead(ids, h):
+            s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
+            return s.dof_pos, s.body_pos
+
+        out = t.targets(np.arange(2), q, v, ahead)
+        want = np.clip(ahead(np.arange(2), 0)[0], spec.DOF_LOWER, spec.DOF_UPPER)
+        np.testing.assert_allclose(out, want, atol=1e-12)
+        assert np.abs(t.plans).max() == 0.0
+        t.plans[:] = 0.05
+        out = t.targets(np.arange(1), q[:1], v[:1], ahead)  # the carried plan is the starting point
+        np.testing.assert_allclose(out, np.clip(want[:1] + 0.05, spec.DOF_LOWER, spec.DOF_UPPER), atol=1e-12)
+        t.forget(np.array([1]))
+        assert np.abs(t.plans[1]).max() == 0.0 and np.abs(t.plans[0]).max() > 0.0
+    finally:
+        t.close()
+
+
+def test_the_sampling_teacher_walks_the_bundled_walk_where_its_pd_targets_fall(bundled_library):
+    """From the walk's first frame for 2 s: the clip's targets alone fall (measured: at 1.3 s); the
+    sampling teacher (16 plans of 15 steps, 2 iterations) stays up and keeps to the clip (8 of 8
+    bodies over 5 s, 11 cm mean body-position error; docs/results/2026-12-22)."""
+    from anyskill_cli.envs.mujoco_env import MuJoCoBackend
+
+    lib, k = _walk(bundled_library)
+    cfg = EnvConfig(num_envs=1, num_threads=1)
+    heights = termination_heights(cfg)
+    q, v = qpos_qvel_from_state(lib.state(np.array([k]), np.zeros(1)))
+    steps = 60
+    result = {}
+    for name in ("targets", "sampling"):
+        body = MuJoCoBackend(cfg)
+        t = mpc.SamplingTeacher(cfg, 1, mpc.SamplingGains(16, 15, 0.15, 2), np.random.default_rng(0))
+        body.set_state(np.arange(1), q, v)
+        fell, err = False, []
+        for step in range(steps):
+            def ahead(ids, h, step=step):
+                s = lib.state(np.array([k]), np.array([(step + 1 + h) * DT]))
+                return s.dof_pos, s.body_pos
+
+            if name == "targets":
+                tgt = np.clip(ahead(None, 0)[0], spec.DOF_LOWER, spec.DOF_UPPER)
+            else:
+                tgt = t.targets(np.arange(1), *body.qpos_qvel(), ahead)
+            body.step(tgt, cfg.substeps)
+            st = body.body_state()
+            fell |= bool(fallen(st, heights, cfg.contact_tolerance)[0])
+            err.append(np.linalg.norm(st.body_pos - ahead(None, 0)[1], axis=-1).mean())
+        t.close()
+        body.close()
+        result[name] = (fell, float(np.mean(err)))
+    assert result["targets"][0], result
+    assert not result["sampling"][0] and result["sampling"][1] < 0.15, result
+
+
+def test_the_fit_hands_the_sampling_teacher_the_clips_the_balance_teacher_falls_on(bundled_library):
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    env = make_mujoco_env(EnvConfig(num_envs=8, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
+                                    recovery_episode_prob=0.0), lib)
+    try:
+        out = teacher.unbalanced_clips(env, lib, DT, teacher.BalanceGains(kh=5.0))
+    finally:
+        env.close()
+    got = {n for n, s in zip(lib.names, out) if s}
+    assert "walk" in got and not got & {"idle", "raise_arms", "squat", "wave"}, got
+
+
+def test_the_clip_root_at_the_teacher_frame_is_what_the_anchor_takes(bundled_library):
+    import torch
+
+    from anyskill_cli.llc.setup import build_demo_table
+
+    lib, k = _walk(bundled_library)
+    src = teacher.Sources(build_demo_table(lib, DT), lib, 1, DT, torch.Generator().manual_seed(0), np.random.default_rng(0), (5, 6))
+    src.clip[:] = k
+    src.frame[:] = 30
+    pos, rot = src.roots(np.arange(1))
+    ref = lib.state(np.array([k]), np.array([1.0]))
+    np.testing.assert_allclose(pos, ref.root_pos, atol=1e-12)
+    np.testing.assert_allclose(rot, quat_to_matrix(ref.root_quat), atol=1e-12)
+    _, body = src.ahead(np.arange(1), 2)
+    np.testing.assert_allclose(body, lib.state(np.array([k]), np.array([33 * DT])).body_pos, atol=1e-12)
+
+
+class _ConstantSampler:
+    """A stand-in sampling teacher: the rest pose for every env it is asked about."""
+
+    def __init__(self, n: int):
+        self.anchor = mpc.Anchor.identity(n)
+        self.asked: list[np.ndarray] = []
+        self.forgotten: list[np.ndarray] = []
+
+    def forget(self, ids):
+        self.forgotten.append(np.array(ids))
+
+    def targets(self, ids, qpos, qvel, ahead):
+        self.asked.append(np.array(ids))
+        dof, pos = ahead(ids, 0)
+        assert dof.shape == (len(ids), spec.NUM_DOFS) and pos.shape == (len(ids), spec.NUM_BODIES, 3)
+        return np.zeros((len(ids), spec.NUM_DOFS))
+
+
+def test_the_fit_labels_the_sampled_clips_envs_with_the_sampling_teacher(bundled_library, monkeypatch):
+    """distil with the walk given to the sampler: every label of an env on the walk is the sampler's,
+    every other env's the balance teacher's; envs that start a window are anchored afresh."""
+    import torch
+    from test_llc_teacher import _toy_trainer
+
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    trainer, env = _toy_trainer(lib)
+    fit_env = make_mujoco_env(EnvConfig(num_envs=6, num_threads=1, terminate=False, init_ref_prob=0.0,
+                                        recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
+    seen = {}
+
+    def fit_actor(opt, obs_n, clips, ends, target, steps, batch, **kw):
+        seen["clips"], seen["target"] = clips.clone(), target.clone()
+        return [0.0], []
+
+    monkeypatch.setattr(trainer, "fit_actor", fit_actor)
+    sampled = np.array([n == "walk" for n in lib.names])
+    sampler = _ConstantSampler(6)
+    try:
+        teacher.distil(trainer, fit_env, rounds=1, steps=12, fit_steps=1, lr=1e-3, gains=teacher.BalanceGains(), batch=8,
+                       hold=(3, 5), sampler=sampler, sampled_clips=sampled)
+    finally:
+        env.close()
+        fit_env.close()
+    walk = seen["clips"] == list(lib.names).index("walk")
+    assert walk.any() and (~walk).any()
+    rest = torch.as_tensor(spec.pose_action(np.zeros((1, spec.NUM_DOFS))), dtype=torch.float32)
+    assert torch.allclose(seen["target"][walk], rest.expand(int(walk.sum()), -1))
+    assert not torch.isclose(seen["target"][~walk], rest).all(-1).any()
+    assert len(sampler.asked) > 0 and sum(len(a) for a in sampler.asked) == int(walk.sum())
+    assert len(sampler.forgotten[0]) == 6 and len(sampler.forgotten) > 1  # the round's start, then redraws
