@@ -28,6 +28,9 @@ under the body's weight, so a squat otherwise goes deeper than the clip's.
 left the encoding of a rollout that performs a clip nearly orthogonal to that of the clip window
 it performed (latent retrieval 0.35-0.58), so the fit also pulls the one toward the other
 (0.85-0.91 held, session 16).
+Clips the ankle strategy cannot perform (a walk, a jump) can be given to a sampling teacher
+instead (`teacher_sampling`, llc/mpc.py; `unbalanced_clips` finds them); it walks the bundled walk,
+but controllers fitted to it do not yet (docs/results/2026-12-22).
 PPO can then refine the result with the adversarial (and tracking) reward; at CPU scale 150-400
 updates did not improve it, and the shipped controller is the fit alone.
 """
@@ -240,8 +243,11 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     source's reference state. `align_coef` weighs the pull of each rollout window's encoding toward
     its followed clip window's (`FollowedWindows`). With `validate` (round -> falls of the actor as
     fitted so far, by kind: {"held": n, "tracked": m}), called after each round's fit, the actor and
-    encoder of the round with the fewest falls in all are kept (a tie: the later round). Returns the
-    fit's metrics (also logged with the first update)."""
+    encoder of the round with the fewest falls in all are kept (a tie: the later round). With
+    `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
+    are labelled (and in round 0 driven) by it instead, each anchored where it stands whenever it
+    starts a window. `tick` is called once per rollout step (a progress bar). Returns the fit's
+    metrics (also logged with the first update)."""
     lib, n = env.motion_lib, env.num_envs
     rng = np.random.default_rng(trainer.cfg.seed + 2)
     src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold)
