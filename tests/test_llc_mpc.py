@@ -9,7 +9,7 @@ import numpy as np
 from anyskill_cli.envs.base import fallen, termination_heights
 from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.observations import qpos_qvel_from_state
-from anyskill_cli.geometry.rotations import quat_to_matrix
+from anyskill_cli.geometry.rotations import axis_rotation, quat_to_matrix
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import mpc, teacher
 
@@ -21,7 +21,7 @@ def test_the_anchor_puts_the_clips_root_where_the_body_stands_and_turns_it_the_w
     clip_pos = np.array([[1.0, 2.0, 0.9], [0.0, 0.0, 0.9]])
     clip_rot = np.repeat(np.eye(3)[None], 2, 0)
     body_pos = np.array([[1.0, 2.0, 0.85], [3.0, -1.0, 0.8]])
-    body_rot = mpc.yaw_matrices(np.array([0.0, np.pi / 2]))
+    body_rot = axis_rotation("z", np.array([0.0, np.pi / 2]))
     a.set(np.arange(2), body_pos, body_rot, clip_pos, clip_rot)
     np.testing.assert_allclose(a.rot[0], np.eye(3), atol=1e-12)  # already there: unchanged
     np.testing.assert_allclose(a.shift[0], 0.0, atol=1e-12)
@@ -31,7 +31,6 @@ def test_the_anchor_puts_the_clips_root_where_the_body_stands_and_turns_it_the_w
     out = a.apply(np.array([1]), pts)
     np.testing.assert_allclose(out[0, 0], [3.0, -1.0, 0.9], atol=1e-12)
     np.testing.assert_allclose(out[0, 1], [3.0, 0.0, 0.5], atol=1e-12)
-    np.testing.assert_allclose(mpc.heading(body_rot), [0.0, np.pi / 2], atol=1e-12)
 
 
 def test_the_tracking_cost_is_zero_on_the_clip_and_weighs_the_pelvis_height():

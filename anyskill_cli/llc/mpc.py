@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from anyskill_cli.envs.base import fallen, termination_heights
+from anyskill_cli.geometry.rotations import axis_rotation, heading_angle
 from anyskill_cli.humanoid import spec
 
 FALL_COST = 10.0  # a plan whose body falls pays its step's cost this many times over
@@ -45,18 +46,6 @@ class SamplingGains:
     horizon: int = 15  # control steps each plan is simulated
     sigma: float = 0.15  # rad: spread of a plan's PD-target offset (one offset per plan, all steps)
     iterations: int = 2  # > 1: each further round samples around the mean of the best quarter, spread halved
-
-
-def heading(rot: np.ndarray) -> np.ndarray:
-    """(n,) yaw of root rotations (n, 3, 3): the direction of the local x axis on the floor."""
-    return np.arctan2(rot[:, 1, 0], rot[:, 0, 0])
-
-
-def yaw_matrices(yaw: np.ndarray) -> np.ndarray:
-    c, s = np.cos(yaw), np.sin(yaw)
-    out = np.zeros((len(yaw), 3, 3))
-    out[:, 0, 0], out[:, 0, 1], out[:, 1, 0], out[:, 1, 1], out[:, 2, 2] = c, -s, s, c, 1.0
-    return out
 
 
 @dataclass
@@ -73,7 +62,7 @@ class Anchor:
     def set(self, ids: np.ndarray, body_root_pos: np.ndarray, body_root_rot: np.ndarray,
             clip_root_pos: np.ndarray, clip_root_rot: np.ndarray) -> None:
         """Anchor `ids` so that the clip's root (pos, rot) maps onto the body's on the floor."""
-        r = yaw_matrices(heading(body_root_rot) - heading(clip_root_rot))
+        r = axis_rotation("z", heading_angle(body_root_rot) - heading_angle(clip_root_rot))
         moved = np.einsum("nij,nj->ni", r, clip_root_pos)
         self.rot[ids] = r
         self.shift[ids] = np.concatenate([body_root_pos[:, :2] - moved[:, :2], np.zeros((len(ids), 1))], -1)

@@ -125,29 +125,31 @@ class Sources:
         self.frame[ids] = np.maximum(ends.numpy() - (ENC_FRAMES - 1), 0)
         self.left[ids] = self.rng.integers(self.hold[0], self.hold[1], len(ids))
 
+    def _clip_state(self, ids: Any, steps_ahead: int) -> Any:
+        """The clip's reference state `steps_ahead` steps after the teacher frames of envs `ids`
+        (held at the clip's end)."""
+        c = self.clip.numpy()[ids]
+        return self.lib.state(c, np.minimum((self.frame[ids] + steps_ahead) * self.dt, self.lib.durations[c]))
+
     def start_states(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Reference states (qpos, qvel) at each env's current teacher frame."""
-        c = self.clip[torch.from_numpy(ids)].numpy()
-        return qpos_qvel_from_state(self.lib.state(c, np.minimum(self.frame[ids] * self.dt, self.lib.durations[c])))
+        return qpos_qvel_from_state(self._clip_state(ids, 0))
 
     def targets(self) -> tuple[np.ndarray, np.ndarray]:
         """The clip pose (n, 28) and pelvis height (n,) one step ahead of each env's teacher frame
         (held at the clip's end)."""
-        c = self.clip.numpy()
-        st = self.lib.state(c, np.minimum((self.frame + 1) * self.dt, self.lib.durations[c]))
+        st = self._clip_state(slice(None), 1)
         return st.dof_pos, st.root_pos[:, 2]
 
     def ahead(self, ids: np.ndarray, h: int) -> tuple[np.ndarray, np.ndarray]:
         """The clip pose (k, 28) and body positions (k, 15, 3) h + 1 steps ahead of the teacher frames
-        of envs `ids` (the clip's end held)."""
-        c = self.clip.numpy()[ids]
-        st = self.lib.state(c, np.minimum((self.frame[ids] + 1 + h) * self.dt, self.lib.durations[c]))
+        of envs `ids` (the sampling teacher's reference)."""
+        st = self._clip_state(ids, 1 + h)
         return st.dof_pos, st.body_pos
 
     def roots(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The clip's root position (k, 3) and rotation (k, 3, 3) at the teacher frames of `ids`."""
-        c = self.clip.numpy()[ids]
-        st = self.lib.state(c, np.minimum(self.frame[ids] * self.dt, self.lib.durations[c]))
+        st = self._clip_state(ids, 0)
         return st.root_pos, quat_to_matrix(st.root_quat)
 
     def go_on(self, ids: np.ndarray) -> None:
