@@ -5,6 +5,7 @@ fit hands to it."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from anyskill_cli.envs.base import fallen, termination_heights
 from anyskill_cli.envs.config import EnvConfig
@@ -72,6 +73,37 @@ def test_with_no_spread_the_teacher_plays_the_clips_targets_and_carries_its_plan
         np.testing.assert_allclose(out, np.clip(want[:1] + 0.05, spec.DOF_LOWER, spec.DOF_UPPER), atol=1e-12)
         t.forget(np.array([1]))
         assert np.abs(t.plans[1]).max() == 0.0 and np.abs(t.plans[0]).max() > 0.0
+    finally:
+        t.close()
+
+
+def test_centred_on_frames_the_teacher_starts_from_its_frame_table_and_learns_it(bundled_library):
+    """centre "frames": with no spread the targets are the clip's plus the table row of the next
+    frame, nothing is carried per env, and the rows a plan covered move toward it by `rate` (the
+    mean where two envs cover the same row)."""
+    lib, k = _walk(bundled_library)
+    cfg = EnvConfig(num_envs=2, num_threads=1)
+    gains = mpc.SamplingGains(samples=4, horizon=3, sigma=0.0, iterations=1, centre="frames", rate=0.25)
+    t = mpc.SamplingTeacher(cfg, 2, gains, np.random.default_rng(0), num_rows=10)
+    try:
+        q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.zeros(2)))
+
+        def ahead(ids, h):
+            s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
+            return s.dof_pos, s.body_pos
+
+        with pytest.raises(ValueError, match="table rows"):
+            t.targets(np.arange(2), q, v, ahead)
+        t.table[:] = np.arange(10)[:, None] * 0.01
+        rows = np.array([[1, 2, 3], [2, 3, 4]])
+        out = t.targets(np.arange(2), q, v, ahead, rows)
+        want = np.clip(ahead(np.arange(2), 0)[0] + np.array([[0.01], [0.02]]), spec.DOF_LOWER, spec.DOF_UPPER)
+        np.testing.assert_allclose(out, want, atol=1e-12)
+        assert np.abs(t.plans).max() == 0.0
+        # the best plans were the table's own rows: row 2 saw 0.02 (env 0, h=1) and 0.02 (env 1, h=0)
+        np.testing.assert_allclose(t.table[:, 0], np.arange(10) * 0.01, atol=1e-12)
+        t._learn(np.array([[5, 6, 6]]), np.full((1, 3, spec.NUM_DOFS), 1.0))
+        np.testing.assert_allclose(t.table[[4, 5, 6, 7], 0], [0.04, 0.05 + 0.25 * 0.95, 0.06 + 0.25 * 0.94, 0.07])
     finally:
         t.close()
 
@@ -150,14 +182,17 @@ class _ConstantSampler:
 
     def __init__(self, n: int):
         self.anchor = mpc.Anchor.identity(n)
+        self.gains = mpc.SamplingGains(horizon=3)
+        self.rows: list[np.ndarray] = []
         self.asked: list[np.ndarray] = []
         self.forgotten: list[np.ndarray] = []
 
     def forget(self, ids):
         self.forgotten.append(np.array(ids))
 
-    def targets(self, ids, qpos, qvel, ahead):
+    def targets(self, ids, qpos, qvel, ahead, rows=None):
         self.asked.append(np.array(ids))
+        self.rows.append(rows)
         dof, pos = ahead(ids, 0)
         assert dof.shape == (len(ids), spec.NUM_DOFS) and pos.shape == (len(ids), spec.NUM_BODIES, 3)
         return np.zeros((len(ids), spec.NUM_DOFS))
@@ -198,3 +233,8 @@ def test_the_fit_labels_the_sampled_clips_envs_with_the_sampling_teacher(bundled
     assert not torch.isclose(seen["target"][~walk], rest).all(-1).any()
     assert len(sampler.asked) > 0 and sum(len(a) for a in sampler.asked) == int(walk.sum())
     assert len(sampler.forgotten[0]) == 6 and len(sampler.forgotten) > 1  # the round's start, then redraws
+    starts, lengths = trainer.table.starts.numpy(), trainer.table.lengths.numpy()
+    k = list(lib.names).index("walk")
+    for rows in sampler.rows:  # each env's next frames, as rows of the demo table, inside the walk
+        assert rows.shape[1] == 3 and np.all(np.diff(rows, axis=1) >= 0)
+        assert rows.min() >= starts[k] and rows.max() < starts[k] + lengths[k]

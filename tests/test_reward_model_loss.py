@@ -1,6 +1,5 @@
 """The contrastive loss on hand-built embeddings, the positives of a batch, and the image tower's shapes."""
 
-import math
 
 import numpy as np
 import pytest

@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 
 from anyskill_cli.config import add_dataclass_flags, config_class, flags_to_overrides, load_config, parse_set
-from anyskill_cli.errors import AnyskillError
 
 # Stage configs per action, whose every field the action's flags reach (tests/test_cli_config_flags.py).
 CONFIG = {"run": "anyskill_cli.stages.evaluate:EvalConfig",

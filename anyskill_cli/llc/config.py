@@ -22,6 +22,7 @@ TRAINER_OWNED = ("backend", "num_envs", "seed")
 
 ACTOR_INITS = ("zero", "standing", "motion_mean", "imitate", "teacher")
 TEACHER_SAMPLING = ("off", "auto", "all")
+SAMPLING_CENTRES = ("carried", "frames")
 TRACK_MODES = ("nearest", "timed")
 
 
@@ -67,6 +68,9 @@ class TrainLLCConfig:
     teacher_hold_steps: list[int] = field([30, 60], "actor_init 'teacher': an env runs each source window for U[lo, hi) "
                                                      "control steps (from its first frame on along the clip, then its last "
                                                      "frame held) before it draws another")
+    teacher_mix: float = field(0.0, "actor_init 'teacher': in round r >= 1 each env's action at each step is the "
+                                   "teacher's with probability teacher_mix ** r, else the actor's (DAgger's mixture; 0: "
+                                   "the actor alone)")
     teacher_continue_prob: float = field(0.0, "actor_init 'teacher': the chance that an env whose hold ran out goes on "
                                               "along the same clip, under the latent of the window that starts at its "
                                               "current frame (as a high-level policy or `play-llc --latent track` "
@@ -79,6 +83,12 @@ class TrainLLCConfig:
     teacher_sigma: float = field(0.15, "teacher_sampling: spread (rad) of a plan's PD-target offset")
     teacher_iterations: int = field(2, "teacher_sampling: sampling rounds per step, each around the best quarter's mean "
                                        "of the last with half its spread")
+    teacher_sampling_centre: str = field("carried", "teacher_sampling: where each step's search starts: 'carried', "
+                                                    "each env's best plan of the last step (the controller cannot see it); "
+                                                    "'frames', offsets per clip frame learned from all envs' best plans, "
+                                                    "so the labels depend on the state and the clip frame alone")
+    teacher_sampling_rate: float = field(0.3, "teacher_sampling_centre 'frames': how far each best plan moves the "
+                                              "offsets of the frames it covers toward it")
     teacher_keep_best: bool = field(False, "actor_init 'teacher': after each round's fit, roll the actor out from standing "
                                           "for 10 s under held and tracked latents (play-llc's 'spread' and 'track', 4 "
                                           "rollouts per clip each) and keep the round whose actor fell least (a tie: the "
@@ -170,11 +180,15 @@ class TrainLLCConfig:
         need(len(self.teacher_hold_steps) == 2 and 1 <= self.teacher_hold_steps[0] < self.teacher_hold_steps[1],
              "teacher_hold_steps must be [lo, hi] with 1 <= lo < hi")
         need(0.0 <= self.teacher_continue_prob <= 1.0, "teacher_continue_prob must be in [0, 1]")
+        need(0.0 <= self.teacher_mix < 1.0, "teacher_mix must be in [0, 1)")
         need(self.teacher_kh >= 0.0, "teacher_kh must be >= 0")
         need(self.teacher_align_coef >= 0.0, "teacher_align_coef must be >= 0")
         need(self.teacher_sampling in TEACHER_SAMPLING, f"teacher_sampling must be one of {', '.join(TEACHER_SAMPLING)}")
         need(self.teacher_sampling == "off" or self.backend == "mujoco",
              f"teacher_sampling={self.teacher_sampling} plans in MuJoCo: use backend mujoco or teacher_sampling=off")
+        need(self.teacher_sampling_centre in SAMPLING_CENTRES,
+             f"teacher_sampling_centre must be one of {', '.join(SAMPLING_CENTRES)}")
+        need(0 < self.teacher_sampling_rate <= 1, "teacher_sampling_rate must be in (0, 1]")
         need(self.teacher_samples >= 2 and self.teacher_horizon >= 1 and self.teacher_iterations >= 1 and self.teacher_sigma >= 0,
              "teacher_samples >= 2, teacher_horizon >= 1, teacher_iterations >= 1 and teacher_sigma >= 0")
         need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")

@@ -12,7 +12,6 @@ import math
 import torch
 from torch.nn import functional as F
 
-
 # ---------------------------------------------------------------- discriminator
 
 def disc_reward(logits: torch.Tensor, scale: float = 2.0, floor: float = 1e-4) -> torch.Tensor:

@@ -9,7 +9,11 @@ steps by one random offset per plan (plan 0: the previous step's best plan, shif
 simulates all plans, and scores them by how close their bodies stayed to the clip (body positions
 in the world, the pelvis height 4x on top, a fall 10x). With `iterations` > 1 it samples again
 around the mean of the best quarter, at half the spread. It applies the first step of the best plan
-and keeps that plan as the next step's plan 0. The DAgger fit (llc/teacher.py, `teacher_sampling`)
+and keeps that plan as the next step's plan 0 (`centre = "carried"`). With `centre = "frames"` the
+search starts instead from a table of offsets per clip frame that every body's best plans teach
+(each moves the frames it covers toward it by `rate`): the clip's own feedforward correction, learned
+while the fit runs, so that the label of a state depends on the state and the clip frame alone, not
+on a plan the controller cannot see. The DAgger fit (llc/teacher.py, `teacher_sampling`)
 labels the states its rollouts visit with it, as with the balance teacher.
 
 The clip is followed where the body is: when an env starts a window away from the clip's own
@@ -46,6 +50,8 @@ class SamplingGains:
     horizon: int = 15  # control steps each plan is simulated
     sigma: float = 0.15  # rad: spread of a plan's PD-target offset (one offset per plan, all steps)
     iterations: int = 2  # > 1: each further round samples around the mean of the best quarter, spread halved
+    centre: str = "carried"  # where each step's search starts: "carried" or "frames" (SamplingTeacher)
+    rate: float = 0.3  # "frames": how far each best plan moves its frames' offsets toward it
 
 
 @dataclass
@@ -79,30 +85,42 @@ def tracking_cost(body_pos: np.ndarray, ref_pos: np.ndarray) -> np.ndarray:
 
 
 class SamplingTeacher:
-    """Predictive sampling for up to `capacity` bodies at a time (more are done in chunks)."""
+    """Predictive sampling for up to `capacity` bodies at a time (more are done in chunks).
+
+    Where each step's search starts (`gains.centre`): "carried", each body's best plan of the last
+    step shifted by a step (which the controller fitted to the labels cannot see); "frames", a table
+    of PD-target offsets per clip frame (`num_rows` rows, a motion library's frames end to end), the
+    same for every body: each best plan moves the rows of the frames it covers toward it by `rate`,
+    so the table learns the clip's feedforward correction from all bodies and steps, and the labels
+    depend on the body's state and its clip frame alone."""
 
     def __init__(self, env_cfg: Any, num_envs: int, gains: SamplingGains, rng: np.random.Generator,
-                 capacity: int = 8):
+                 capacity: int = 8, num_rows: int = 0):
         self.gains, self.rng, self.capacity, self.env_cfg = gains, rng, capacity, env_cfg
         self.substeps = env_cfg.substeps
         self._sims: dict[int, Any] = {}  # bodies per chunk -> a MuJoCo model of that many x samples
         self.heights = termination_heights(env_cfg)
         self.tolerance = env_cfg.contact_tolerance
         self.plans = np.zeros((num_envs, gains.horizon, spec.NUM_DOFS))  # carried best plan per env
+        self.table = np.zeros((num_rows, spec.NUM_DOFS))  # "frames": offsets per clip frame
         self.anchor = Anchor.identity(num_envs)
 
     def forget(self, ids: np.ndarray) -> None:
         """Envs that start a new window: no carried plan."""
         self.plans[ids] = 0.0
 
-    def targets(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any) -> np.ndarray:
+    def targets(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any,
+                rows: np.ndarray | None = None) -> np.ndarray:
         """PD targets (k, 28) for envs `ids` at states (qpos, qvel) (k rows). `ref(ids, h)` gives the
         clip's (dof_pos (k, 28), body_pos (k, 15, 3)) h + 1 steps ahead of each env's frame, in the
-        clip's own placement (the anchor moves it here)."""
+        clip's own placement (the anchor moves it here). `rows` (k, horizon): the table rows of those
+        frames (needed with centre "frames")."""
+        if self.gains.centre == "frames" and rows is None:
+            raise ValueError("centre 'frames' needs the table rows of each env's frames")
         out = np.zeros((len(ids), spec.NUM_DOFS))
         for lo in range(0, len(ids), self.capacity):
             part = slice(lo, min(lo + self.capacity, len(ids)))
-            out[part] = self._chunk(ids[part], qpos[part], qvel[part], ref)
+            out[part] = self._chunk(ids[part], qpos[part], qvel[part], ref, None if rows is None else rows[part])
         return out
 
     def _sim(self, k: int) -> Any:
@@ -112,12 +130,13 @@ class SamplingTeacher:
             self._sims[k] = MuJoCoBackend(dataclasses.replace(self.env_cfg, num_envs=k * self.gains.samples))
         return self._sims[k]
 
-    def _chunk(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any) -> np.ndarray:
+    def _chunk(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any, rows: np.ndarray | None) -> np.ndarray:
         g, k = self.gains, len(ids)
         s = g.samples
         refs = [ref(ids, h) for h in range(g.horizon)]
         refs = [(np.repeat(dof, s, 0), np.repeat(self.anchor.apply(ids, pos), s, 0)) for dof, pos in refs]
-        centre, sigma = self.plans[ids], g.sigma
+        by_frames = g.centre == "frames"
+        centre, sigma = (self.table[rows] if by_frames else self.plans[ids]), g.sigma
         best, best_cost = centre, np.full(k, np.inf)
         for _ in range(g.iterations):
             offsets = self.rng.standard_normal((k, s, 1, spec.NUM_DOFS)) * sigma
@@ -132,8 +151,21 @@ class SamplingTeacher:
             elite = order[:, : max(1, s // 4)]
             centre = plans[np.arange(k)[:, None], elite].mean(1)
             sigma = sigma * 0.5
-        self.plans[ids] = np.concatenate([best[:, 1:], best[:, -1:]], 1)
+        if by_frames:
+            self._learn(rows, best)
+        else:
+            self.plans[ids] = np.concatenate([best[:, 1:], best[:, -1:]], 1)
         return np.clip(refs[0][0][::s] + best[:, 0], spec.DOF_LOWER, spec.DOF_UPPER)
+
+    def _learn(self, rows: np.ndarray, best: np.ndarray) -> None:
+        """Move each table row covered by the best plans (k, H, 28) toward their mean there."""
+        flat = rows.reshape(-1)
+        total = np.zeros_like(self.table)
+        count = np.zeros(len(self.table))
+        np.add.at(total, flat, best.reshape(-1, spec.NUM_DOFS))
+        np.add.at(count, flat, 1.0)
+        hit = count > 0
+        self.table[hit] += self.gains.rate * (total[hit] / count[hit, None] - self.table[hit])
 
     def _rollouts(self, k: int, qpos: np.ndarray, qvel: np.ndarray, plans: np.ndarray, refs: list) -> np.ndarray:
         """(k * samples,) cost of each plan simulated from its body's state."""

@@ -147,6 +147,14 @@ class Sources:
         st = self._clip_state(ids, 1 + h)
         return st.dof_pos, st.body_pos
 
+    def rows(self, ids: np.ndarray, horizon: int) -> np.ndarray:
+        """(k, horizon) demo-table rows of the clip frames 1 .. horizon steps ahead of the teacher frames
+        of envs `ids` (the clip's last frame where they run past its end)."""
+        c = self.clip[torch.from_numpy(ids)]
+        last = (self.table.lengths[c] - 1).numpy()
+        ahead = np.minimum(self.frame[ids, None] + 1 + np.arange(horizon)[None, :], last[:, None])
+        return self.table.starts[c].numpy()[:, None] + ahead
+
     def roots(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The clip's root position (k, 3) and rotation (k, 3, 3) at the teacher frames of `ids`."""
         st = self._clip_state(ids, 0)
@@ -237,13 +245,15 @@ class FollowedWindows:
 
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
-           continue_prob: float = 0.0, align_coef: float = 0.0, progress: Any = None,
+           continue_prob: float = 0.0, mix: float = 0.0, align_coef: float = 0.0, progress: Any = None,
            validate: Callable[[int], dict[str, int]] | None = None, sampler: Any = None,
            sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
-    source's reference state. `align_coef` weighs the pull of each rollout window's encoding toward
-    its followed clip window's (`FollowedWindows`). With `validate` (round -> falls of the actor as
+    source's reference state. In round r >= 1 the actor acts, each env at each step taking the
+    teacher's action instead with probability `mix` ** r (DAgger's mixture of the two).
+    `align_coef` weighs the pull of each rollout window's encoding toward its followed clip window's
+    (`FollowedWindows`). With `validate` (round -> falls of the actor as
     fitted so far, by kind: {"held": n, "tracked": m}), called after each round's fit, the actor and
     encoder of the round with the fewest falls in all are kept (a tie: the later round). With
     `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
@@ -291,7 +301,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             by_sampler = np.flatnonzero(sampled[src.clip.numpy()])
             if len(by_sampler):
                 qpos, qvel = env.backend.qpos_qvel()
-                targets[by_sampler] = sampler.targets(by_sampler, qpos[by_sampler], qvel[by_sampler], src.ahead)
+                targets[by_sampler] = sampler.targets(by_sampler, qpos[by_sampler], qvel[by_sampler], src.ahead,
+                                                      src.rows(by_sampler, sampler.gains.horizon))
             teacher = spec.pose_action(targets)
             if r == 0:
                 act = teacher
@@ -300,6 +311,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                     o = trainer.obs_norm(torch.as_tensor(obs, device=trainer.device))
                     act = trainer.actor(o, z).cpu().numpy().astype(np.float64)
                 act = act + np.exp(trainer.cfg.log_std) * rng.standard_normal(act.shape)
+                if mix > 0:
+                    by_teacher = rng.random(n) < mix ** r
+                    act[by_teacher] = teacher[by_teacher]
             obs_all.append(obs.copy())
             clip_all.append(src.clip.clone())
             end_all.append(src.end.clone())

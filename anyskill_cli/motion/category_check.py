@@ -9,7 +9,6 @@ the motion description (RULES); the mapping is data here so it can be read and a
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import Path
 

@@ -6,7 +6,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from anyskill_cli.errors import AnyskillError, InputFileError
+from anyskill_cli.errors import InputFileError
 
 TABLE = Path(__file__).resolve().parent.parent / "data" / "conventions.toml"
 

@@ -88,7 +88,6 @@ def _patterns() -> _Patterns:
     part_re = re.compile(rf"\b(?:{_words(parts)})\b|{lexicon.BACK_AS_PART}")
     side = rf"\b(?:{_words(lexicon.SIDES)})\b(?!\s+(?:{_words(parts)})\b)"
     direction_re = re.compile(rf"\b(?:{_words(lexicon.DIRECTIONS)})\b|{side}")
-    object: re.Pattern[str]
     index: dict[str, tuple[Action, str]] = {}
     for action in lexicon.ACTIONS:
         for verb in action.verbs:

@@ -184,7 +184,6 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
         raise AnyskillError(f"--latent {cfg.latent!r}: use {', '.join(LATENTS)}")
     if cfg.track_every < 1:
         raise AnyskillError(f"--track-every {cfg.track_every}: use a whole number of steps >= 1")
-    import numpy as np
     import torch
 
     from anyskill_cli.envs.interface import ENC_FRAMES

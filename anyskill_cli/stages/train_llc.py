@@ -8,7 +8,6 @@ env and learner, restores a resumed run bit for bit, and hands the learner to th
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import sys
 import time
@@ -122,9 +121,11 @@ def _sampling_teacher(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: 
         why = "every clip" if cfg.teacher_sampling == "all" else "the balance teacher fell on them"
         print(f"train-llc: the sampling teacher performs {', '.join(names) if names else 'no clip'}"
               f"{f' ({why})' if names else ' (the balance teacher stood on every clip)'}", file=sys.stderr)
-    gain = mpc.SamplingGains(cfg.teacher_samples, cfg.teacher_horizon, cfg.teacher_sigma, cfg.teacher_iterations)
+    gain = mpc.SamplingGains(cfg.teacher_samples, cfg.teacher_horizon, cfg.teacher_sigma, cfg.teacher_iterations,
+                             cfg.teacher_sampling_centre, cfg.teacher_sampling_rate)
     rng = np.random.default_rng(cfg.seed + 3)
-    return mpc.SamplingTeacher(fit_env.cfg, fit_env.num_envs, gain, rng), sampled
+    rows = int(trainer.table.data.shape[0])  # one table row per frame of the demo table
+    return mpc.SamplingTeacher(fit_env.cfg, fit_env.num_envs, gain, rng, num_rows=rows), sampled
 
 
 def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
@@ -156,7 +157,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
                 bar = Progress(cfg.teacher_rounds * cfg.teacher_steps, "teacher fit", unit="step")
         fit = teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
                              gains, hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
-                             continue_prob=cfg.teacher_continue_prob, align_coef=cfg.teacher_align_coef, progress=report,
+                             continue_prob=cfg.teacher_continue_prob, mix=cfg.teacher_mix, align_coef=cfg.teacher_align_coef, progress=report,
                              validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None,
                              sampler=sampler, sampled_clips=sampled, tick=None if bar is None else bar.update)
     finally:
