@@ -4,13 +4,16 @@ the labels of three envs in four, measuring the action MSE every 500 steps on th
 the held-out envs' rows, the walk's and the idle's apart. Then train-llc goes on as usual.
 With SAVE set (a path), the round's data are also saved there (obs normalised, clips, window ends,
 labels) for `fit_variants.py`.
-    [SAVE=PATH] python docs/results/2026-12-22/heldout_probe.py FIT_STEPS -- TRAIN-LLC ARGS..."""
+With TABLE set (a walk table written by `frames_probe.py`), the sampling teacher's table of offsets
+starts as it and stays fixed (teacher_sampling_centre "frames" without learning).
+    [SAVE=PATH] [TABLE=PATH] python docs/results/2026-12-22/heldout_probe.py FIT_STEPS -- TRAIN-LLC ARGS..."""
 import os
 import sys
 
 import torch
 
 from anyskill_cli import cli
+from anyskill_cli.llc import mpc
 from anyskill_cli.llc.trainer import Trainer
 
 steps = int(sys.argv[1])
@@ -42,5 +45,18 @@ def fit_actor(self, opt, obs_n, clips, ends, target, *a, **k):
 
 
 Trainer.fit_actor = fit_actor
+if os.environ.get("TABLE"):
+    import numpy as np
+
+    walk_table = np.load(os.environ["TABLE"])
+    init = mpc.SamplingTeacher.__init__
+
+    def frozen(self, *a, **k):
+        init(self, *a, **k)
+        idle = len(self.table) - (len(walk_table) - 16)  # lib_walk's demo table: idle's rows, then the walk's
+        self.table[idle:] = walk_table[: len(self.table) - idle]
+
+    mpc.SamplingTeacher.__init__ = frozen
+    mpc.SamplingTeacher._learn = lambda self, rows, best: None
 sys.argv = ["anyskill", *args]
 cli.main()
