@@ -44,7 +44,8 @@ def fit_actor(self, opt, obs_n, clips, ends, target, *a, **k):
     return [mse(tr)], []
 
 
-Trainer.fit_actor = fit_actor
+if steps:  # FIT_STEPS 0: the fit as train-llc does it (with TABLE: a fit on the fixed table)
+    Trainer.fit_actor = fit_actor
 if os.environ.get("TABLE"):
     import numpy as np
 
