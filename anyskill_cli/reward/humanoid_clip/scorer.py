@@ -39,7 +39,6 @@ def resolve(spec: str) -> tuple[Path, Path]:
 def image_tower_version(state: dict, size: int) -> str:
     """A hash of the image tower's tensors (as the fp16 of a shipped model) and its input size:
     what encode_images computes, whatever the text projection and temperature are."""
-
     h = hashlib.sha256(f"size={size}".encode())
     for k in sorted(k for k in state if k.startswith("image.")):
         v = state[k]

@@ -27,7 +27,7 @@ def fit_actor(self, opt, obs_n, clips, ends, target, *a, **k):
         torch.save(dict(obs=obs_n, clips=clips, ends=ends, target=target, num_envs=n), os.environ["SAVE"])
     env = torch.arange(len(obs_n)) % n  # rows are step-major, n envs a step
     held = env % 4 == 0
-    walk = clips == self.table.names.index("walk") if hasattr(self.table, "names") else clips == int(clips.max())
+    walk = clips == 1  # runs/lib_walk: idle is clip 0, the walk clip 1
     tr = ~held
 
     def mse(rows):
