@@ -88,8 +88,9 @@ def _table() -> DemoTable:
                      torch.tensor([1.0, 2.0]), ["a", "b"])
 
 
-def _train(out, max_updates, resume=""):
-    cfg = load_config(TrainLLCConfig, None, dict(SMALL, max_updates=max_updates, out=str(out), resume=resume))
+def _train(out, max_updates, resume="", **overrides):
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, max_updates=max_updates, out=str(out), resume=resume,
+                                                 **overrides))
     return run(cfg, FakeEnv(4, episode_length=15), _table(), argv=["test"])
 
 
@@ -123,6 +124,16 @@ def test_interrupted_and_resumed_run_matches_an_uninterrupted_one(tmp_path):
     assert [r["update"] for r in rows] == [1, 2, 3, 4]
     full_rows = [json.loads(x) for x in (tmp_path / "full" / "metrics.jsonl").read_text().splitlines()]
     assert rows[-1]["reward/disc"] == full_rows[-1]["reward/disc"]
+
+
+def test_a_resumed_run_takes_a_new_action_noise(tmp_path):
+    _train(tmp_path / "run", 2)
+    before, _ = checkpoint.load(tmp_path / "run")
+    assert torch.allclose(before["networks"]["actor"]["log_std"], torch.tensor(-2.9))
+    _train(tmp_path / "run", 3, resume=str(tmp_path / "run"), log_std=-2.0)
+    after, meta = checkpoint.load(tmp_path / "run")
+    assert torch.equal(after["networks"]["actor"]["log_std"], torch.full((28,), -2.0))
+    assert meta["arch"]["actor"]["log_std"] == -2.0 and meta["config"]["log_std"] == -2.0
 
 
 def test_checkpoint_is_tensors_plus_json_and_rebuilds_a_policy(tmp_path):

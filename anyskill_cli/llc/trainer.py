@@ -550,6 +550,9 @@ class Trainer:
         from anyskill_cli.runs.checkpoint import restore_env, restore_modules, to_numpy
 
         restore_modules(state, self.networks(), self.normalizers(), self.gen)
+        # The action noise is a setting, not a weight: `--resume RUN --set log_std=X` takes effect
+        # (the saved config gives the same value when it is not set).
+        self.actor.log_std.fill_(self.cfg.log_std)
         try:
             self.opt.load_state_dict(state["optimizer"])
             self.replay.load_state_dict(state["buffers"]["replay"])
