@@ -240,6 +240,15 @@ def config_to_dict(cfg: Any) -> dict[str, Any]:
     return out
 
 
+def refuse_shape_changes(cfg: Any, saved: dict[str, Any], keys: tuple[str, ...]) -> None:
+    """`--resume` with a `--set` that changes a setting fixing the shape of what the checkpoint
+    holds (a layer's width, the number of envs): a one-line error before anything loads."""
+    for key in keys:
+        if key in saved and getattr(cfg, key) != saved[key]:
+            raise AnyskillError(f"--set {key}: a resumed run keeps the shapes of its networks, buffers and envs "
+                                f"({key} = {saved[key]}); start a new run to change it")
+
+
 def _flag_help(help_: str, default: Any) -> str:
     # A help text that already says what an empty value means ("default: the run's library") keeps
     # its own wording; a second "(default none)" beside it would contradict it.

@@ -60,6 +60,10 @@ def test_resume_continues_bit_for_bit(llc_run, tmp_path):
     rows = [json.loads(x) for x in (tmp_path / "half" / "metrics.jsonl").read_text().splitlines()]
     full = [json.loads(x) for x in (tmp_path / "full" / "metrics.jsonl").read_text().splitlines()]
     assert [r["update"] for r in rows] == [1, 2, 3] and rows[-1]["reward/total"] == full[-1]["reward/total"]
+    before = (tmp_path / "half" / "checkpoints" / "latest.pt").read_bytes()
+    for bad in ("num_envs=3", "actor_hidden=[8]"):  # shapes the checkpoint fixes: an error, not a traceback
+        assert main(["train-hlc", "--resume", str(tmp_path / "half"), "--set", bad, "--set", "max_updates=4"]) == 2
+    assert (tmp_path / "half" / "checkpoints" / "latest.pt").read_bytes() == before
 
 
 def test_general_policy_sees_the_text_feature(llc_run, tmp_path):

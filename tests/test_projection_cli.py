@@ -283,6 +283,8 @@ def test_resume_continues_bit_for_bit(hc_data, tmp_path):
     for k, v in a["networks"]["projection"].items():
         assert torch.equal(v, b["networks"]["projection"][k]), k
     assert a["counters"]["epoch_records"] == b["counters"]["epoch_records"] and a["counters"]["steps"] == 24 * 32
+    # The layers a checkpoint holds cannot change on resume: a one-line error (exit 2).
+    assert main(["finetune-projection", "--resume", str(tmp_path / "half"), "--set", "hidden=[8]", "--quiet"]) == 2
 
 
 def test_train_hlc_records_states_that_finetune_projection_reads(llc_run, rnd_data, rnd_projection, hc_data, tmp_path,

@@ -110,6 +110,12 @@ def test_resume_config_merge_lives_in_the_stage(bundled_library, tmp_path):
     assert again.max_updates == 2 and again.num_envs == cfg.num_envs and again.resume
     saved = json.loads((tmp_path / "r" / "config.json").read_text())
     assert saved["num_envs"] == cfg.num_envs
+    # A setting that fixes a saved shape cannot change on resume (it used to end in a state_dict
+    # traceback); setting it to its saved value is fine.
+    for key, value in (("actor_hidden", [8]), ("num_envs", cfg.num_envs + 1)):
+        with pytest.raises(AnyskillError, match=f"--set {key}: a resumed run keeps the shapes"):
+            build_config(None, {key: value}, resume=str(tmp_path / "r"))
+    assert build_config(None, {"num_envs": cfg.num_envs}, resume=str(tmp_path / "r")).num_envs == cfg.num_envs
 
 
 def test_a_key_in_two_toml_sections_is_an_error_not_an_overwrite(tmp_path):

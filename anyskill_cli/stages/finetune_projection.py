@@ -99,7 +99,7 @@ class Split:
 def build_config(config: str | None = None, overrides: dict[str, Any] | None = None,
                  resume: str = "") -> FinetuneProjectionConfig:
     """defaults < `config` TOML < overrides; with `resume`, the run's saved config < overrides."""
-    from anyskill_cli.config import load_config
+    from anyskill_cli.config import load_config, refuse_shape_changes
     from anyskill_cli.runs.checkpoint import resolve
 
     overrides = dict(overrides or {})
@@ -108,8 +108,10 @@ def build_config(config: str | None = None, overrides: dict[str, Any] | None = N
             raise AnyskillError("--resume uses the run's saved config; change settings with --set instead of --config")
         saved = json.loads(resolve(resume, "projection").with_suffix(".json").read_text())["config"]
         known = {f.name for f in dataclasses.fields(FinetuneProjectionConfig)}
-        return load_config(FinetuneProjectionConfig, None,
-                           {**{k: v for k, v in saved.items() if k in known}, **overrides, "resume": resume})
+        cfg = load_config(FinetuneProjectionConfig, None,
+                          {**{k: v for k, v in saved.items() if k in known}, **overrides, "resume": resume})
+        refuse_shape_changes(cfg, saved, ("arch", "hidden"))
+        return cfg
     return load_config(FinetuneProjectionConfig, config, overrides)
 
 

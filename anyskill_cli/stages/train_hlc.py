@@ -44,7 +44,7 @@ def file_hash(path: Path) -> str:
 def build_config(config: str | None = None, overrides: dict[str, Any] | None = None,
                  resume: str = "") -> TrainHLCConfig:
     """defaults < `config` TOML < overrides; with `resume`, the run's saved config < overrides."""
-    from anyskill_cli.config import load_config
+    from anyskill_cli.config import load_config, refuse_shape_changes
     from anyskill_cli.runs.checkpoint import resolve
 
     overrides = dict(overrides or {})
@@ -57,8 +57,10 @@ def build_config(config: str | None = None, overrides: dict[str, Any] | None = N
             if key in overrides and overrides[key] != saved.get(key):
                 raise AnyskillError(f"--resume {resume}: the run was trained with --{key.replace('_', '-')} "
                                     f"{saved.get(key)}, not {overrides[key]}; start a new run to change it")
-        return load_config(TrainHLCConfig, None, {**{k: v for k, v in saved.items() if k in known},
-                                                  **overrides, "resume": resume})
+        cfg = load_config(TrainHLCConfig, None, {**{k: v for k, v in saved.items() if k in known},
+                                                 **overrides, "resume": resume})
+        refuse_shape_changes(cfg, saved, ("num_envs", "actor_hidden", "critic_hidden"))
+        return cfg
     return load_config(TrainHLCConfig, config, overrides)
 
 

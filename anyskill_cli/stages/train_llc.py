@@ -16,7 +16,7 @@ from typing import Any
 
 import torch
 
-from anyskill_cli.config import config_to_dict
+from anyskill_cli.config import config_to_dict, refuse_shape_changes
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.llc.buffers import DemoTable
 from anyskill_cli.llc.config import TrainLLCConfig
@@ -24,6 +24,11 @@ from anyskill_cli.llc.trainer import PANELS, Trainer
 from anyskill_cli.runs.loop import LoopSettings, TrainResult, train_loop
 
 SUMMARY_KEYS = ("reward/disc", "episode/length", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent", "time/steps_per_s")
+
+
+# Settings that fix the shapes of what a checkpoint holds; `--resume` refuses a change to them.
+FIXED_ON_RESUME = ("latent_dim", "enc_hidden", "style_hidden", "style_dim", "actor_hidden", "critic_hidden",
+                   "disc_hidden", "num_envs", "demo_buffer_size", "replay_buffer_size")
 
 
 def build_config(config: str | None = None, overrides: dict[str, Any] | None = None,
@@ -46,7 +51,9 @@ def build_config(config: str | None = None, overrides: dict[str, Any] | None = N
                                 "controller (no optimiser, buffers or critic); pass the run directory (its "
                                 "checkpoints/latest.pt) to continue training")
         saved = config_to_dict(TrainLLCConfig.from_saved(record["config"]))
-        return load_config(TrainLLCConfig, None, {**saved, **overrides, "resume": resume})
+        cfg = load_config(TrainLLCConfig, None, {**saved, **overrides, "resume": resume})
+        refuse_shape_changes(cfg, saved, FIXED_ON_RESUME)
+        return cfg
     if not overrides.get("motions"):
         raise AnyskillError("--motions DIR is required (a motion library made by `anyskill retarget CLIPS --out DIR`)")
     return load_config(TrainLLCConfig, config, overrides)
