@@ -263,34 +263,39 @@ def test_keeping_the_best_round_restores_the_actor_and_encoder_of_the_round_that
         assert not all(torch.equal(seen[0][k], seen[2][k]) for k in now)  # the rounds' fits differ
 
 
+def _share_of_round_one_actions_that_are_labels(lib, mix: float) -> float:
+    """Two distil rounds of 10 steps on 8 envs; the share of round 1's applied actions equal to the
+    teacher's labels."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+
+    trainer, env = _toy_trainer(lib)
+    fit_env = make_mujoco_env(EnvConfig(num_envs=8, num_threads=1, terminate=False, init_ref_prob=0.0,
+                                        recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
+    applied, labels = [], []
+    step = fit_env.step
+    fit_env.step = lambda a: (applied.append(np.array(a, dtype=np.float32)), step(a))[1]
+    fit = trainer.fit_actor
+    trainer.fit_actor = lambda opt, obs, clip, end, target, *a, **k: (labels.append(target.numpy()),
+                                                                      fit(opt, obs, clip, end, target, *a, **k))[1]
+    try:
+        teacher.distil(trainer, fit_env, rounds=2, steps=10, fit_steps=5, lr=3e-3, gains=teacher.BalanceGains(),
+                       batch=16, mix=mix)
+    finally:
+        env.close()
+        fit_env.close()
+    took = np.abs(np.concatenate(applied[10:]) - labels[-1][80:]).max(-1) < 1e-5  # round 1, per env and step
+    return float(took.mean())
+
+
 def test_the_mixture_lets_the_teacher_act_in_later_rounds_with_probability_mix_to_the_round(bundled_library):
     """teacher_mix: in round 1 an env takes the teacher's labelled action with probability mix; with
     mix near 1 every action applied is the label, with 0 none is (the actor acts), and with 0.5
     about half are."""
-    from anyskill_cli.envs.config import EnvConfig
-    from anyskill_cli.envs.mujoco_env import make_mujoco_env
     from anyskill_cli.motion.library import MotionLibrary
 
     lib = MotionLibrary.load(bundled_library)
-    share = {}
-    for mix in (0.0, 0.5, 0.9999):
-        trainer, env = _toy_trainer(lib)
-        fit_env = make_mujoco_env(EnvConfig(num_envs=8, num_threads=1, terminate=False, init_ref_prob=0.0,
-                                            recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
-        applied, labels = [], []
-        step = fit_env.step
-        fit_env.step = lambda a: (applied.append(np.array(a, dtype=np.float32)), step(a))[1]
-        fit = trainer.fit_actor
-        trainer.fit_actor = lambda opt, obs, clip, end, target, *a, **k: (labels.append(target.numpy()),
-                                                                          fit(opt, obs, clip, end, target, *a, **k))[1]
-        try:
-            teacher.distil(trainer, fit_env, rounds=2, steps=10, fit_steps=5, lr=3e-3, gains=teacher.BalanceGains(),
-                           batch=16, mix=mix)
-        finally:
-            env.close()
-            fit_env.close()
-        took = np.abs(np.concatenate(applied[10:]) - labels[-1][80:]).max(-1) < 1e-5  # round 1, per env and step
-        share[mix] = took.mean()
+    share = {mix: _share_of_round_one_actions_that_are_labels(lib, mix) for mix in (0.0, 0.5, 0.9999)}
     assert share[0.9999] == 1.0 and share[0.0] == 0.0, share
     assert 0.3 < share[0.5] < 0.7, share
 

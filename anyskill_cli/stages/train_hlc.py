@@ -41,6 +41,10 @@ def file_hash(path: Path) -> str:
     return h.hexdigest()[:16]
 
 
+# Settings that fix the shapes of what a checkpoint holds; `--resume` refuses a change to them.
+FIXED_ON_RESUME = ("num_envs", "actor_hidden", "critic_hidden")
+
+
 def build_config(config: str | None = None, overrides: dict[str, Any] | None = None,
                  resume: str = "") -> TrainHLCConfig:
     """defaults < `config` TOML < overrides; with `resume`, the run's saved config < overrides."""
@@ -59,7 +63,7 @@ def build_config(config: str | None = None, overrides: dict[str, Any] | None = N
                                     f"{saved.get(key)}, not {overrides[key]}; start a new run to change it")
         cfg = load_config(TrainHLCConfig, None, {**{k: v for k, v in saved.items() if k in known},
                                                  **overrides, "resume": resume})
-        refuse_shape_changes(cfg, saved, ("num_envs", "actor_hidden", "critic_hidden"))
+        refuse_shape_changes(cfg, saved, FIXED_ON_RESUME)
         return cfg
     return load_config(TrainHLCConfig, config, overrides)
 
