@@ -349,6 +349,41 @@ def test_timed_tracking_follows_the_clip_from_the_aligned_phase():
     assert "track_end" in trainer.state_dict()["envs"]
 
 
+def test_tracking_termination_ends_episodes_that_leave_the_clip_after_the_grace_steps():
+    """track_terminate: the hand/foot error is 0 on the tracked clip frame; an env whose error is
+    above the threshold once its latent is `track_terminate_grace` steps old ends the episode as a
+    fall (no bootstrap) and starts a new one, logged apart from the env's own falls; a threshold
+    no env reaches changes nothing."""
+    from anyskill_cli.llc.trainer import Trainer
+
+    table = _table()
+    base = dict(SMALL, track_reward_weight=1.0, track_mode="timed", latent_steps_min=50, latent_steps_max=51)
+    trainer = Trainer(load_config(TrainLLCConfig, None, dict(base, track_terminate=1e-6, track_terminate_grace=3)),
+                      FakeEnv(4), table)
+    trainer.src_clip[:] = torch.tensor([0, 0, 1, 1])
+    trainer.track_end[:] = torch.tensor([5, 80, 0, 39])
+    on_clip = table.data[table.starts[trainer.src_clip] + trainer.track_end]
+    assert trainer.key_errors(on_clip).abs().max() < 1e-6
+    assert (trainer.key_errors(on_clip + 0.1) > 0.1).all()
+    ro, stats = trainer.rollout()
+    assert ro.terminated.any() and stats["episode/off_track_per_1k_steps"] > 0
+    assert (ro.done[ro.terminated]).all() and not (ro.timeout & ro.terminated).any()
+    # A latent is at least 3 steps old when its episode ends this way: no episode shorter than that.
+    assert stats["episode/length"] >= 3
+    assert stats["episode/falls_per_1k_steps"] < stats["episode/off_track_per_1k_steps"]
+    assert "latent_age" in trainer.state_dict()["envs"]
+
+    never = Trainer(load_config(TrainLLCConfig, None, dict(base, track_terminate=1e6, track_terminate_grace=3)),
+                    FakeEnv(4), table)
+    ro, stats = never.rollout()
+    assert stats["episode/off_track_per_1k_steps"] == 0 and stats["track/key_error_m"] > 0
+
+
+def test_tracking_termination_needs_the_timed_phase():
+    with pytest.raises(AnyskillError, match="track_terminate needs track_mode"):
+        load_config(TrainLLCConfig, None, dict(SMALL, track_terminate=0.3))
+
+
 def test_reference_starts_take_the_latent_of_the_motion_they_start_in():
     """With ref_start_latent, an env whose episode starts at clip c, time t holds E(c's window from t)."""
     from anyskill_cli.llc.trainer import Trainer
@@ -369,6 +404,8 @@ def test_reference_starts_take_the_latent_of_the_motion_they_start_in():
         want = trainer.encode_sources(trainer.src_clip[[0, 2]], trainer.src_end[[0, 2]])
     assert torch.allclose(trainer.z[[0, 2]], want)
     assert (trainer.latent_left[[1, 3]] == 0).all()  # standing starts draw a random latent at the first step
+    # A reference start is on its latent's motion already: track_terminate's grace is behind it.
+    assert (trainer.latent_age[[0, 2]] == cfg.track_terminate_grace).all()
 
 
 def test_imitation_init_makes_the_actions_depend_on_the_latent(bundled_library):
@@ -411,3 +448,15 @@ def test_actor_loss_stays_finite_for_huge_log_ratios():
     logp, old = torch.tensor([200.0, 0.0]), torch.tensor([0.0, 0.0])
     loss, frac = ppo_actor_loss(logp, old, torch.tensor([-1.0, 1.0]), 0.2, mask=torch.tensor([False, True]))
     assert torch.isfinite(loss) and float(frac) == 0.0
+
+
+def test_the_bench_counts_an_updates_flops_in_proportion_to_its_minibatches():
+    """`bench llc` counts the floating-point work of an update's minibatches: twice the epochs,
+    twice the operations (the rollout is outside the count); the matrix-product ceiling is a rate."""
+    from anyskill_cli.bench.llc import matmul_rate, update_flops
+    from anyskill_cli.llc.trainer import Trainer
+
+    flops = [update_flops(Trainer(load_config(TrainLLCConfig, None, dict(SMALL, epochs=e)), FakeEnv(4), _table()))
+             for e in (1, 2)]
+    assert flops[0] > 0 and flops[1] / flops[0] == pytest.approx(2.0, rel=0.05)
+    assert matmul_rate(0.05) > 0

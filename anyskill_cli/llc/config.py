@@ -133,6 +133,12 @@ class TrainLLCConfig:
                                        "the window when the latent is drawn, or at the reference start, and advances one "
                                        "frame per control step along the clip, so holding a pose no longer matches a "
                                        "moving clip)")
+    track_terminate: float = field(0.0, "early termination on tracking (0: off, the paper's method): with track_mode "
+                                        "'timed', an episode ends as a fall when the hands and feet (relative to the root, "
+                                        "heading frame) are on average more than this many metres from the tracked clip "
+                                        "frame, once the latent has been held track_terminate_grace steps")
+    track_terminate_grace: int = field(30, "control steps after each new latent before track_terminate can end the episode "
+                                           "(time to reach the new motion)")
     # discriminator
     disc_loss: str = field("ternary", "'ternary' (paper eq. 1, mismatched-latent negatives) or 'binary' (published code)")
     disc_coef: float = field(5.0, "discriminator loss coefficient (multiplies the BCE terms and the three regularisers below)")
@@ -201,6 +207,10 @@ class TrainLLCConfig:
         need(self.track_reward_weight >= 0 and self.track_reward_scale > 0 and 0 <= self.track_velocity_share <= 1,
              "track_reward_weight >= 0, track_reward_scale > 0 and track_velocity_share in [0, 1]")
         need(self.device in DEVICES, f"device must be one of {', '.join(DEVICES)}, got {self.device!r}")
+        need(self.track_terminate >= 0 and self.track_terminate_grace >= 0,
+             "track_terminate and track_terminate_grace must be >= 0")
+        need(self.track_terminate == 0 or self.track_mode == "timed",
+             "track_terminate needs track_mode = 'timed' (it compares with the clip frame at the agent's phase)")
         need(self.track_mode in TRACK_MODES, f"track_mode must be one of {', '.join(TRACK_MODES)}, got {self.track_mode!r}")
         need(self.actor_desired_kl >= 0, "actor_desired_kl must be >= 0 (0: fixed learning rate)")
         need(self.actor_warmup_updates >= 0, "actor_warmup_updates must be >= 0")

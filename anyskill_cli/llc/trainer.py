@@ -23,7 +23,7 @@ import numpy as np
 import torch
 
 from anyskill_cli.envs.interface import DISC_FRAMES, ENC_FRAMES
-from anyskill_cli.envs.observations import AMP_VELOCITIES
+from anyskill_cli.envs.observations import AMP_KEY_POS, AMP_VELOCITIES
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import losses as L
@@ -40,6 +40,13 @@ PANELS = (
     "disc/acc_mismatch", "loss/disc", "loss/critic", "loss/actor", "loss/enc_alignment",
     "loss/enc_uniformity", "ppo/clip_fraction", "ppo/actor_lr", "time/steps_per_s",
 )
+
+
+def panels(cfg: TrainLLCConfig) -> tuple[str, ...]:
+    """The learning-curve panels of a run: PANELS, plus the tracking error with the timed phase and
+    the episodes ended by track_terminate when it is on."""
+    extra = ("track/key_error_m",) if cfg.track_mode == "timed" else ()
+    return PANELS + extra + (("episode/off_track_per_1k_steps",) if cfg.track_terminate > 0 else ())
 
 
 def rollout_fields(obs_dim: int, latent_dim: int, num_actions: int, frames: int, amp_dim: int) -> dict:
@@ -111,6 +118,9 @@ class Trainer:
         self.src_end = torch.zeros(n, dtype=torch.long)
         self.latent_left = torch.zeros(n, dtype=torch.long)  # 0: draw a new latent before the next step
         self.track_end = torch.zeros(n, dtype=torch.long)  # the phase of track_mode 'timed' (a frame of src_clip)
+        # Control steps since the held latent was drawn (track_terminate_grace); a reference start's
+        # latent counts as reached from the first step.
+        self.latent_age = torch.zeros(n, dtype=torch.long)
         self._demo_norm, self._demo_norm_count = self.table.data, -1.0  # see demo_windows
         self._match_reference_starts(np.arange(n))
         self.ep_steps = torch.zeros(n, dtype=torch.long)
@@ -162,6 +172,7 @@ class Trainer:
             self.track_end[ids] = self._align_phase(amp10, clips, ends)
         self.latent_left[ids] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
                                               (ids.numel(),), generator=self.gen)
+        self.latent_age[ids] = 0
 
     @torch.no_grad()
     def _match_reference_starts(self, ids: np.ndarray) -> None:
@@ -182,6 +193,7 @@ class Trainer:
         self.z[t] = self.encode_sources(clips, ends).cpu()
         self.latent_left[t] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
                                             (len(ids),), generator=self.gen)
+        self.latent_age[t] = self.cfg.track_terminate_grace  # on its motion from the first step: nothing to reach
 
     def _source_stretches(self, clips: torch.Tensor, ends: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Every 10-frame stretch inside each distinct (clip, end) 2-s source window: candidates
@@ -216,6 +228,14 @@ class Trainer:
         cands, cand_ends, inverse = self._source_stretches(clips, ends)
         _, best = L.window_match_distance(self.amp_norm(amp10) * self.track_sqrt_w, cands, inverse, return_index=True)
         return cand_ends[inverse, best]
+
+    @torch.no_grad()
+    def key_errors(self, amp: torch.Tensor) -> torch.Tensor:
+        """Mean distance (m) of the hands and feet, relative to the root in the heading frame, from
+        motion frames amp (N, A) (raw) to each env's tracked clip frame (src_clip at track_end): (N,)."""
+        ref = self.table.data[(self.table.starts[self.src_clip] + self.track_end).to(self.device)]
+        diff = amp.to(self.device)[:, AMP_KEY_POS] - ref[:, AMP_KEY_POS]
+        return diff.view(diff.shape[0], -1, 3).norm(dim=-1).mean(dim=-1).cpu()
 
     # ------------------------------------------------------------ imitation init
 
@@ -311,6 +331,7 @@ class Trainer:
         std = self.actor.log_std.exp().cpu()
         lengths: list[int] = []
         det_lengths: list[int] = []  # episodes of the envs that act with the mean most of the time
+        off_track, key_error = 0, 0.0  # episodes ended by track_terminate; mean hand/foot error (m)
         mostly_det = self.explore_p < 0.5
         with self.timer.section("inference"):
             # A held latent is E(its source window) under the current encoder, not the encoder of the
@@ -340,12 +361,25 @@ class Trainer:
             ro.src_clip[t], ro.src_end[t] = self.src_clip, self.src_end
             self.track_end = torch.minimum(self.track_end + 1, self.table.lengths[self.src_clip] - 1)
             ro.track_end[t] = self.track_end
+            terminated = torch.from_numpy(np.asarray(info["terminated"], dtype=bool)) & done_t
+            if cfg.track_mode == "timed":
+                err = self.key_errors(torch.from_numpy(amp10[:, -1]))
+                key_error += float(err.mean()) / t_max
+                if cfg.track_terminate > 0:  # ends like a fall: the state after the step is final, no bootstrap
+                    off = ((err > cfg.track_terminate) & (self.latent_age + 1 >= cfg.track_terminate_grace) & ~done_t
+                           & ~torch.from_numpy(np.asarray(info.get("recovering", False), dtype=bool)))
+                    if off.any():
+                        env.reset_idx(np.flatnonzero(off.numpy()))
+                        nxt = env.observe()
+                        done_t, terminated = done_t | off, terminated | off
+                        off_track += int(off.sum())
             ro.amp10[t], ro.next_obs[t] = torch.from_numpy(amp10), torch.from_numpy(next_obs)
             ro.task_reward[t] = torch.from_numpy(np.asarray(reward, dtype=np.float32))
             ro.done[t] = done_t
-            ro.terminated[t] = torch.from_numpy(np.asarray(info["terminated"], dtype=bool)) & done_t
-            ro.timeout[t] = torch.from_numpy(np.asarray(info["timeout"], dtype=bool)) & done_t & ~ro.terminated[t]
+            ro.terminated[t] = terminated
+            ro.timeout[t] = torch.from_numpy(np.asarray(info["timeout"], dtype=bool)) & done_t & ~terminated
             self.ep_steps += 1
+            self.latent_age += 1
             lengths += self.ep_steps[done_t].tolist()
             det_lengths += self.ep_steps[done_t & mostly_det].tolist()
             self.ep_steps[done_t] = 0
@@ -354,7 +388,7 @@ class Trainer:
             self._match_reference_starts(np.flatnonzero(done_t.numpy()))
             self.obs = nxt
         n_done = int(ro.done.sum())
-        n_fall = int(ro.terminated.sum())
+        n_fall = int(ro.terminated.sum()) - off_track
         self.counters["steps"] += t_max * n
         self.counters["episodes"] += n_done
         self.counters["falls"] += n_fall
@@ -370,6 +404,10 @@ class Trainer:
             "reward/task": float(ro.task_reward.mean()),
             "explore/stochastic_share": float(ro.stochastic.float().mean()),
         }
+        if cfg.track_mode == "timed":
+            stats["track/key_error_m"] = key_error
+        if cfg.track_terminate > 0:
+            stats["episode/off_track_per_1k_steps"] = 1000.0 * off_track / (t_max * n)
         return ro, stats
 
     # ------------------------------------------------------------ update
@@ -542,7 +580,8 @@ class Trainer:
         state = learner_state(self.networks(), self.normalizers(), self.opt, self.gen, self.counters, self.env)
         state["buffers"] = {"demo": self.demo.state_dict(), "replay": self.replay.state_dict()}
         state["envs"] = {"obs": to_saveable(self.obs), "z": self.z, "src_clip": self.src_clip, "src_end": self.src_end,
-                         "latent_left": self.latent_left, "ep_steps": self.ep_steps, "track_end": self.track_end}
+                         "latent_left": self.latent_left, "ep_steps": self.ep_steps, "track_end": self.track_end,
+                         "latent_age": self.latent_age}
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> bool:
@@ -566,6 +605,10 @@ class Trainer:
         self.latent_left, self.ep_steps = envs["latent_left"].clone(), envs["ep_steps"].clone()
         if "track_end" in envs:  # runs saved before track_mode have none (and track 'nearest')
             self.track_end = envs["track_end"].clone()
+        if "latent_age" in envs:  # runs saved before track_terminate: every latent counts as held long enough
+            self.latent_age = envs["latent_age"].clone()
+        else:
+            self.latent_age.fill_(self.cfg.track_terminate_grace)
         if restore_env(self.env, state):
             self.obs = to_numpy(envs["obs"])
             return True

@@ -20,7 +20,7 @@ from anyskill_cli.config import config_to_dict, refuse_shape_changes
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.llc.buffers import DemoTable
 from anyskill_cli.llc.config import TrainLLCConfig
-from anyskill_cli.llc.trainer import PANELS, Trainer
+from anyskill_cli.llc.trainer import Trainer, panels
 from anyskill_cli.runs.loop import LoopSettings, TrainResult, train_loop
 
 SUMMARY_KEYS = ("reward/disc", "episode/length", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent", "time/steps_per_s")
@@ -227,7 +227,7 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
         rundir.write_run_files(run_dir, config_to_dict(cfg), argv, cfg.seed)
         outcome = train_loop(
             "train-llc", trainer, run_dir, LoopSettings.from_config(cfg),
-            lambda name, full: save_checkpoint(trainer, run_dir, name, full), PANELS,
+            lambda name, full: save_checkpoint(trainer, run_dir, name, full), panels(cfg),
             lambda m: f"upd {trainer.counters['update']} r {m.get('reward/disc', 0):.2f} "
                       f"len {m.get('episode/running_length', 0):.0f}")
     finally:
