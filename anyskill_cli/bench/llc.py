@@ -75,6 +75,7 @@ def bench_config(name: str, motions: str, updates: int, overrides: dict) -> dict
             m = trainer.update()
             walls.append(m["time/update_s"])
         env_only = env_only_rate(env, cfg.horizon)
+        learn_flops = update_flops(trainer)
     finally:
         env.close()
     totals = dict(trainer.timer.totals)
@@ -83,6 +84,9 @@ def bench_config(name: str, motions: str, updates: int, overrides: dict) -> dict
     mb = max(1, (cfg.horizon * cfg.num_envs) // min(cfg.minibatch, cfg.horizon * cfg.num_envs)) * cfg.epochs
     shares = {k: v / wall for k, v in sorted(totals.items())}
     shares["other"] = max(0.0, 1.0 - sum(shares.values()))
+    learn_s = sum(totals.get(k, 0.0) for k in ("update/ppo_forward", "update/disc_encoder_forward", "update/backward_step"))
+    learn_rate = learn_flops * updates / learn_s / 1e9 if learn_s > 0 else float("nan")
+    matmul = matmul_rate()
     return {
         "config": name, "num_envs": cfg.num_envs, "horizon": cfg.horizon, "epochs": cfg.epochs,
         "minibatches_per_update": mb, "updates": updates, "setup_s": round(setup, 2),
@@ -93,7 +97,52 @@ def bench_config(name: str, motions: str, updates: int, overrides: dict) -> dict
         "s_per_minibatch": round((totals.get("update/ppo_forward", 0) + totals.get("update/disc_encoder_forward", 0)
                                   + totals.get("update/backward_step", 0)) / (mb * updates), 4),
         "share": {k: round(v, 3) for k, v in shares.items()},
+        "update_gflop": round(learn_flops / 1e9, 2),
+        "update_gflop_per_s": round(learn_rate, 1),
+        "matmul_gflop_per_s": round(matmul, 1),
+        "update_over_matmul": round(learn_rate / matmul, 2),
     }
+
+
+def update_flops(trainer) -> float:
+    """Floating-point operations of one update's epochs of minibatches (forward, backward and the
+    gradient penalty's second-order terms; matrix products, which torch's counter sees): one more
+    update, untimed, with the rollout outside the count."""
+    from torch.utils._python_dispatch import TorchDispatchMode
+    from torch.utils.flop_counter import flop_registry
+
+    class Count(TorchDispatchMode):  # torch's FlopCounterMode, less its module hooks (which the
+        total = 0.0                  # gradient penalty's autograd.grad does not support)
+
+        def __torch_dispatch__(self, func, types, args=(), kwargs=None):
+            kwargs = kwargs or {}
+            out = func(*args, **kwargs)
+            formula = flop_registry.get(func._overloadpacket)
+            if formula is not None:
+                self.total += formula(*args, **kwargs, out_val=out)
+            return out
+
+    ro, metrics = trainer.rollout()
+    batch = trainer._prepare(ro, metrics)
+    with Count() as counter:
+        trainer._optimise(batch)
+    return float(counter.total)
+
+
+def matmul_rate(seconds: float = 1.0) -> float:
+    """This machine's float32 matrix-product rate (GFLOP/s) at the update's shapes (a minibatch of
+    512 through a 1,282 x 512 layer, its transposes for the gradients), on the threads in use: the
+    ceiling for an update made of such products."""
+    import torch
+
+    x, w, g = torch.randn(512, 1282), torch.randn(1282, 512), torch.randn(512, 512)
+    ops = [(x, w), (g, w.T), (x.T, g)]
+    flops, t0 = 0.0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        for a, b in ops:
+            torch.mm(a, b)
+            flops += 2.0 * a.shape[0] * a.shape[1] * b.shape[1]
+    return flops / (time.perf_counter() - t0) / 1e9
 
 
 def env_only_rate(env, steps: int) -> float:
@@ -208,4 +257,8 @@ def run(args: argparse.Namespace) -> dict:
         sh = " ".join(f"{k.replace('update/', '')}={v:.2f}" for k, v in r["share"].items())
         print(f"{r['config']:8s} {r['num_envs']:5d} {r['updates']:4d} {r['steps_per_s']:8.1f} "
               f"{r['sim_steps_per_s']:8.1f} {r['s_per_minibatch']:8.3f}  {sh}")
+    print("the update's minibatches: GFLOP per update, GFLOP/s, and that rate against this machine's matrix products")
+    for r in rows:
+        print(f"{r['config']:8s} {r['update_gflop']:8.1f} GFLOP {r['update_gflop_per_s']:8.1f} GFLOP/s "
+              f"{r['matmul_gflop_per_s']:8.1f} GFLOP/s in products alone: {r['update_over_matmul']:.2f}")
     return {"llc": rows}
