@@ -5,6 +5,9 @@ per second with the time share of simulation, inference (acting, latents, reward
 part of the update (PPO forward, discriminator + encoder forward, backward + Adam, replay push).
 The paper config runs at full size but with fewer epochs by default (one update takes minutes on
 a CPU otherwise); shares scale accordingly, and per-minibatch costs are reported to extrapolate.
+It also counts the floating-point work of one update's minibatches and sets their rate against
+this machine's matrix products at the update's shapes: near 1, only fewer operations per sample
+(which changes what is learned) can make the update faster.
 """
 
 from __future__ import annotations
@@ -74,11 +77,11 @@ def bench_config(name: str, motions: str, updates: int, overrides: dict) -> dict
         for _ in range(updates):
             m = trainer.update()
             walls.append(m["time/update_s"])
+        totals = dict(trainer.timer.totals)  # before the counted update, which is not timed
         env_only = env_only_rate(env, cfg.horizon)
         learn_flops = update_flops(trainer)
     finally:
         env.close()
-    totals = dict(trainer.timer.totals)
     wall = sum(walls)
     steps = cfg.horizon * cfg.num_envs * updates
     mb = max(1, (cfg.horizon * cfg.num_envs) // min(cfg.minibatch, cfg.horizon * cfg.num_envs)) * cfg.epochs
