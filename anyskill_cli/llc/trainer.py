@@ -233,8 +233,8 @@ class Trainer:
     def key_errors(self, amp: torch.Tensor) -> torch.Tensor:
         """Mean distance (m) of the hands and feet, relative to the root in the heading frame, from
         motion frames amp (N, A) (raw) to each env's tracked clip frame (src_clip at track_end): (N,)."""
-        ref = self.table.data[(self.table.starts[self.src_clip] + self.track_end).to(self.device)]
-        diff = amp.to(self.device)[:, AMP_KEY_POS] - ref[:, AMP_KEY_POS]
+        ref = self.table.data[(self.table.starts[self.src_clip] + self.track_end).to(self.device), AMP_KEY_POS]
+        diff = amp[:, AMP_KEY_POS].to(self.device) - ref
         return diff.view(diff.shape[0], -1, 3).norm(dim=-1).mean(dim=-1).cpu()
 
     # ------------------------------------------------------------ imitation init
