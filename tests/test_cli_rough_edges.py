@@ -80,3 +80,36 @@ def test_bench_llc_compare_with_an_unknown_revision_says_so(bundled_library, cap
                      "--compare", "no-such-revision-xyz"])
     err = capsys.readouterr().err
     assert code != 0 and "--compare no-such-revision-xyz" in err and "commit of this repository" in err
+
+
+def test_progress_into_a_log_writes_a_line_per_interval_and_stays_quiet_for_short_jobs(monkeypatch):
+    """A job under nohup writes its progress as plain lines, not carriage-return redraws."""
+    import io
+
+    from anyskill_cli import progress as progress_mod
+
+    clock = [0.0]
+    monkeypatch.setattr(progress_mod.time, "perf_counter", lambda: clock[0])
+    log = io.StringIO()  # not a terminal
+    with progress_mod.Progress(100, "fit", unit="step", stream=log, log_every=60.0) as bar:
+        for _ in range(100):
+            clock[0] += 1.5  # 150 s in all: lines at 60 s and 120 s, and one at the end
+            bar.update(1)
+    lines = log.getvalue().splitlines()
+    assert "\r" not in log.getvalue()
+    assert len(lines) == 3, lines
+    assert lines[0].startswith("fit: 40.0% (40 of 100 step)"), lines[0]
+    assert lines[-1].startswith("fit: 100.0% (100 of 100 step)"), lines[-1]
+
+    short = io.StringIO()
+    with progress_mod.Progress(10, "fit", stream=short, log_every=60.0) as bar:
+        for _ in range(10):
+            clock[0] += 1.0
+            bar.update(1)
+    assert short.getvalue() == ""
+    quiet = io.StringIO()  # told to be quiet: nothing, however long
+    with progress_mod.Progress(10, "fit", stream=quiet, enabled=False) as bar:
+        for _ in range(10):
+            clock[0] += 100.0
+            bar.update(1)
+    assert quiet.getvalue() == ""
