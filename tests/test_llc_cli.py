@@ -46,6 +46,11 @@ def test_bad_input_exits_2(tmp_path, capsys):
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_sampling=auto", "--set", "backend=pybullet",
                  "--out", str(tmp_path / "s")]) == 2
     assert "use backend mujoco" in capsys.readouterr().err and not (tmp_path / "s").exists()
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_windows=some", "--out", str(tmp_path / "s")]) == 2
+    assert "teacher_windows must be one of all, balanced" in capsys.readouterr().err
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_windows=balanced", "--set", "teacher_sampling=auto",
+                 "--out", str(tmp_path / "s")]) == 2
+    assert "use teacher_sampling=off" in capsys.readouterr().err and not (tmp_path / "s").exists()
 
 
 def test_two_update_smoke_run_resume_and_play(small_library, tmp_path, capsys):

@@ -4,6 +4,7 @@ the PD servos alone do not, and the DAgger fit that hands it to the actor."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 
 from anyskill_cli.envs.observations import body_state, qpos_qvel_from_state
@@ -212,6 +213,51 @@ def test_the_alignment_term_pulls_rollout_encodings_onto_the_clip_windows_they_f
     finally:
         env.close()
     assert gaps[1.0] < 0.01 and gaps[1.0] < gaps[0.0] / 10, gaps
+
+
+def test_balanced_windows_keep_the_standing_clips_and_leave_out_the_walk(bundled_library):
+    """teacher_windows 'balanced': from each window's reference state the teacher (teacher_kh 5, as in
+    llc_cpu.toml) performs every window of the clips that stand and none of the walk's."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    env = make_mujoco_env(EnvConfig(num_envs=48, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
+                                    recovery_episode_prob=0.0), lib)
+    try:
+        w = teacher.balanced_windows(env, lib, 1 / 30, teacher.BalanceGains(kh=5.0), stride=10)
+    finally:
+        env.close()
+    by = dict(zip(lib.names, w.ok))
+    n_frames = dict(zip(lib.names, lib.num_frames))
+    assert len(by["idle"]) == (n_frames["idle"] - 60) // 10 + 1  # first frames 0, 10, ... inside the clip
+    for name in ("idle", "raise_arms", "squat", "wave"):
+        assert by[name].all(), (name, by[name])
+    assert not by["walk"].any(), by["walk"]
+
+
+def test_sources_draw_and_go_on_only_inside_the_window_set():
+    """With a window set, every drawn window starts at one of its grid points or up to stride - 1
+    frames after, in a clip that has one; going on needs the window starting at the frame reached."""
+    from types import SimpleNamespace
+
+    table = SimpleNamespace(lengths=torch.tensor([100, 50, 130]), weights=torch.tensor([0.2, 0.3, 0.5]))
+    w = teacher.Windows(10, [np.array([False, True, False, False, False]), np.array([False]),
+                             np.array([True, False, False, False, False, False, True, True])])
+    src = teacher.Sources(table, None, 400, 1 / 30, torch.Generator().manual_seed(0), np.random.default_rng(0), windows=w)
+    src.draw(np.arange(400))
+    clips, firsts = src.clip.numpy(), src.frame
+    assert set(clips.tolist()) == {0, 2}  # clip 1 has no window in the set
+    assert ((clips == 0) <= ((firsts >= 10) & (firsts < 20))).all()
+    assert ((clips == 2) <= ((firsts < 10) | ((firsts >= 60) & (firsts <= 70)))).all()  # the last: at most 130 - 60
+    np.testing.assert_array_equal(src.end.numpy(), firsts + 59)
+    assert w.allows(np.array([0, 0, 2, 2, 1]), np.array([15, 25, 65, 45, 0])).tolist() == [True, False, True, False, False]
+    src.clip[:3] = torch.tensor([2, 2, 0])
+    src.frame[:3] = [72, 40, 10]
+    assert src.can_go_on(np.arange(3)).tolist() == [True, False, True]
+    with pytest.raises(ValueError):
+        teacher.Windows(10, [np.array([False]), np.array([False, False])])
 
 
 def _toy_trainer(lib):

@@ -22,6 +22,7 @@ TRAINER_OWNED = ("backend", "num_envs", "seed")
 
 ACTOR_INITS = ("zero", "standing", "motion_mean", "imitate", "teacher")
 TEACHER_SAMPLING = ("off", "auto", "all")
+TEACHER_WINDOWS = ("all", "balanced")
 SAMPLING_CENTRES = ("carried", "frames")
 TRACK_MODES = ("nearest", "timed")
 
@@ -93,6 +94,11 @@ class TrainLLCConfig:
                                           "for 10 s under held and tracked latents (play-llc's 'spread' and 'track', 4 "
                                           "rollouts per clip each) and keep the round whose actor fell least (a tie: the "
                                           "later round)")
+    teacher_windows: str = field("all", "actor_init 'teacher': the source windows the fit draws: 'all', or 'balanced' "
+                                        "(only the 2-s windows the balance teacher performs from their reference "
+                                        "states, probed every teacher_window_stride frames before the fit; for "
+                                        "libraries where most clips walk, run or jump)")
+    teacher_window_stride: int = field(10, "teacher_windows 'balanced': frames between the probed windows' first frames")
     teacher_kp: float = field(6.0, "actor_init 'teacher': ankle target change (rad) per m of centre-of-mass offset from the soles")
     teacher_kd: float = field(1.0, "actor_init 'teacher': ankle target change (rad) per m/s of centre-of-mass velocity")
     teacher_kh: float = field(0.0, "actor_init 'teacher': the legs' pitch targets scaled toward straight by 1 - kh x the "
@@ -189,6 +195,10 @@ class TrainLLCConfig:
         need(0.0 <= self.teacher_mix < 1.0, "teacher_mix must be in [0, 1)")
         need(self.teacher_kh >= 0.0, "teacher_kh must be >= 0")
         need(self.teacher_align_coef >= 0.0, "teacher_align_coef must be >= 0")
+        need(self.teacher_windows in TEACHER_WINDOWS, f"teacher_windows must be one of {', '.join(TEACHER_WINDOWS)}")
+        need(self.teacher_window_stride >= 1, "teacher_window_stride must be >= 1")
+        need(self.teacher_windows == "all" or self.teacher_sampling == "off",
+             "teacher_windows=balanced keeps the fit to what the balance teacher performs: use teacher_sampling=off")
         need(self.teacher_sampling in TEACHER_SAMPLING, f"teacher_sampling must be one of {', '.join(TEACHER_SAMPLING)}")
         need(self.teacher_sampling == "off" or self.backend == "mujoco",
              f"teacher_sampling={self.teacher_sampling} plans in MuJoCo: use backend mujoco or teacher_sampling=off")

@@ -31,6 +31,10 @@ it performed (latent retrieval 0.35-0.58), so the fit also pulls the one toward 
 Clips the ankle strategy cannot perform (a walk, a jump) can be given to a sampling teacher
 instead (`teacher_sampling`, llc/mpc.py; `unbalanced_clips` finds them); it walks the bundled walk,
 but controllers fitted to it do not yet (docs/results/2026-12-22).
+On a library where most clips move the feet (the bundled clips plus 24 CMU trials), most of the
+fit's rollouts fall and its actor falls on nearly every clip; `balanced_windows`
+(`teacher_windows = "balanced"`) finds the 2-s windows the teacher performs from their reference
+states, and the fit then draws and goes on along those alone.
 PPO can then refine the result with the adversarial (and tracking) reward; at CPU scale 150-400
 updates did not improve it, and the shipped controller is the fit alone.
 """
@@ -109,8 +113,9 @@ class Sources:
     teacher follows (the window's first frame when drawn, one frame per control step)."""
 
     def __init__(self, table: Any, lib: Any, n: int, dt: float, gen: torch.Generator, rng: np.random.Generator,
-                 hold: tuple[int, int] = (30, 60)):
+                 hold: tuple[int, int] = (30, 60), windows: "Windows | None" = None):
         self.table, self.lib, self.dt, self.gen, self.rng, self.hold = table, lib, dt, gen, rng, hold
+        self.windows = windows  # None: any window of any clip
         self.clip = torch.zeros(n, dtype=torch.long)
         self.end = torch.zeros(n, dtype=torch.long)
         self.frame = np.zeros(n, dtype=np.int64)
@@ -120,7 +125,10 @@ class Sources:
         if len(ids) == 0:
             return
         t = torch.from_numpy(ids)
-        clips, ends = self.table.sample_latent_sources(len(ids), ENC_FRAMES, self.gen)
+        if self.windows is None:
+            clips, ends = self.table.sample_latent_sources(len(ids), ENC_FRAMES, self.gen)
+        else:
+            clips, ends = self.windows.sample(self.table, len(ids), self.gen)
         self.clip[t], self.end[t] = clips, ends
         self.frame[ids] = np.maximum(ends.numpy() - (ENC_FRAMES - 1), 0)
         self.left[ids] = self.rng.integers(self.hold[0], self.hold[1], len(ids))
@@ -171,9 +179,13 @@ class Sources:
         self.left[ids] = self.rng.integers(self.hold[0], self.hold[1], len(ids))
 
     def can_go_on(self, ids: np.ndarray) -> np.ndarray:
-        """Whether each env's teacher frame is still inside its clip (not holding the last frame)."""
-        last = self.table.lengths[self.clip[torch.from_numpy(ids)]].numpy() - 1
-        return self.frame[ids] < last
+        """Whether each env's teacher frame is still inside its clip (not holding the last frame) and,
+        with `windows`, starts a window the teacher performs."""
+        clips = self.clip[torch.from_numpy(ids)].numpy()
+        ok = self.frame[ids] < self.table.lengths.numpy()[clips] - 1
+        if self.windows is not None:
+            ok &= self.windows.allows(clips, self.frame[ids])
+        return ok
 
     def advance(self) -> np.ndarray:
         """One control step on; returns the envs whose window ran out (drawn again by the caller)."""
@@ -208,6 +220,77 @@ def unbalanced_clips(env: Any, lib: Any, dt: float, gains: BalanceGains, per: in
             frame += 1
         np.logical_or.at(out, clip[:m], fell[:m])
     return out
+
+
+@dataclass
+class Windows:
+    """A subset of the library's 2-s windows, by first frame on a grid of `stride` frames: `ok[k][i]`
+    says whether the window of clip k starting at frame i * stride is in (a clip shorter than a
+    window has one, at frame 0). A window starting between grid points counts as the one before."""
+
+    stride: int
+    ok: list[np.ndarray]
+
+    def __post_init__(self) -> None:
+        if not any(o.any() for o in self.ok):
+            raise ValueError("no window of any clip is in the set")
+
+    def clip_counts(self) -> np.ndarray:
+        return np.array([int(o.sum()) for o in self.ok])
+
+    def allows(self, clips: np.ndarray, firsts: np.ndarray) -> np.ndarray:
+        out = np.zeros(len(clips), dtype=bool)
+        for j, (k, f) in enumerate(zip(clips, firsts)):
+            i = int(f) // self.stride
+            out[j] = i < len(self.ok[k]) and bool(self.ok[k][i])
+        return out
+
+    def sample(self, table: Any, n: int, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+        """(clip, end) of n windows: a clip by the table's weights among those with a window in the
+        set, then one of its windows uniformly, started up to stride - 1 frames after its grid point."""
+        has = torch.from_numpy(self.clip_counts() > 0)
+        clips = torch.multinomial(table.weights * has, n, replacement=True, generator=gen)
+        u = torch.rand((n, 2), generator=gen, dtype=torch.float64).numpy()
+        ends = np.zeros(n, dtype=np.int64)
+        for j, k in enumerate(clips.tolist()):
+            grid = np.flatnonzero(self.ok[k])
+            first = int(grid[min(int(u[j, 0] * len(grid)), len(grid) - 1)]) * self.stride
+            n_frames = int(table.lengths[k])
+            first = min(first + int(u[j, 1] * self.stride), max(n_frames - ENC_FRAMES, 0))
+            ends[j] = min(first + ENC_FRAMES - 1, n_frames - 1)
+        return clips, torch.from_numpy(ends)
+
+
+def balanced_windows(env: Any, lib: Any, dt: float, gains: BalanceGains, stride: int = 10,
+                     steps: int = ENC_FRAMES) -> Windows:
+    """The windows (first frames every `stride`) the balance teacher performs: from the window's
+    reference state it follows the clip for `steps` steps (the clip's end held) without falling.
+    `env`: a non-terminating env over `lib` (its states are left wherever the rollouts end)."""
+    n = env.num_envs
+    grids = [np.arange(0, max(int(lib.num_frames[k]) - ENC_FRAMES, 0) + 1, stride) for k in range(lib.num_clips)]
+    pairs = np.array([(k, f) for k, g in enumerate(grids) for f in g], dtype=np.int64)
+    fell_all = np.zeros(len(pairs), dtype=bool)
+    ids = np.arange(n)
+    for lo in range(0, len(pairs), n):
+        chunk = pairs[lo:lo + n]
+        m = len(chunk)
+        clip = np.zeros(n, dtype=np.int64)
+        frame = np.zeros(n, dtype=np.int64)
+        clip[:m], frame[:m] = chunk[:, 0], chunk[:, 1]
+        env.set_states(ids, *qpos_qvel_from_state(lib.state(clip, frame * dt)))
+        fell = np.zeros(n, dtype=bool)
+        for _ in range(steps):
+            ref = lib.state(clip, np.minimum((frame + 1) * dt, lib.durations[clip]))
+            st = env.body_states
+            pose = height_targets(ref.dof_pos, st.body_pos[:, 0, 2], ref.root_pos[:, 2], gains.kh)
+            fell |= env.step(spec.pose_action(balance_targets(pose, st, gains)))[3]["fallen"]
+            frame += 1
+        fell_all[lo:lo + m] = fell[:m]
+    ok, at = [], 0
+    for g in grids:
+        ok.append(~fell_all[at:at + len(g)])
+        at += len(g)
+    return Windows(stride, ok)
 
 
 ALIGN_SETTLE = 5  # steps after a new window before a rollout's frames count as following it
@@ -247,7 +330,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
            continue_prob: float = 0.0, mix: float = 0.0, align_coef: float = 0.0, progress: Any = None,
            validate: Callable[[int], dict[str, int]] | None = None, sampler: Any = None,
-           sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None) -> dict[str, float]:
+           sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None,
+           windows: Windows | None = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. In round r >= 1 the actor acts, each env at each step taking the
@@ -258,11 +342,12 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     encoder of the round with the fewest falls in all are kept (a tie: the later round). With
     `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
     are labelled (and in round 0 driven) by it instead, each anchored where it stands whenever it
-    starts a window. `tick` is called once per rollout step (a progress bar). Returns the fit's
+    starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the
+    envs draw, and go on along, only those windows (`balanced_windows`). Returns the fit's
     metrics (also logged with the first update)."""
     lib, n = env.motion_lib, env.num_envs
     rng = np.random.default_rng(trainer.cfg.seed + 2)
-    src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold)
+    src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold, windows)
     opt = torch.optim.Adam([*trainer.actor.parameters(), *trainer.encoder.parameters()], lr=lr)
     obs_all, clip_all, end_all, act_all = [], [], [], []
     amp_all, frame_all, run_all = [], [], []  # for align_coef only

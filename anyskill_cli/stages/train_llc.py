@@ -135,6 +135,27 @@ def _sampling_teacher(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: 
     return mpc.SamplingTeacher(fit_env.cfg, fit_env.num_envs, gain, rng, num_rows=rows), sampled
 
 
+def _balanced_windows(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: Any, gains: Any) -> Any:
+    """teacher_windows 'balanced': the windows the balance teacher performs (llc/teacher.py), with
+    a line on how many per clip; a library where it performs none is a one-line error."""
+    from anyskill_cli.llc import teacher
+
+    try:
+        windows = teacher.balanced_windows(fit_env, lib, trainer.dt, gains, cfg.teacher_window_stride)
+    except ValueError:
+        raise AnyskillError("teacher_windows=balanced: the balance teacher falls in every window of this library; "
+                            "use teacher_windows=all (or add clips that stand: idle, gestures)") from None
+    counts = windows.clip_counts()
+    total = sum(len(o) for o in windows.ok)
+    trainer.counters["fit_balanced_windows"] = int(counts.sum())
+    if cfg.progress:
+        none = [name for name, c in zip(lib.names, counts) if c == 0]
+        print(f"train-llc: teacher_windows balanced: the teacher performs {int(counts.sum())} of {total} windows "
+              f"(every {cfg.teacher_window_stride} frames) in {int((counts > 0).sum())} of {lib.num_clips} clips"
+              + (f"; none of {', '.join(none)}" if none else ""), file=sys.stderr)
+    return windows
+
+
 def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
     """actor_init 'teacher': DAgger on the balance teacher (llc/teacher.py) in a second,
     non-terminating env over the same library, before the first update."""
@@ -154,8 +175,11 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
     t0 = time.perf_counter()
     gains = teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh)
     sampler, sampled = None, None
+    windows = None
     bar = None
     try:
+        if cfg.teacher_windows == "balanced":
+            windows = _balanced_windows(cfg, trainer, fit_env, lib, gains)
         if cfg.teacher_sampling != "off":
             sampler, sampled = _sampling_teacher(cfg, trainer, fit_env, lib, gains)
             if sampled.any() and cfg.progress:
@@ -166,7 +190,8 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
                              gains, hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
                              continue_prob=cfg.teacher_continue_prob, mix=cfg.teacher_mix, align_coef=cfg.teacher_align_coef, progress=report,
                              validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None,
-                             sampler=sampler, sampled_clips=sampled, tick=None if bar is None else bar.update)
+                             sampler=sampler, sampled_clips=sampled, tick=None if bar is None else bar.update,
+                             windows=windows)
     finally:
         if bar is not None:
             bar.close()
