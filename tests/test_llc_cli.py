@@ -48,6 +48,8 @@ def test_bad_input_exits_2(tmp_path, capsys):
     assert "use backend mujoco" in capsys.readouterr().err and not (tmp_path / "s").exists()
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_windows=some", "--out", str(tmp_path / "s")]) == 2
     assert "teacher_windows must be one of all, balanced" in capsys.readouterr().err
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_redraw=reset", "--out", str(tmp_path / "s")]) == 2
+    assert "teacher_redraw must be one of jump, restart" in capsys.readouterr().err
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_windows=balanced", "--set", "teacher_sampling=auto",
                  "--out", str(tmp_path / "s")]) == 2
     assert "use teacher_sampling=off" in capsys.readouterr().err and not (tmp_path / "s").exists()

@@ -368,3 +368,32 @@ def test_the_fit_validation_counts_the_falls_of_held_and_tracked_rollouts(bundle
         env.close()
     n = lib.num_clips * train_llc.VALIDATE_ENVS_PER_CLIP
     assert out["rest"] == {"held": 0, "tracked": 0} and out["limits"] == {"held": n, "tracked": n}, out
+
+
+@pytest.mark.parametrize("restart", [False, True])
+def test_restarting_on_a_draw_puts_the_body_at_the_new_windows_reference_state(bundled_library, restart):
+    """teacher_redraw: with holds of one step and no going on, every env draws a new window after
+    every step; 'restart' sets each of them to that window's reference state, 'jump' only the fallen."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    trainer, env = _toy_trainer(lib)
+    fit_env = make_mujoco_env(EnvConfig(num_envs=6, num_threads=1, terminate=False, init_ref_prob=0.0,
+                                        recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
+    restarted = []
+    set_states = fit_env.set_states
+    fit_env.set_states = lambda ids, *a: (restarted.append(np.asarray(ids).copy()), set_states(ids, *a))[1]
+    try:
+        teacher.distil(trainer, fit_env, rounds=1, steps=5, fit_steps=1, lr=1e-3, gains=teacher.BalanceGains(),
+                       batch=16, hold=(1, 2), restart_on_draw=restart)
+    finally:
+        env.close()
+        fit_env.close()
+    assert len(restarted[0]) == 6  # the round's start
+    later = restarted[1:]
+    if restart:
+        assert len(later) == 5 and all(len(ids) == 6 for ids in later)
+    else:
+        assert sum(len(ids) for ids in later) < 6  # falls only: the bundled clips stand for 5 steps

@@ -23,6 +23,7 @@ TRAINER_OWNED = ("backend", "num_envs", "seed")
 ACTOR_INITS = ("zero", "standing", "motion_mean", "imitate", "teacher")
 TEACHER_SAMPLING = ("off", "auto", "all")
 TEACHER_WINDOWS = ("all", "balanced")
+TEACHER_REDRAWS = ("jump", "restart")
 SAMPLING_CENTRES = ("carried", "frames")
 TRACK_MODES = ("nearest", "timed")
 
@@ -98,6 +99,9 @@ class TrainLLCConfig:
                                         "(only the 2-s windows the balance teacher performs from their reference "
                                         "states, probed every teacher_window_stride frames before the fit; for "
                                         "libraries where most clips walk, run or jump)")
+    teacher_redraw: str = field("jump", "actor_init 'teacher': an env that draws a new window (rather than going on "
+                                        "along its clip) 'jump's to its latent where it stands, which teaches switching, "
+                                        "or 'restart's at the window's reference state, as after a fall")
     teacher_window_stride: int = field(10, "teacher_windows 'balanced': frames between the probed windows' first frames")
     teacher_kp: float = field(6.0, "actor_init 'teacher': ankle target change (rad) per m of centre-of-mass offset from the soles")
     teacher_kd: float = field(1.0, "actor_init 'teacher': ankle target change (rad) per m/s of centre-of-mass velocity")
@@ -196,6 +200,7 @@ class TrainLLCConfig:
         need(self.teacher_kh >= 0.0, "teacher_kh must be >= 0")
         need(self.teacher_align_coef >= 0.0, "teacher_align_coef must be >= 0")
         need(self.teacher_windows in TEACHER_WINDOWS, f"teacher_windows must be one of {', '.join(TEACHER_WINDOWS)}")
+        need(self.teacher_redraw in TEACHER_REDRAWS, f"teacher_redraw must be one of {', '.join(TEACHER_REDRAWS)}")
         need(self.teacher_window_stride >= 1, "teacher_window_stride must be >= 1")
         need(self.teacher_windows == "all" or self.teacher_sampling == "off",
              "teacher_windows=balanced keeps the fit to what the balance teacher performs: use teacher_sampling=off")

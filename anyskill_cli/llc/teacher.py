@@ -34,7 +34,10 @@ but controllers fitted to it do not yet (docs/results/2026-12-22).
 On a library where most clips move the feet (the bundled clips plus 24 CMU trials), most of the
 fit's rollouts fall and its actor falls on nearly every clip; `balanced_windows`
 (`teacher_windows = "balanced"`) finds the 2-s windows the teacher performs from their reference
-states, and the fit then draws and goes on along those alone.
+states, and the fit then draws and goes on along those alone. There, 98% of the teacher's falls came
+within a median 13 steps of a switch to a new window of another clip where the body stood (37% of
+646 switches fell, against 11% on the four standing clips); `teacher_redraw = "restart"` starts a
+newly drawn window at its reference state instead (0.7 falls per 1,000 steps, against 12.7).
 PPO can then refine the result with the adversarial (and tracking) reward; at CPU scale 150-400
 updates did not improve it, and the shipped controller is the fit alone.
 """
@@ -331,7 +334,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
            continue_prob: float = 0.0, mix: float = 0.0, align_coef: float = 0.0, progress: Any = None,
            validate: Callable[[int], dict[str, int]] | None = None, sampler: Any = None,
            sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None,
-           windows: Windows | None = None) -> dict[str, float]:
+           windows: Windows | None = None, restart_on_draw: bool = False) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. In round r >= 1 the actor acts, each env at each step taking the
@@ -343,7 +346,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
     are labelled (and in round 0 driven) by it instead, each anchored where it stands whenever it
     starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the
-    envs draw, and go on along, only those windows (`balanced_windows`). Returns the fit's
+    envs draw, and go on along, only those windows (`balanced_windows`). With `restart_on_draw` an
+    env that draws a new window (rather than going on) starts at its reference state, as after a
+    fall, instead of switching latents where it stands. Returns the fit's
     metrics (also logged with the first update)."""
     lib, n = env.motion_lib, env.num_envs
     rng = np.random.default_rng(trainer.cfg.seed + 2)
@@ -419,8 +424,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                 with torch.no_grad():
                     t = torch.from_numpy(redraw)
                     z[t.to(z.device)] = trainer.encode_sources(src.clip[t], src.end[t])
-            if len(fell):  # a fall restarts at the new source's reference state
-                env.set_states(fell, *src.start_states(fell))
+            restart = drawn if restart_on_draw else fell  # a fall restarts at the new source's reference state
+            if len(restart):
+                env.set_states(restart, *src.start_states(restart))
             started(drawn)
             if tick is not None:
                 tick()
