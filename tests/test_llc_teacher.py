@@ -387,7 +387,7 @@ def test_restarting_on_a_draw_puts_the_body_at_the_new_windows_reference_state(b
     fit_env.set_states = lambda ids, *a: (restarted.append(np.asarray(ids).copy()), set_states(ids, *a))[1]
     try:
         teacher.distil(trainer, fit_env, rounds=1, steps=5, fit_steps=1, lr=1e-3, gains=teacher.BalanceGains(),
-                       batch=16, hold=(1, 2), restart_on_draw=restart)
+                       batch=16, hold=(1, 2), redraw="restart" if restart else "jump")
     finally:
         env.close()
         fit_env.close()
@@ -397,3 +397,4 @@ def test_restarting_on_a_draw_puts_the_body_at_the_new_windows_reference_state(b
         assert len(later) == 5 and all(len(ids) == 6 for ids in later)
     else:
         assert sum(len(ids) for ids in later) < 6  # falls only: the bundled clips stand for 5 steps
+

@@ -38,6 +38,7 @@ states, and the fit then draws and goes on along those alone. There, 98% of the 
 within a median 13 steps of a switch to a new window of another clip where the body stood (37% of
 646 switches fell, against 11% on the four standing clips); `teacher_redraw = "restart"` starts a
 newly drawn window at its reference state instead (0.7 falls per 1,000 steps, against 12.7).
+Switching to the closest in joint angles of 8 or 64 drawn windows still fell 11.4 and 9.1 times.
 PPO can then refine the result with the adversarial (and tracking) reward; at CPU scale 150-400
 updates did not improve it, and the shipped controller is the fit alone.
 """
@@ -334,7 +335,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
            continue_prob: float = 0.0, mix: float = 0.0, align_coef: float = 0.0, progress: Any = None,
            validate: Callable[[int], dict[str, int]] | None = None, sampler: Any = None,
            sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None,
-           windows: Windows | None = None, restart_on_draw: bool = False) -> dict[str, float]:
+           windows: Windows | None = None, redraw: str = "jump") -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. In round r >= 1 the actor acts, each env at each step taking the
@@ -346,9 +347,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
     are labelled (and in round 0 driven) by it instead, each anchored where it stands whenever it
     starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the
-    envs draw, and go on along, only those windows (`balanced_windows`). With `restart_on_draw` an
-    env that draws a new window (rather than going on) starts at its reference state, as after a
-    fall, instead of switching latents where it stands. Returns the fit's
+    envs draw, and go on along, only those windows (`balanced_windows`). An env that draws a new
+    window rather than going on switches latents where it stands (`redraw` 'jump'), or starts at
+    the new window's reference state, as after a fall ('restart'). Returns the fit's
     metrics (also logged with the first update)."""
     lib, n = env.motion_lib, env.num_envs
     rng = np.random.default_rng(trainer.cfg.seed + 2)
@@ -419,12 +420,12 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             src.draw(drawn)
             run += 1
             run[drawn] = 0
-            redraw = np.union1d(expired, fell)  # every env whose latent changed
-            if len(redraw):
+            changed = np.union1d(expired, fell)  # every env whose latent changed
+            if len(changed):
                 with torch.no_grad():
-                    t = torch.from_numpy(redraw)
+                    t = torch.from_numpy(changed)
                     z[t.to(z.device)] = trainer.encode_sources(src.clip[t], src.end[t])
-            restart = drawn if restart_on_draw else fell  # a fall restarts at the new source's reference state
+            restart = drawn if redraw == "restart" else fell  # a fall restarts at the new source's reference state
             if len(restart):
                 env.set_states(restart, *src.start_states(restart))
             started(drawn)

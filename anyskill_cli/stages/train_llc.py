@@ -191,7 +191,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
                              continue_prob=cfg.teacher_continue_prob, mix=cfg.teacher_mix, align_coef=cfg.teacher_align_coef, progress=report,
                              validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None,
                              sampler=sampler, sampled_clips=sampled, tick=None if bar is None else bar.update,
-                             windows=windows, restart_on_draw=cfg.teacher_redraw == "restart")
+                             windows=windows, redraw=cfg.teacher_redraw)
     finally:
         if bar is not None:
             bar.close()
