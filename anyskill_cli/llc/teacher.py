@@ -198,22 +198,19 @@ class Sources:
         return np.flatnonzero(self.left <= 0)
 
 
-def unbalanced_clips(env: Any, lib: Any, dt: float, gains: BalanceGains, per: int = 4, steps: int = ENC_FRAMES) -> np.ndarray:
-    """(K,) bool: the clips the balance teacher cannot perform. From the reference states of `per`
-    frames spread over each clip it follows the clip for `steps` steps (its end held); a clip is
-    unbalanced where any of those bodies falls (`teacher_sampling = "auto"` gives them to the
-    sampling teacher, llc/mpc.py). `env`: a non-terminating env over `lib` (its states are left
-    wherever the rollouts end)."""
+def teacher_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, pairs: np.ndarray, steps: int = ENC_FRAMES) -> np.ndarray:
+    """(P,) bool: whether the balance teacher falls following clip c from frame f (each of `pairs`
+    (P, 2)) for `steps` steps, from the reference state there (the clip's end held); `env.num_envs`
+    at a time. `env`: a non-terminating env over `lib` (its states are left where the rollouts end)."""
     n = env.num_envs
-    pairs = [(k, round((j + 0.5) / per * (int(lib.num_frames[k]) - 1))) for k in range(lib.num_clips) for j in range(per)]
-    out = np.zeros(lib.num_clips, dtype=bool)
+    out = np.zeros(len(pairs), dtype=bool)
+    ids = np.arange(n)
     for lo in range(0, len(pairs), n):
-        chunk = np.array(pairs[lo:lo + n])
+        chunk = np.asarray(pairs[lo:lo + n], dtype=np.int64)
         m = len(chunk)
         clip = np.zeros(n, dtype=np.int64)
         frame = np.zeros(n, dtype=np.int64)
         clip[:m], frame[:m] = chunk[:, 0], chunk[:, 1]
-        ids = np.arange(n)
         env.set_states(ids, *qpos_qvel_from_state(lib.state(clip, frame * dt)))
         fell = np.zeros(n, dtype=bool)
         for _ in range(steps):
@@ -222,7 +219,18 @@ def unbalanced_clips(env: Any, lib: Any, dt: float, gains: BalanceGains, per: in
             pose = height_targets(ref.dof_pos, st.body_pos[:, 0, 2], ref.root_pos[:, 2], gains.kh)
             fell |= env.step(spec.pose_action(balance_targets(pose, st, gains)))[3]["fallen"]
             frame += 1
-        np.logical_or.at(out, clip[:m], fell[:m])
+        out[lo:lo + m] = fell[:m]
+    return out
+
+
+def unbalanced_clips(env: Any, lib: Any, dt: float, gains: BalanceGains, per: int = 4, steps: int = ENC_FRAMES) -> np.ndarray:
+    """(K,) bool: the clips the balance teacher cannot perform: it falls from any of `per` frames
+    spread over the clip (`teacher_falls`; `teacher_sampling = "auto"` gives them to the sampling
+    teacher, llc/mpc.py)."""
+    pairs = np.array([(k, round((j + 0.5) / per * (int(lib.num_frames[k]) - 1)))
+                      for k in range(lib.num_clips) for j in range(per)], dtype=np.int64)
+    out = np.zeros(lib.num_clips, dtype=bool)
+    np.logical_or.at(out, pairs[:, 0], teacher_falls(env, lib, dt, gains, pairs, steps))
     return out
 
 
@@ -268,28 +276,10 @@ class Windows:
 def balanced_windows(env: Any, lib: Any, dt: float, gains: BalanceGains, stride: int = 10,
                      steps: int = ENC_FRAMES) -> Windows:
     """The windows (first frames every `stride`) the balance teacher performs: from the window's
-    reference state it follows the clip for `steps` steps (the clip's end held) without falling.
-    `env`: a non-terminating env over `lib` (its states are left wherever the rollouts end)."""
-    n = env.num_envs
+    reference state it follows the clip for `steps` steps without falling (`teacher_falls`)."""
     grids = [np.arange(0, max(int(lib.num_frames[k]) - ENC_FRAMES, 0) + 1, stride) for k in range(lib.num_clips)]
     pairs = np.array([(k, f) for k, g in enumerate(grids) for f in g], dtype=np.int64)
-    fell_all = np.zeros(len(pairs), dtype=bool)
-    ids = np.arange(n)
-    for lo in range(0, len(pairs), n):
-        chunk = pairs[lo:lo + n]
-        m = len(chunk)
-        clip = np.zeros(n, dtype=np.int64)
-        frame = np.zeros(n, dtype=np.int64)
-        clip[:m], frame[:m] = chunk[:, 0], chunk[:, 1]
-        env.set_states(ids, *qpos_qvel_from_state(lib.state(clip, frame * dt)))
-        fell = np.zeros(n, dtype=bool)
-        for _ in range(steps):
-            ref = lib.state(clip, np.minimum((frame + 1) * dt, lib.durations[clip]))
-            st = env.body_states
-            pose = height_targets(ref.dof_pos, st.body_pos[:, 0, 2], ref.root_pos[:, 2], gains.kh)
-            fell |= env.step(spec.pose_action(balance_targets(pose, st, gains)))[3]["fallen"]
-            frame += 1
-        fell_all[lo:lo + m] = fell[:m]
+    fell_all = teacher_falls(env, lib, dt, gains, pairs, steps)
     ok, at = [], 0
     for g in grids:
         ok.append(~fell_all[at:at + len(g)])
