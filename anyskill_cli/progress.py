@@ -14,7 +14,7 @@ class Progress:
     """`with Progress(total, "retarget") as bar: bar.update(n, note="clip.bvh")`."""
 
     def __init__(self, total: float, desc: str = "", unit: str = "it", stream=None, enabled: bool | None = None,
-                 log_every: float = 60.0):
+                 log_every: float = 60.0, time_limit: float | None = None):
         self.total = max(float(total), 1e-9)
         self.desc = desc
         self.unit = unit
@@ -23,6 +23,7 @@ class Progress:
         self.enabled = tty if enabled is None else enabled
         # Lines rather than a redrawn bar: not a terminal and not told to be quiet.
         self.log_every = log_every if (enabled is None and not tty) else None
+        self.time_limit = time_limit  # seconds after which the job stops whatever its count (an ETA cap)
         self.n = 0.0
         self.start = time.perf_counter()
         self._last = 0.0
@@ -55,6 +56,9 @@ class Progress:
         frac = min(self.n / self.total, 1.0)
         rate = self.n / elapsed if elapsed > 0 else 0.0
         eta = (self.total - self.n) / rate if rate > 0 else float("nan")
+        if self.time_limit:
+            left = max(self.time_limit - elapsed, 0.0)
+            eta = left if eta != eta else min(eta, left)
         return frac, rate, "?" if eta != eta else f"{eta:5.0f}s"
 
     def _draw(self, now: float) -> None:

@@ -107,6 +107,12 @@ def test_progress_into_a_log_writes_a_line_per_interval_and_stays_quiet_for_shor
             clock[0] += 1.0
             bar.update(1)
     assert short.getvalue() == ""
+    capped = io.StringIO()  # a job stopped by a time limit: the ETA is the time left, not the count's
+    with progress_mod.Progress(1000, "fit", stream=capped, log_every=60.0, time_limit=100.0) as bar:
+        for _ in range(70):
+            clock[0] += 1.0
+            bar.update(1)
+    assert capped.getvalue().splitlines()[0].endswith("eta 40s"), capped.getvalue()
     quiet = io.StringIO()  # told to be quiet: nothing, however long
     with progress_mod.Progress(10, "fit", stream=quiet, enabled=False) as bar:
         for _ in range(10):

@@ -119,7 +119,7 @@ def train_loop(stage: str, trainer: Trainable, run_dir: Path, s: LoopSettings,
         save("policy_000000", False)
     try:
         with Progress(max(s.max_updates - start_update, 0) * trainer.steps_per_update, stage, "steps",
-                      enabled=None if s.progress else False) as bar:
+                      enabled=None if s.progress else False, time_limit=60.0 * s.max_minutes or None) as bar:
             while trainer.counters["update"] < s.max_updates and not stop["requested"]:
                 if s.max_minutes and time.perf_counter() - t0 >= 60.0 * s.max_minutes:
                     timed_out = True
