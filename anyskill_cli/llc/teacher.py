@@ -117,7 +117,7 @@ class Sources:
     teacher follows (the window's first frame when drawn, one frame per control step)."""
 
     def __init__(self, table: Any, lib: Any, n: int, dt: float, gen: torch.Generator, rng: np.random.Generator,
-                 hold: tuple[int, int] = (30, 60), windows: "Windows | None" = None):
+                 hold: tuple[int, int] = (30, 60), windows: Windows | None = None):
         self.table, self.lib, self.dt, self.gen, self.rng, self.hold = table, lib, dt, gen, rng, hold
         self.windows = windows  # None: any window of any clip
         self.clip = torch.zeros(n, dtype=torch.long)
@@ -246,16 +246,18 @@ class Windows:
     def __post_init__(self) -> None:
         if not any(o.any() for o in self.ok):
             raise ValueError("no window of any clip is in the set")
+        self._firsts = [np.flatnonzero(o) * self.stride for o in self.ok]  # each clip's first frames in the set
+        width = max(len(o) for o in self.ok)
+        self._grid = np.zeros((len(self.ok), width + 1), dtype=bool)  # a last column of False: past the grid
+        for k, o in enumerate(self.ok):
+            self._grid[k, :len(o)] = o
 
     def clip_counts(self) -> np.ndarray:
-        return np.array([int(o.sum()) for o in self.ok])
+        return np.array([len(f) for f in self._firsts])
 
     def allows(self, clips: np.ndarray, firsts: np.ndarray) -> np.ndarray:
-        out = np.zeros(len(clips), dtype=bool)
-        for j, (k, f) in enumerate(zip(clips, firsts)):
-            i = int(f) // self.stride
-            out[j] = i < len(self.ok[k]) and bool(self.ok[k][i])
-        return out
+        i = np.minimum(np.asarray(firsts, dtype=np.int64) // self.stride, self._grid.shape[1] - 1)
+        return self._grid[np.asarray(clips, dtype=np.int64), i]
 
     def sample(self, table: Any, n: int, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
         """(clip, end) of n windows: a clip by the table's weights among those with a window in the
@@ -265,10 +267,10 @@ class Windows:
         u = torch.rand((n, 2), generator=gen, dtype=torch.float64).numpy()
         ends = np.zeros(n, dtype=np.int64)
         for j, k in enumerate(clips.tolist()):
-            grid = np.flatnonzero(self.ok[k])
-            first = int(grid[min(int(u[j, 0] * len(grid)), len(grid) - 1)]) * self.stride
+            firsts = self._firsts[k]
             n_frames = int(table.lengths[k])
-            first = min(first + int(u[j, 1] * self.stride), max(n_frames - ENC_FRAMES, 0))
+            first = int(firsts[min(int(u[j, 0] * len(firsts)), len(firsts) - 1)]) + int(u[j, 1] * self.stride)
+            first = min(first, max(n_frames - ENC_FRAMES, 0))
             ends[j] = min(first + ENC_FRAMES - 1, n_frames - 1)
         return clips, torch.from_numpy(ends)
 

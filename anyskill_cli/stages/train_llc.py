@@ -147,7 +147,6 @@ def _balanced_windows(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: 
                             "use teacher_windows=all (or add clips that stand: idle, gestures)") from None
     counts = windows.clip_counts()
     total = sum(len(o) for o in windows.ok)
-    trainer.counters["fit_balanced_windows"] = int(counts.sum())
     if cfg.progress:
         none = [name for name, c in zip(lib.names, counts) if c == 0]
         print(f"train-llc: teacher_windows balanced: the teacher performs {int(counts.sum())} of {total} windows "
