@@ -69,7 +69,7 @@ def test_export_writes_a_self_contained_controller_that_acts_like_the_run(tiny_r
 
     pkg = tmp_path / "pkg"
     assert cli.main(["play-llc", str(tiny_run), "--out", str(tmp_path / "play"), "--steps", "4", "--envs-per-clip", "1",
-                     "--no-video", "--export", str(pkg)]) == 0
+                     "--no-video", "--no-sheet", "--export", str(pkg)]) == 0
     assert sorted(p.name for p in pkg.iterdir()) == ["README.md", "motions", "policy.json", "policy.pt"]
     card = (pkg / "README.md").read_text()
     assert "pose error" in card and "| squat |" in card and "Updates 1," in card
@@ -88,7 +88,7 @@ def test_middle_window_latents_and_a_bad_latent_choice(tiny_run, bundled_library
     unknown choice is one line and exit 2, with nothing written."""
     out = tmp_path / "mid"
     assert cli.main(["play-llc", str(tiny_run), "--motions", str(bundled_library), "--out", str(out), "--steps", "4",
-                     "--envs-per-clip", "1", "--no-video", "--latent", "middle"]) == 0
+                     "--envs-per-clip", "1", "--no-video", "--no-sheet", "--latent", "middle"]) == 0
     assert json.loads((out / "eval_info.json").read_text())["config"]["latent"] == "middle"
     capsys.readouterr()
     bad = tmp_path / "bad"
@@ -131,7 +131,7 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     assert counters["fit_kept_round"] == rows[0]["teacher/kept_round"] in (0, 1)
     pkg = tmp_path / "pkg"
     assert cli.main(["play-llc", str(run), "--out", str(tmp_path / "play"), "--steps", "4", "--envs-per-clip", "1",
-                     "--no-video", "--export", str(pkg)]) == 0
+                     "--no-video", "--no-sheet", "--export", str(pkg)]) == 0
     card = (pkg / "README.md").read_text()
     assert "fitted by DAgger to the balance teacher" in card and "2 rounds of 6 steps" in card
     assert f"those of round {counters['fit_kept_round'] + 1}, whose actor fell least" in card
@@ -139,7 +139,7 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     assert "Updates 1," in card and "No PPO update" not in card
     fit_only = tmp_path / "pkg0"  # the snapshot taken before the first update: the fit alone
     assert cli.main(["play-llc", str(run / "checkpoints" / "policy_000000.pt"), "--out", str(tmp_path / "play0"),
-                     "--steps", "4", "--envs-per-clip", "1", "--no-video", "--latent", "track", "--export", str(fit_only)]) == 0
+                     "--steps", "4", "--envs-per-clip", "1", "--no-video", "--no-sheet", "--latent", "track", "--export", str(fit_only)]) == 0
     card0 = (fit_only / "README.md").read_text()
     assert "No PPO update" in card0 and "teacher_fit_steps = 3" in card0 and "actor_lr_bounds" not in card0
     assert "latents that follow each clip, switched every 5 steps" in card0

@@ -110,3 +110,28 @@ def test_a_rollout_that_repeats_the_clip_or_covers_its_start_has_no_error(bundle
     f = F.clip_fidelity(both, q, DT)
     assert f["joint_speed_ratio"] == pytest.approx(0.5)
     assert f["pose_error"] == pytest.approx(F.clip_fidelity(both[:, 1], q, DT)["pose_error"] / 2)
+
+
+def test_standing_motion_scores_a_clip_played_back_1_and_a_held_pose_or_a_fall_0(bundled):
+    """standing_motion: the bundled clips played back (looped to 10 s) score about 1, and exactly 1
+    at twice the speed (the ratio capped; idle left out as a clip that does not move); a frozen first frame and a played-back clip
+    marked fallen both score 0; half the envs fallen, 0.5; only idle, NaN."""
+    lib, clips = bundled
+    refs = [clips[n] for n in lib.names]
+    per, steps = 2, 300
+    qpos = np.stack([F.looped(r, steps) for r in refs for _ in range(per)], axis=1)  # (T, K * per, 35)
+    env_clip = np.repeat(np.arange(len(refs)), per)
+    up = np.zeros(qpos.shape[:2], dtype=bool)
+    assert 0.95 < F.standing_motion(qpos, up, env_clip, refs, DT) <= 1.0
+    twice = np.stack([F.looped(r[::2], steps) for r in refs for _ in range(per)], axis=1)
+    assert F.standing_motion(twice, up, env_clip, refs, DT) == 1.0
+    frozen = np.repeat(qpos[:1], steps, axis=0)
+    assert F.standing_motion(frozen, up, env_clip, refs, DT) == pytest.approx(0.0, abs=1e-9)
+    down = up.copy()
+    down[-1] = True
+    assert F.standing_motion(twice, down, env_clip, refs, DT) == 0.0
+    half = up.copy()
+    half[100, ::per] = True
+    assert F.standing_motion(twice, half, env_clip, refs, DT) == pytest.approx(0.5)
+    idle = lib.names.index("idle")
+    assert np.isnan(F.standing_motion(qpos, up, env_clip, [refs[idle]] + [r[:1] for r in refs[1:]], DT))

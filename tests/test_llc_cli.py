@@ -50,6 +50,8 @@ def test_bad_input_exits_2(tmp_path, capsys):
     assert "teacher_windows must be one of all, balanced" in capsys.readouterr().err
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_redraw=reset", "--out", str(tmp_path / "s")]) == 2
     assert "teacher_redraw must be one of jump, restart" in capsys.readouterr().err
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_keep_motion=1.5", "--out", str(tmp_path / "s")]) == 2
+    assert "teacher_keep_motion must be in [0, 1]" in capsys.readouterr().err
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_windows=balanced", "--set", "teacher_sampling=auto",
                  "--out", str(tmp_path / "s")]) == 2
     assert "use teacher_sampling=off" in capsys.readouterr().err and not (tmp_path / "s").exists()
@@ -90,6 +92,7 @@ def test_two_update_smoke_run_resume_and_play(small_library, tmp_path, capsys):
     wave = next(v for name, v in speeds.items() if "wave" in name)
     assert wave > 0.3 and all(c["hand_speed"] >= 0 for c in info["per_clip"].values())  # the waving hand moves
     assert "retrieval accuracy" in capsys.readouterr().out
+    assert (play / "sheet.png").is_file() and not list(play.glob("*.mp4"))  # --no-video: the sheet, no videos
 
 
 def test_snapshots_are_judged_by_the_last_discriminator(small_library, tmp_path, capsys):

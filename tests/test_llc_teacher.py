@@ -278,6 +278,17 @@ def weights(trainer) -> dict[str, torch.Tensor]:
             for k, v in m.state_dict().items()}
 
 
+def test_the_kept_round_falls_least_among_the_rounds_that_move_enough():
+    """keep_round: fewest falls (a tie: the later round); with keep_motion, only among rounds whose
+    motion reaches that share of the largest; NaN motions count as enough."""
+    rounds = [(0, 0.05), (3, 0.40), (2, 0.30), (2, 0.10)]
+    assert teacher.keep_round(rounds, 0.0) == 0  # falls alone: the still actor that never fell
+    assert teacher.keep_round(rounds, 0.5) == 2  # 0.30 >= 0.2 and fewer falls than round 1
+    assert teacher.keep_round(rounds, 0.9) == 1  # only the most-moving round
+    assert teacher.keep_round([(1, float("nan")), (1, float("nan"))], 0.5) == 1
+    assert teacher.keep_round([(0, float("nan")), (2, 0.3)], 0.5) == 0
+
+
 def test_keeping_the_best_round_restores_the_actor_and_encoder_of_the_round_that_fell_least(bundled_library):
     """teacher_keep_best: with a validation that reports 5, 1 and 3 falls after rounds 0-2, the fit
     ends with round 1's actor and encoder; with a tie, the later round's."""

@@ -322,10 +322,20 @@ class FollowedWindows:
         return torch.index_select(self.frames, 0, rows.reshape(-1).to(self.frames.device)).view(len(k), ENC_FRAMES, -1)
 
 
+def keep_round(rounds: list[tuple[int, float]], keep_motion: float) -> int:
+    """The round to keep of (falls, motion) per round: the fewest falls (a tie: the later round)
+    among the rounds whose motion is at least keep_motion times the largest (a NaN motion, as
+    with no moving clip, counts as enough)."""
+    speeds = np.array([m for _, m in rounds], dtype=np.float64)
+    top = np.nanmax(speeds) if np.isfinite(speeds).any() else np.nan
+    ok = [i for i, m in enumerate(speeds) if not np.isfinite(top) or not np.isfinite(m) or m >= keep_motion * top]
+    return min(ok, key=lambda i: (rounds[i][0], -i))
+
+
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
            continue_prob: float = 0.0, mix: float = 0.0, align_coef: float = 0.0, progress: Any = None,
-           validate: Callable[[int], dict[str, int]] | None = None, sampler: Any = None,
+           validate: Callable[[int], dict[str, float]] | None = None, keep_motion: float = 0.0, sampler: Any = None,
            sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None,
            windows: Windows | None = None, redraw: str = "jump") -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
@@ -333,9 +343,11 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     source's reference state. In round r >= 1 the actor acts, each env at each step taking the
     teacher's action instead with probability `mix` ** r (DAgger's mixture of the two).
     `align_coef` weighs the pull of each rollout window's encoding toward its followed clip window's
-    (`FollowedWindows`). With `validate` (round -> falls of the actor as
-    fitted so far, by kind: {"held": n, "tracked": m}), called after each round's fit, the actor and
-    encoder of the round with the fewest falls in all are kept (a tie: the later round). With
+    (`FollowedWindows`). With `validate` (round -> falls of the actor as fitted so far, by kind,
+    and how much it moves while staying up: {"held": n, "tracked": m, "motion": x}), called after
+    each round's fit, the actor and encoder of the round with the fewest falls in all are kept (a
+    tie: the later round), among the rounds whose motion is at least `keep_motion` times the
+    largest (0: every round; an actor that stands still never falls). With
     `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
     are labelled (and in round 0 driven) by it instead, each anchored where it stands whenever it
     starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the
@@ -351,7 +363,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     amp_all, frame_all, run_all = [], [], []  # for align_coef only
     run = np.zeros(n, dtype=np.int64)  # steps each env has followed its clip, one frame per step
     metrics: dict[str, float] = {}
-    best: tuple[int, int, dict, dict] | None = None  # (falls, round, actor, encoder) with validate
+    rounds_kept: list[tuple[int, float, dict, dict]] = []  # (falls, motion, actor, encoder) with validate
     all_ids = np.arange(n)
     sampled = np.zeros(lib.num_clips, dtype=bool) if sampled_clips is None or sampler is None else np.asarray(sampled_clips)
 
@@ -444,15 +456,16 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         if progress is not None:
             progress(r, rate, metrics[f"teacher/round{r}_mse"], len(target))
         if validate is not None:
-            falls_by_kind = validate(r)
-            for kind, count in falls_by_kind.items():
-                metrics[f"teacher/round{r}_val_{kind}_falls"] = float(count)
-            score = sum(falls_by_kind.values())
-            if best is None or score <= best[0]:
-                best = (score, r, copy.deepcopy(trainer.actor.state_dict()), copy.deepcopy(trainer.encoder.state_dict()))
-    if best is not None:
-        _, metrics["teacher/kept_round"], actor, encoder = best
-        trainer.actor.load_state_dict(actor)
-        trainer.encoder.load_state_dict(encoder)
+            val = validate(r)
+            for kind, value in val.items():
+                metrics[f"teacher/round{r}_val_{kind}" + ("" if kind == "motion" else "_falls")] = float(value)
+            falls_in_all = int(sum(v for kind, v in val.items() if kind != "motion"))
+            rounds_kept.append((falls_in_all, float(val.get("motion", np.nan)),
+                                copy.deepcopy(trainer.actor.state_dict()), copy.deepcopy(trainer.encoder.state_dict())))
+    if rounds_kept:
+        kept = keep_round([(f, m) for f, m, _, _ in rounds_kept], keep_motion)
+        metrics["teacher/kept_round"] = kept
+        trainer.actor.load_state_dict(rounds_kept[kept][2])
+        trainer.encoder.load_state_dict(rounds_kept[kept][3])
     trainer.finish_fit(metrics)
     return metrics

@@ -38,7 +38,9 @@ class PlayLLCConfig:
     envs_per_clip: int = field(4, "rollouts per clip for the retrieval evaluation")
     stride: int = field(10, "encode the rollout's 60-frame window every this many steps")
     video: bool = field(True, "write one mp4 per clip")
-    max_videos: int = field(16, "at most this many videos")
+    sheet: bool = field(True, "write sheet.png (per clip, 8 frames of the reference and of its first rollout), "
+                              "with or without the videos")
+    max_videos: int = field(16, "at most this many videos (and clips on the sheet)")
     width: int = field(480, "video width (even)")
     height: int = field(360, "video height (even)")
     seed: int = field(0, "env seed")
@@ -195,7 +197,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     from anyskill_cli.llc.setup import build_demo_table, make_play_env
     from anyskill_cli.progress import Progress
 
-    if cfg.video:  # the GL backend must be chosen before MuJoCo is first imported
+    if cfg.video or cfg.sheet:  # the GL backend must be chosen before MuJoCo is first imported
         from anyskill_cli.render.gl import ensure_backend
 
         ensure_backend()
@@ -225,12 +227,12 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     sheet: Path | None = None
     dt = float(env.control_dt)
     references = clip_qpos(lib, dt)  # (T_k, 35) per clip at the control rate
+    firsts = traj.qpos[:, ::per]  # (T, K, 35): the first env of each clip
+    n_videos = min(k_clips, cfg.max_videos)
     if cfg.video:
         from anyskill_cli.render.playback import HumanoidRenderer
         from anyskill_cli.render.video import VideoWriter
 
-        firsts = traj.qpos[:, ::per]  # (T, K, 35): the first env of each clip
-        n_videos = min(k_clips, cfg.max_videos)
         renderer = HumanoidRenderer(cfg.width, cfg.height)
         try:
             # On a CPU the videos, not the rollout, take most of play-llc's time (software OpenGL:
@@ -246,7 +248,8 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
                     videos.append(path)
         finally:
             renderer.close()
-        sheet = write_sheet(lib, references, firsts, dt, out / "sheet.png", min(k_clips, cfg.max_videos))
+    if cfg.sheet:
+        sheet = write_sheet(lib, references, firsts, dt, out / "sheet.png", n_videos)
 
     per_clip = retrieval.per_clip(lib.names)
     hands = traj.amp[..., AMP_HANDS]  # (T, N, 6)
@@ -285,7 +288,7 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
     fit_only = c.get("update", 1) == 0
     keys = (("num_envs", "log_std", "actor_init", "teacher_rounds", "teacher_steps", "teacher_fit_steps",
              "teacher_hold_steps", "teacher_continue_prob", "teacher_kh", "teacher_align_coef",
-             "teacher_keep_best", "imitate_lr") if fit_only else
+             "teacher_keep_best", "teacher_keep_motion", "imitate_lr") if fit_only else
             ("num_envs", "horizon", "lr", "actor_lr_bounds", "track_reward_weight", "ref_start_latent", "disc_loss",
              "log_std", "actor_init", "update_normalizers", "actor_warmup_updates"))
     settings = ", ".join(f"{k} = {cfg[k]}" for k in keys if k in cfg)
@@ -297,8 +300,11 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
                f"ankle feedback; `anyskill_cli/llc/teacher.py`): {cfg.get('teacher_rounds')} rounds of "
                f"{cfg.get('teacher_steps')} steps in every env, {took}.")
         if "fit_kept_round" in c:
+            share = float(cfg.get("teacher_keep_motion", 0.0))
+            among = (f" among the rounds that moved at least {share:.0%} as much as the most-moving one "
+                     f"(`teacher_keep_motion`)" if share > 0 else "")
             fit += (f" The actor and encoder are those of round {int(c['fit_kept_round']) + 1}, whose actor fell least in "
-                    f"the validation after each round (`teacher_keep_best`).")
+                    f"the validation after each round (`teacher_keep_best`){among}.")
     if fit_only:
         updates = "- No PPO update: the controller is the fit below, as it came out of it."
     else:

@@ -84,8 +84,12 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
     """teacher_keep_best: a function of the round that rolls the actor as fitted so far out from
     standing, every clip under held latents (windows spread over the clip) and under latents that
     track the clip (switched every 5 steps, as a high-level policy drives it), and returns the falls
-    of each kind. Each call makes its own play env, so every round starts from the same states (a
+    of each kind and how much the bodies move while staying up (`standing_motion`, the mean of
+    both kinds). Each call makes its own play env, so every round starts from the same states (a
     reused env's reset turns the bodies to new headings) and the fit's random draws are untouched."""
+    import numpy as np
+
+    from anyskill_cli.eval.fidelity import clip_qpos, standing_motion
     from anyskill_cli.eval.rollout import latent_policy, rollout
     from anyskill_cli.llc.evaluation import clip_encodings
     from anyskill_cli.llc.policy import FrozenLLC
@@ -94,20 +98,24 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
 
     per, saved = VALIDATE_ENVS_PER_CLIP, config_to_dict(cfg)
     policy = FrozenLLC(trainer.actor, trainer.encoder, trainer.obs_norm, trainer.amp_norm, {}, device=trainer.device)
+    references, clips = clip_qpos(lib, trainer.dt), np.repeat(np.arange(lib.num_clips), per)
 
-    def validate(r: int) -> dict[str, int]:
+    def validate(r: int) -> dict[str, float]:
         env = make_play_env(saved, lib, lib.num_clips * per, VALIDATE_STEPS, cfg.seed)
         try:
             held = env_latents(clip_encodings(policy, trainer.table, 10), "spread", per)
-            falls = {"held": int(rollout(env, latent_policy(policy, held), VALIDATE_STEPS, record_qpos=False).fell.sum()),
-                     "tracked": int(rollout(env, tracking_policy(policy, trainer.table, per, 5, VALIDATE_STEPS),
-                                            VALIDATE_STEPS, record_qpos=False).fell.sum())}
+            trajs = {"held": rollout(env, latent_policy(policy, held), VALIDATE_STEPS),
+                     "tracked": rollout(env, tracking_policy(policy, trainer.table, per, 5, VALIDATE_STEPS), VALIDATE_STEPS)}
         finally:
             env.close()
+        out: dict[str, float] = {kind: int(t.fell.sum()) for kind, t in trajs.items()}
+        out["motion"] = float(np.mean([standing_motion(t.qpos, t.fallen, clips, references, trainer.dt)
+                                            for t in trajs.values()]))
         if cfg.progress:
-            print(f"train-llc: teacher round {r + 1}/{cfg.teacher_rounds} validation: {falls['held']} held and "
-                  f"{falls['tracked']} tracked of {lib.num_clips * per} rollouts each fell in 10 s", file=sys.stderr)
-        return falls
+            print(f"train-llc: teacher round {r + 1}/{cfg.teacher_rounds} validation: {out['held']} held and "
+                  f"{out['tracked']} tracked of {lib.num_clips * per} rollouts each fell in 10 s; motion while "
+                  f"standing {out['motion']:.2f}", file=sys.stderr)
+        return out
 
     return validate
 
@@ -189,6 +197,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
                              gains, hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
                              continue_prob=cfg.teacher_continue_prob, mix=cfg.teacher_mix, align_coef=cfg.teacher_align_coef, progress=report,
                              validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None,
+                             keep_motion=cfg.teacher_keep_motion,
                              sampler=sampler, sampled_clips=sampled, tick=None if bar is None else bar.update,
                              windows=windows, redraw=cfg.teacher_redraw)
     finally:
