@@ -237,6 +237,29 @@ def test_balanced_windows_keep_the_standing_clips_and_leave_out_the_walk(bundled
     assert not by["walk"].any(), by["walk"]
 
 
+def test_teacher_falls_from_standing_starts_at_the_standing_pose_not_the_window(bundled_library):
+    """teacher_falls(from_standing=True): one step into the squat's deepest window the pelvis is
+    still at standing height (the env's own start), while from the reference state it is down."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    squat = lib.names.index("squat")
+    env = make_mujoco_env(EnvConfig(num_envs=2, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
+                                    recovery_episode_prob=0.0), lib)
+    try:
+        pairs = np.array([[squat, 55], [squat, 55]])
+        heights = {}
+        for standing in (False, True):
+            assert not teacher.teacher_falls(env, lib, 1 / 30, teacher.BalanceGains(kh=5.0), pairs, steps=1,
+                                             from_standing=standing).any()
+            heights[standing] = env.body_states.body_pos[:, 0, 2].copy()
+    finally:
+        env.close()
+    assert (heights[False] < 0.55).all() and (heights[True] > 0.8).all(), heights
+
+
 def test_sources_draw_and_go_on_only_inside_the_window_set():
     """With a window set, every drawn window starts at one of its grid points or up to stride - 1
     frames after, in a clip that has one; going on needs the window starting at the frame reached."""

@@ -198,10 +198,13 @@ class Sources:
         return np.flatnonzero(self.left <= 0)
 
 
-def teacher_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, pairs: np.ndarray, steps: int = ENC_FRAMES) -> np.ndarray:
+def teacher_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, pairs: np.ndarray, steps: int = ENC_FRAMES,
+                  from_standing: bool = False) -> np.ndarray:
     """(P,) bool: whether the balance teacher falls following clip c from frame f (each of `pairs`
-    (P, 2)) for `steps` steps, from the reference state there (the clip's end held); `env.num_envs`
-    at a time. `env`: a non-terminating env over `lib` (its states are left where the rollouts end)."""
+    (P, 2)) for `steps` steps (the clip's end held), from the reference state there or, with
+    `from_standing`, from the env's own start (standing, as play and a high-level policy start);
+    `env.num_envs` at a time. `env`: a non-terminating env over `lib` with standing starts (its
+    states are left where the rollouts end)."""
     n = env.num_envs
     out = np.zeros(len(pairs), dtype=bool)
     ids = np.arange(n)
@@ -211,7 +214,10 @@ def teacher_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, pairs: np.
         clip = np.zeros(n, dtype=np.int64)
         frame = np.zeros(n, dtype=np.int64)
         clip[:m], frame[:m] = chunk[:, 0], chunk[:, 1]
-        env.set_states(ids, *qpos_qvel_from_state(lib.state(clip, frame * dt)))
+        if from_standing:
+            env.reset_idx(ids)
+        else:
+            env.set_states(ids, *qpos_qvel_from_state(lib.state(clip, frame * dt)))
         fell = np.zeros(n, dtype=bool)
         for _ in range(steps):
             ref = lib.state(clip, np.minimum((frame + 1) * dt, lib.durations[clip]))
