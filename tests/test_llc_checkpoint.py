@@ -18,6 +18,7 @@ from anyskill_cli.llc.policy import FrozenLLC
 from anyskill_cli.runs import checkpoint
 from anyskill_cli.llc.buffers import DemoTable
 from anyskill_cli.llc.config import TrainLLCConfig
+from anyskill_cli.llc.fit import imitate
 from anyskill_cli.stages.train_llc import run
 
 class FakeEnv:
@@ -433,7 +434,7 @@ def test_imitation_init_makes_the_actions_depend_on_the_latent(bundled_library):
     with torch.no_grad():
         z = trainer.encode_sources(torch.arange(6), torch.minimum(ends, table.lengths[:6] - 1))
         before = trainer.actor(trainer.obs_norm(obs[:1]).expand(6, -1), z).std(0).mean()
-    fit = trainer.imitate(400, 3e-3)
+    fit = imitate(trainer, 400, 3e-3)
     assert fit["imitate/mse_last"] < 0.5 * fit["imitate/mse_first"]
     with torch.no_grad():
         z = trainer.encode_sources(torch.arange(6), torch.minimum(ends, table.lengths[:6] - 1))

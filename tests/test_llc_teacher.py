@@ -10,6 +10,7 @@ import torch
 from anyskill_cli.envs.observations import body_state, qpos_qvel_from_state
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import teacher
+from anyskill_cli.llc.fit import fit_actor
 
 
 def _standing(shift_x: float = 0.0, lift: float = 0.0, vx: float = 0.0):
@@ -204,8 +205,8 @@ def test_the_alignment_term_pulls_rollout_encodings_onto_the_clip_windows_they_f
             ids = torch.arange(len(fw))
             obs = torch.zeros(n, trainer.obs_norm.mean.shape[0])
             opt = torch.optim.Adam([*trainer.actor.parameters(), *trainer.encoder.parameters()], lr=3e-3)
-            mse, align = trainer.fit_actor(opt, obs, torch.full((n,), k), torch.arange(n), torch.zeros(n, spec.NUM_DOFS), 150, 32,
-                                           followed=fw, align_coef=coef)
+            mse, align = fit_actor(trainer, opt, obs, torch.full((n,), k), torch.arange(n), torch.zeros(n, spec.NUM_DOFS), 150, 32,
+                                   followed=fw, align_coef=coef)
             assert len(mse) == 150 and len(align) == (150 if coef else 0)
             with torch.no_grad():
                 gaps[coef] = float(L.alignment_loss(trainer.encoder(fw.rollout_windows(ids)),
@@ -355,13 +356,13 @@ def _share_of_round_one_actions_that_are_labels(lib, mix: float) -> float:
     applied, labels = [], []
     step = fit_env.step
     fit_env.step = lambda a: (applied.append(np.array(a, dtype=np.float32)), step(a))[1]
-    fit = trainer.fit_actor
-    trainer.fit_actor = lambda opt, obs, clip, end, target, *a, **k: (labels.append(target.numpy()),
-                                                                      fit(opt, obs, clip, end, target, *a, **k))[1]
+    teacher.fit_actor = lambda tr, opt, obs, clip, end, target, *a, **k: (labels.append(target.numpy()),
+                                                                           fit_actor(tr, opt, obs, clip, end, target, *a, **k))[1]
     try:
         teacher.distil(trainer, fit_env, rounds=2, steps=10, fit_steps=5, lr=3e-3, gains=teacher.BalanceGains(),
                        batch=16, mix=mix)
     finally:
+        teacher.fit_actor = fit_actor
         env.close()
         fit_env.close()
     took = np.abs(np.concatenate(applied[10:]) - labels[-1][80:]).max(-1) < 1e-5  # round 1, per env and step
@@ -382,7 +383,7 @@ def test_the_mixture_lets_the_teacher_act_in_later_rounds_with_probability_mix_t
 
 def test_the_fit_validation_counts_the_falls_of_held_and_tracked_rollouts(bundled_library, monkeypatch):
     """The validation behind teacher_keep_best, on an actor that holds one pose whatever its latent:
-    the rest pose stands in every rollout; every joint at its lower limit crumples in every one."""
+    the rest pose stands in every rollout and hardly moves; every joint at its lower limit crumples in every one (no motion)."""
     from anyskill_cli.humanoid import spec
     from anyskill_cli.motion.library import MotionLibrary
     from anyskill_cli.stages import train_llc
@@ -401,7 +402,9 @@ def test_the_fit_validation_counts_the_falls_of_held_and_tracked_rollouts(bundle
     finally:
         env.close()
     n = lib.num_clips * train_llc.VALIDATE_ENVS_PER_CLIP
-    assert out["rest"] == {"held": 0, "tracked": 0} and out["limits"] == {"held": n, "tracked": n}, out
+    falls = {name: {k: v for k, v in o.items() if k != "motion"} for name, o in out.items()}
+    assert falls["rest"] == {"held": 0, "tracked": 0} and falls["limits"] == {"held": n, "tracked": n}, out
+    assert out["rest"]["motion"] < 0.05 and out["limits"]["motion"] == 0.0, out  # a held pose, a fall: no motion
 
 
 @pytest.mark.parametrize("restart", [False, True])

@@ -56,6 +56,7 @@ from anyskill_cli.envs.interface import ENC_FRAMES
 from anyskill_cli.envs.observations import BodyState, qpos_qvel_from_state
 from anyskill_cli.geometry.rotations import quat_to_matrix
 from anyskill_cli.humanoid import kinematics, spec
+from anyskill_cli.llc.fit import fit_actor
 
 ANKLE_PITCH = [spec.DOF_NAMES.index(f"{s}_ankle_y") for s in ("right", "left")]
 ANKLE_ROLL = [spec.DOF_NAMES.index(f"{s}_ankle_x") for s in ("right", "left")]
@@ -451,7 +452,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             with torch.no_grad():
                 frames = trainer.amp_norm(torch.as_tensor(np.stack(amp_all), device=trainer.device))
             followed = FollowedWindows.gather(frames, np.stack(run_all), torch.cat(clip_all), np.stack(frame_all))
-        losses, align = trainer.fit_actor(opt, trainer.obs_norm(obs_t), torch.cat(clip_all), torch.cat(end_all), target,
+        losses, align = fit_actor(trainer, opt, trainer.obs_norm(obs_t), torch.cat(clip_all), torch.cat(end_all), target,
                                           fit_steps, batch, followed=followed, align_coef=align_coef)
         if followed is not None:
             metrics[f"teacher/round{r}_align"] = float(np.mean(align[-50:])) if align else float("nan")

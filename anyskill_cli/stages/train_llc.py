@@ -20,6 +20,7 @@ from anyskill_cli.config import config_to_dict, refuse_shape_changes
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.llc.buffers import DemoTable
 from anyskill_cli.llc.config import TrainLLCConfig
+from anyskill_cli.llc.fit import imitate
 from anyskill_cli.llc.trainer import Trainer, panels
 from anyskill_cli.runs.loop import LoopSettings, TrainResult, train_loop
 
@@ -244,7 +245,7 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
     try:
         trainer = Trainer(cfg, env, table, device)
         if cfg.actor_init == "imitate" and resume_state is None and cfg.imitate_steps > 0:
-            fit = trainer.imitate(cfg.imitate_steps, cfg.imitate_lr)
+            fit = imitate(trainer, cfg.imitate_steps, cfg.imitate_lr)
             if cfg.progress:
                 print(f"train-llc: imitation init, {cfg.imitate_steps} steps: action MSE {fit['imitate/mse_first']:.4f} "
                       f"-> {fit['imitate/mse_last']:.4f}", file=sys.stderr)
