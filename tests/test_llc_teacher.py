@@ -383,7 +383,8 @@ def test_the_mixture_lets_the_teacher_act_in_later_rounds_with_probability_mix_t
 
 def test_the_fit_validation_counts_the_falls_of_held_and_tracked_rollouts(bundled_library, monkeypatch):
     """The validation behind teacher_keep_best, on an actor that holds one pose whatever its latent:
-    the rest pose stands in every rollout and hardly moves; every joint at its lower limit crumples in every one (no motion)."""
+    the rest pose stands in every rollout and hardly moves; every joint at its lower limit crumples
+    in every one (no motion)."""
     from anyskill_cli.humanoid import spec
     from anyskill_cli.motion.library import MotionLibrary
     from anyskill_cli.stages import train_llc
