@@ -213,11 +213,11 @@ def test_the_fit_labels_the_sampled_clips_envs_with_the_sampling_teacher(bundled
                                         recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
     seen = {}
 
-    def fit_actor(opt, obs_n, clips, ends, target, steps, batch, **kw):
+    def fit_actor(trainer, opt, obs_n, clips, ends, target, steps, batch, **kw):
         seen["clips"], seen["target"] = clips.clone(), target.clone()
         return [0.0], []
 
-    monkeypatch.setattr(trainer, "fit_actor", fit_actor)
+    monkeypatch.setattr(teacher, "fit_actor", fit_actor)
     sampled = np.array([n == "walk" for n in lib.names])
     sampler = _ConstantSampler(6)
     try:
