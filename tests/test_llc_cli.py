@@ -87,7 +87,7 @@ def test_two_update_smoke_run_resume_and_play(small_library, tmp_path, capsys):
     info = json.loads((play / "eval_info.json").read_text())
     assert info["clips"] == 3 and info["retrieval"]["chance"] == pytest.approx(1 / 3)
     assert info["retrieval"]["windows"] == 2 * 3  # steps 60 and 70 of each env (60 frames of its own motion)
-    assert 0.0 <= info["retrieval"]["accuracy"] <= 1.0
+    assert 0.0 <= info["retrieval"]["accuracy"] <= 1.0 and 0.0 <= info["standing_motion"] <= 1.0
     speeds = {name: c["hand_speed_clip"] for name, c in info["per_clip"].items()}
     wave = next(v for name, v in speeds.items() if "wave" in name)
     assert wave > 0.3 and all(c["hand_speed"] >= 0 for c in info["per_clip"].values())  # the waving hand moves

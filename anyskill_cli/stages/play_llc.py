@@ -70,6 +70,11 @@ class PlayLLCResult:
         r = self.info["retrieval"]
         lines = [f"play-llc: latent retrieval accuracy {r['accuracy']:.3f} (chance {r['chance']:.3f}) over "
                  f"{r['windows']} rollout windows, {self.info['clips']} clips"]
+        falls = sum(c["falls"] for c in self.info["per_clip"].values())
+        n = self.info["clips"] * self.info["envs_per_clip"]
+        lines.append(f"  fell {falls}/{n} in {self.info['steps'] * self.info['control_dt']:.0f} s; motion while standing "
+                     f"{'-' if self.info['standing_motion'] is None else format(self.info['standing_motion'], '.2f')} (the moving clips' joint-speed ratio capped at 1, 0 where a "
+                     f"rollout fell; 1: every rollout stays up and moves as its clip)")
         for name, c in self.info["per_clip"].items():
             lines.append(f"  {name[:40]:40s} acc {c['accuracy']:.2f}  cos own {c['cos_own']:.2f} / other {c['cos_other']:.2f}"
                          f"  fell {c['falls']}/{self.info['envs_per_clip']}"
@@ -89,6 +94,11 @@ class PlayLLCResult:
 def ratio(x: float | None) -> str:
     """A fidelity ratio for the table: x1.00, or '-' where it is not defined."""
     return "-" if x is None else f"x{x:.2f}"
+
+
+def finite_or_none(x: float) -> float | None:
+    """x, or None where it is NaN (no clip to measure it on): JSON has no NaN."""
+    return None if x != x else float(x)
 
 
 def safe_name(name: str) -> str:
@@ -190,7 +200,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
 
     from anyskill_cli.envs.interface import ENC_FRAMES
     from anyskill_cli.envs.observations import AMP_HANDS
-    from anyskill_cli.eval.fidelity import clip_fidelity, clip_qpos
+    from anyskill_cli.eval.fidelity import clip_fidelity, clip_qpos, standing_motion
     from anyskill_cli.eval.rollout import latent_policy, rollout
     from anyskill_cli.llc.evaluation import Retrieval, clip_encodings, clip_hand_speeds, hand_speed
     from anyskill_cli.llc.policy import FrozenLLC
@@ -263,8 +273,9 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
         per_clip[name].update(clip_fidelity(traj.qpos[:, mine], references[k], dt))
     info = {
         "checkpoint": str(ckpt), "motions": str(motions), "clips": k_clips, "steps": cfg.steps,
-        "envs_per_clip": per, "counters": policy.meta.get("counters", {}),
+        "envs_per_clip": per, "control_dt": dt, "counters": policy.meta.get("counters", {}),
         "retrieval": retrieval.overall(),
+        "standing_motion": finite_or_none(standing_motion(traj.qpos, traj.fallen, env_clip.numpy(), references, dt)),
         "per_clip": per_clip, "videos": [str(v) for v in videos],
         "sheet": str(sheet) if sheet else None, "config": dataclasses.asdict(cfg),
     }
