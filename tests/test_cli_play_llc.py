@@ -122,7 +122,11 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     assert cli.main(["train-llc", "--motions", str(bundled_library), "--config", str(REPO / "pipelines" / "llc_tiny.toml"),
                      "--out", str(run), "--set", "max_updates=1", "--set", "actor_init=teacher", "--set", "teacher_rounds=2",
                      "--set", "teacher_steps=6", "--set", "teacher_fit_steps=3", "--set", "update_normalizers=false",
-                     "--set", "snapshot_every=1", "--set", "teacher_keep_best=true"]) == 0
+                     "--set", "snapshot_every=1", "--set", "teacher_keep_best=true", "--set", "progress=true"]) == 0
+    err = capsys.readouterr().err
+    line = next(x for x in err.splitlines() if "the balance teacher falls within 3 s from most of 4 starts" in x)
+    assert "walk" in line and "squat" not in line, line
+    assert "motion while standing" in err  # the validation's line
     _, meta = checkpoint.load(run, "llc")
     counters = meta["counters"]
     assert counters["fit_steps"] == 2 * 6 * 4 and counters["fit_seconds"] > 0  # rounds x steps x envs

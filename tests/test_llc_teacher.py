@@ -238,6 +238,25 @@ def test_balanced_windows_keep_the_standing_clips_and_leave_out_the_walk(bundled
     assert not by["walk"].any(), by["walk"]
 
 
+def test_the_teacher_follows_the_standing_clips_for_3_s_and_falls_on_the_walk_and_the_jump(bundled_library):
+    """clip_falls (train-llc's line on what the fit can teach): of 4 starts per bundled clip, 3 s
+    each, at most one of each standing clip's falls (measured: raise_arms from frame 94, near its
+    end, whose last frame is then held), half or more of the jump's and every one of the walk's."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    env = make_mujoco_env(EnvConfig(num_envs=24, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
+                                    recovery_episode_prob=0.0), lib)
+    try:
+        falls = dict(zip(lib.names, teacher.clip_falls(env, lib, 1 / 30, teacher.BalanceGains(kh=5.0), 4, 90)))
+    finally:
+        env.close()
+    assert all(falls[n] <= 1 for n in ("idle", "raise_arms", "squat", "wave")) and falls["idle"] == 0, falls
+    assert falls["jump"] >= 2 and falls["walk"] == 4, falls
+
+
 def test_teacher_falls_from_standing_starts_at_the_standing_pose_not_the_window(bundled_library):
     """teacher_falls(from_standing=True): one step into the squat's deepest window the pelvis is
     still at standing height (the env's own start), while from the reference state it is down."""

@@ -230,15 +230,21 @@ def teacher_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, pairs: np.
     return out
 
 
-def unbalanced_clips(env: Any, lib: Any, dt: float, gains: BalanceGains, per: int = 4, steps: int = ENC_FRAMES) -> np.ndarray:
-    """(K,) bool: the clips the balance teacher cannot perform: it falls from any of `per` frames
-    spread over the clip (`teacher_falls`; `teacher_sampling = "auto"` gives them to the sampling
-    teacher, llc/mpc.py)."""
+def clip_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, per: int = 4, steps: int = ENC_FRAMES) -> np.ndarray:
+    """(K,) int: of `per` starts spread over each clip, how many the balance teacher falls from
+    following the clip for `steps` steps from the reference state there (`teacher_falls`)."""
     pairs = np.array([(k, round((j + 0.5) / per * (int(lib.num_frames[k]) - 1)))
                       for k in range(lib.num_clips) for j in range(per)], dtype=np.int64)
-    out = np.zeros(lib.num_clips, dtype=bool)
-    np.logical_or.at(out, pairs[:, 0], teacher_falls(env, lib, dt, gains, pairs, steps))
+    out = np.zeros(lib.num_clips, dtype=np.int64)
+    np.add.at(out, pairs[:, 0], teacher_falls(env, lib, dt, gains, pairs, steps).astype(np.int64))
     return out
+
+
+def unbalanced_clips(env: Any, lib: Any, dt: float, gains: BalanceGains, per: int = 4, steps: int = ENC_FRAMES) -> np.ndarray:
+    """(K,) bool: the clips the balance teacher cannot perform: it falls from any of `per` frames
+    spread over the clip (`clip_falls`; `teacher_sampling = "auto"` gives them to the sampling
+    teacher, llc/mpc.py)."""
+    return clip_falls(env, lib, dt, gains, per, steps) > 0
 
 
 @dataclass

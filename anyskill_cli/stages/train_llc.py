@@ -164,6 +164,27 @@ def _balanced_windows(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: 
     return windows
 
 
+REACH_STARTS, REACH_STEPS = 4, 90  # _report_reach: starts per clip, steps (3 s)
+
+
+def _report_reach(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: Any, gains: Any) -> None:
+    """A line on the clips the balance teacher falls on within 3 s from most of 4 starts
+    (`teacher.clip_falls`): the fit teaches what the teacher does, so the controller will not
+    perform those clips either."""
+    from anyskill_cli.llc import teacher
+
+    falls = teacher.clip_falls(fit_env, lib, trainer.dt, gains, REACH_STARTS, REACH_STEPS)
+    bad = [name for name, f in zip(lib.names, falls) if 2 * f >= REACH_STARTS]
+    if not bad:
+        print(f"train-llc: the balance teacher follows every clip for {REACH_STEPS * trainer.dt:.0f} s from most of "
+              f"{REACH_STARTS} starts each", file=sys.stderr)
+        return
+    print(f"train-llc: the balance teacher falls within {REACH_STEPS * trainer.dt:.0f} s from most of {REACH_STARTS} "
+          f"starts on {len(bad)} of {lib.num_clips} clips ({', '.join(bad)}); the fit teaches what the teacher does, so "
+          f"expect the controller to fall on them too (teacher_sampling = 'auto' gives such clips to the sampling teacher)",
+          file=sys.stderr)
+
+
 def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
     """actor_init 'teacher': DAgger on the balance teacher (llc/teacher.py) in a second,
     non-terminating env over the same library, before the first update."""
@@ -186,6 +207,8 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
     windows = None
     bar = None
     try:
+        if cfg.progress and cfg.teacher_sampling == "off":
+            _report_reach(cfg, trainer, fit_env, lib, gains)
         if cfg.teacher_windows == "balanced":
             windows = _balanced_windows(cfg, trainer, fit_env, lib, gains)
         if cfg.teacher_sampling != "off":
