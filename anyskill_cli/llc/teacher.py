@@ -39,6 +39,9 @@ within a median 13 steps of a switch to a new window of another clip where the b
 646 switches fell, against 11% on the four standing clips); `teacher_redraw = "restart"` starts a
 newly drawn window at its reference state instead (0.7 falls per 1,000 steps, against 12.7).
 Switching to the closest in joint angles of 8 or 64 drawn windows still fell 11.4 and 9.1 times.
+Neither lets the fit go past what the teacher can do: following the CMU clips for 3 s it falls
+from most starts (`clip_falls`, which train-llc reports before a fit: 26 of those 30 clips), and
+the actor falls where its teacher does (docs/results/2026-12-23).
 PPO can then refine the result with the adversarial (and tracking) reward; at CPU scale 150-400
 updates did not improve it, and the shipped controller is the fit alone.
 """
