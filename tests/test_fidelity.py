@@ -115,7 +115,7 @@ def test_a_rollout_that_repeats_the_clip_or_covers_its_start_has_no_error(bundle
 def test_standing_motion_scores_a_clip_played_back_1_and_a_held_pose_or_a_fall_0(bundled):
     """standing_motion: the bundled clips played back (looped to 10 s) score about 1, and exactly 1
     at twice the speed (the ratio capped; idle left out as a clip that does not move); a frozen first frame and a played-back clip
-    marked fallen both score 0; half the envs fallen, 0.5; only idle, NaN."""
+    marked fallen both score 0; half the envs fallen, 0.5; only idle, None."""
     lib, clips = bundled
     refs = [clips[n] for n in lib.names]
     per, steps = 2, 300
@@ -134,4 +134,4 @@ def test_standing_motion_scores_a_clip_played_back_1_and_a_held_pose_or_a_fall_0
     half[100, ::per] = True
     assert F.standing_motion(twice, half, env_clip, refs, DT) == pytest.approx(0.5)
     idle = lib.names.index("idle")
-    assert np.isnan(F.standing_motion(qpos, up, env_clip, [refs[idle]] + [r[:1] for r in refs[1:]], DT))
+    assert F.standing_motion(qpos, up, env_clip, [refs[idle]] + [r[:1] for r in refs[1:]], DT) is None

@@ -132,21 +132,21 @@ def root_speed(qpos: np.ndarray, dt: float) -> float:
 
 
 def standing_motion(qpos: np.ndarray, fallen: np.ndarray, clips: np.ndarray, references: list[np.ndarray],
-                    dt: float) -> float:
+                    dt: float) -> float | None:
     """How much rollouts move while staying up, in [0, 1]: for each clip that moves
     (MOVE_JOINT_SPEED), the mean over its envs of the joint-speed ratio capped at 1 (faster than
     the clip is no better), 0 for an env that fell (a falling body's joints move fast); the mean of
     that over those clips. A still pose and a fall both score about 0. qpos (T, N, 35), fallen
-    (T, N) bool, clips (N,) each env's clip index into references (T_k, 35). NaN with no moving clip."""
-    qpos, fell, clips = np.asarray(qpos), np.asarray(fallen, dtype=bool).any(axis=0), np.asarray(clips)
+    (T, N) bool, clips (N,) each env's clip index into references (T_k, 35). None with no moving clip."""
+    qpos, clips = np.asarray(qpos), np.asarray(clips)
+    speeds = np.abs(np.diff(qpos[:, :, 7:], axis=0)).mean(axis=(0, 2)) / dt  # (N,) `joint_speed` of each env
+    speeds[np.asarray(fallen, dtype=bool).any(axis=0)] = 0.0
     scores = []
     for k, ref in enumerate(references):
-        clip_speed = joint_speed(ref, dt)
-        envs = np.flatnonzero(clips == k)
-        if clip_speed <= MOVE_JOINT_SPEED or not len(envs):
-            continue
-        scores.append(float(np.mean([0.0 if fell[i] else min(joint_speed(qpos[:, i], dt) / clip_speed, 1.0) for i in envs])))
-    return float(np.mean(scores)) if scores else float("nan")
+        clip_speed, mine = joint_speed(ref, dt), clips == k
+        if clip_speed > MOVE_JOINT_SPEED and mine.any():
+            scores.append(float(np.minimum(speeds[mine] / clip_speed, 1.0).mean()))
+    return float(np.mean(scores)) if scores else None
 
 
 def pelvis_range(qpos: np.ndarray) -> float:

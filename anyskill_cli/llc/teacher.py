@@ -342,9 +342,9 @@ def keep_round(rounds: list[tuple[int, float]], keep_motion: float) -> int:
     """The round to keep of (falls, motion) per round: the fewest falls (a tie: the later round)
     among the rounds whose motion is at least keep_motion times the largest (a NaN motion, as
     with no moving clip, counts as enough)."""
-    speeds = np.array([m for _, m in rounds], dtype=np.float64)
-    top = np.nanmax(speeds) if np.isfinite(speeds).any() else np.nan
-    ok = [i for i, m in enumerate(speeds) if not np.isfinite(top) or not np.isfinite(m) or m >= keep_motion * top]
+    motions = np.array([m for _, m in rounds], dtype=np.float64)
+    top = np.nanmax(motions) if np.isfinite(motions).any() else np.nan
+    ok = [i for i, m in enumerate(motions) if not np.isfinite(top) or not np.isfinite(m) or m >= keep_motion * top]
     return min(ok, key=lambda i: (rounds[i][0], -i))
 
 

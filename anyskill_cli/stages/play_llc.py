@@ -27,6 +27,7 @@ from typing import Any
 
 from anyskill_cli.config import field
 from anyskill_cli.errors import AnyskillError
+from anyskill_cli.stages.judge_llc import none_dash
 
 
 @dataclass
@@ -73,8 +74,8 @@ class PlayLLCResult:
         falls = sum(c["falls"] for c in self.info["per_clip"].values())
         n = self.info["clips"] * self.info["envs_per_clip"]
         lines.append(f"  fell {falls}/{n} in {self.info['steps'] * self.info['control_dt']:.0f} s; motion while standing "
-                     f"{'-' if self.info['standing_motion'] is None else format(self.info['standing_motion'], '.2f')} (the moving clips' joint-speed ratio capped at 1, 0 where a "
-                     f"rollout fell; 1: every rollout stays up and moves as its clip)")
+                     f"{none_dash(self.info['standing_motion'])} (the moving clips' joint-speed ratio capped at 1, 0 "
+                     f"where a rollout fell; 1: every rollout stays up and moves as its clip)")
         for name, c in self.info["per_clip"].items():
             lines.append(f"  {name[:40]:40s} acc {c['accuracy']:.2f}  cos own {c['cos_own']:.2f} / other {c['cos_other']:.2f}"
                          f"  fell {c['falls']}/{self.info['envs_per_clip']}"
@@ -94,11 +95,6 @@ class PlayLLCResult:
 def ratio(x: float | None) -> str:
     """A fidelity ratio for the table: x1.00, or '-' where it is not defined."""
     return "-" if x is None else f"x{x:.2f}"
-
-
-def finite_or_none(x: float) -> float | None:
-    """x, or None where it is NaN (no clip to measure it on): JSON has no NaN."""
-    return None if x != x else float(x)
 
 
 def safe_name(name: str) -> str:
@@ -275,7 +271,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
         "checkpoint": str(ckpt), "motions": str(motions), "clips": k_clips, "steps": cfg.steps,
         "envs_per_clip": per, "control_dt": dt, "counters": policy.meta.get("counters", {}),
         "retrieval": retrieval.overall(),
-        "standing_motion": finite_or_none(standing_motion(traj.qpos, traj.fallen, env_clip.numpy(), references, dt)),
+        "standing_motion": standing_motion(traj.qpos, traj.fallen, env_clip.numpy(), references, dt),
         "per_clip": per_clip, "videos": [str(v) for v in videos],
         "sheet": str(sheet) if sheet else None, "config": dataclasses.asdict(cfg),
     }

@@ -110,8 +110,8 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
         finally:
             env.close()
         out: dict[str, float] = {kind: int(t.fell.sum()) for kind, t in trajs.items()}
-        out["motion"] = float(np.mean([standing_motion(t.qpos, t.fallen, clips, references, trainer.dt)
-                                            for t in trajs.values()]))
+        motion = [standing_motion(t.qpos, t.fallen, clips, references, trainer.dt) for t in trajs.values()]
+        out["motion"] = float("nan") if None in motion else float(np.mean(motion))  # NaN: no clip moves
         if cfg.progress:
             print(f"train-llc: teacher round {r + 1}/{cfg.teacher_rounds} validation: {out['held']} held and "
                   f"{out['tracked']} tracked of {lib.num_clips * per} rollouts each fell in 10 s; motion while "
