@@ -45,6 +45,26 @@ def test_the_tracking_cost_is_zero_on_the_clip_and_weighs_the_pelvis_height():
     np.testing.assert_allclose(mpc.tracking_cost(side, ref), [0.01])
 
 
+def test_the_pose_cost_is_the_same_wherever_the_body_stands_and_counts_its_turn_height_and_speed():
+    ref = np.random.default_rng(0).normal(size=(1, spec.NUM_BODIES, 3))
+    # a body facing +x: its left hip 0.2 m toward +y of its right
+    ref[0, mpc.THIGHS[0]] = ref[0, 0] + [0.0, -0.1, -0.05]
+    ref[0, mpc.THIGHS[1]] = ref[0, 0] + [0.0, 0.1, -0.05]
+    np.testing.assert_allclose(mpc.hip_heading(ref), [0.0], atol=1e-12)
+    vel = np.array([[0.8, 0.0, 0.0]])
+    assert mpc.pose_cost(ref, vel, ref, vel)[0] == 0.0
+    moved = ref + [1.0, -2.0, 0.0]  # 1 m and 2 m away on the floor: no cost (the world cost's 5 m^2)
+    np.testing.assert_allclose(mpc.pose_cost(moved, vel, ref, vel), [0.0], atol=1e-12)
+    np.testing.assert_allclose(mpc.tracking_cost(moved, ref), [5.0])
+    turn = axis_rotation("z", np.array([0.5]))[0]  # turned 0.5 rad about the pelvis, walking the way it faces
+    turned = (ref - ref[:, :1]) @ turn.T + ref[:, :1]
+    np.testing.assert_allclose(mpc.hip_heading(turned), [0.5], atol=1e-12)
+    np.testing.assert_allclose(mpc.pose_cost(turned, vel @ turn.T, ref, vel), [mpc.HEADING_WEIGHT * 0.25], atol=1e-12)
+    low = ref - [0.0, 0.0, 0.1]  # 10 cm lower: the pose seen from the pelvis is the same, the height is not
+    np.testing.assert_allclose(mpc.pose_cost(low, vel, ref, vel), [mpc.HEIGHT_WEIGHT * 0.01], atol=1e-12)
+    np.testing.assert_allclose(mpc.pose_cost(ref, vel * 0, ref, vel), [mpc.VELOCITY_WEIGHT * 0.64], atol=1e-12)
+
+
 def _walk(bundled_library):
     from anyskill_cli.motion.library import MotionLibrary
 
@@ -108,10 +128,13 @@ def test_centred_on_frames_the_teacher_starts_from_its_frame_table_and_learns_it
         t.close()
 
 
-def test_the_sampling_teacher_walks_the_bundled_walk_where_its_pd_targets_fall(bundled_library):
+@pytest.mark.parametrize("cost", ["world", "pose"])
+def test_the_sampling_teacher_walks_the_bundled_walk_where_its_pd_targets_fall(bundled_library, cost):
     """From the walk's first frame for 2 s: the clip's targets alone fall (measured: at 1.3 s); the
     sampling teacher (16 plans of 15 steps, 2 iterations) stays up and keeps to the clip (8 of 8
-    bodies over 5 s, 11 cm mean body-position error; docs/results/2026-12-22)."""
+    bodies over 5 s, 11 cm mean body-position error; docs/results/2026-12-22); scored by the pose,
+    it keeps the pose as closely (measured: 6 cm from the pelvis, against 7 cm with the world cost)
+    and walks on (1.49 m in 2 s, the clip's 1.58 m), lagging where the clip is (12 cm, against 8)."""
     from anyskill_cli.envs.mujoco_env import MuJoCoBackend
 
     lib, k = _walk(bundled_library)
@@ -122,9 +145,9 @@ def test_the_sampling_teacher_walks_the_bundled_walk_where_its_pd_targets_fall(b
     result = {}
     for name in ("targets", "sampling"):
         body = MuJoCoBackend(cfg)
-        t = mpc.SamplingTeacher(cfg, 1, mpc.SamplingGains(16, 15, 0.15, 2), np.random.default_rng(0))
+        t = mpc.SamplingTeacher(cfg, 1, mpc.SamplingGains(16, 15, 0.15, 2, cost=cost), np.random.default_rng(0))
         body.set_state(np.arange(1), q, v)
-        fell, err = False, []
+        fell, err, pose = False, [], []
         for step in range(steps):
             def ahead(ids, h, step=step):
                 s = lib.state(np.array([k]), np.array([(step + 1 + h) * DT]))
@@ -137,12 +160,18 @@ def test_the_sampling_teacher_walks_the_bundled_walk_where_its_pd_targets_fall(b
             body.step(tgt, cfg.substeps)
             st = body.body_state()
             fell |= bool(fallen(st, heights, cfg.contact_tolerance)[0])
-            err.append(np.linalg.norm(st.body_pos - ahead(None, 0)[1], axis=-1).mean())
+            want = ahead(None, 0)[1]
+            err.append(np.linalg.norm(st.body_pos - want, axis=-1).mean())
+            pose.append(np.linalg.norm((st.body_pos - st.body_pos[:, :1]) - (want - want[:, :1]), axis=-1).mean())
         t.close()
         body.close()
-        result[name] = (fell, float(np.mean(err)))
+        result[name] = (fell, float(np.mean(err)), float(np.mean(pose)), float(st.body_pos[0, 0, 0] - q[0, 0]))
+    clip_travel = float(want[0, 0, 0] - q[0, 0])
     assert result["targets"][0], result
-    assert not result["sampling"][0] and result["sampling"][1] < 0.15, result
+    fell, err, pose, travel = result["sampling"]
+    assert not fell and pose < 0.1 and travel > 0.8 * clip_travel, (result, clip_travel)
+    if cost == "world":
+        assert err < 0.15, result
 
 
 def test_the_fit_hands_the_sampling_teacher_the_clips_the_balance_teacher_falls_on(bundled_library):
@@ -157,7 +186,7 @@ def test_the_fit_hands_the_sampling_teacher_the_clips_the_balance_teacher_falls_
     finally:
         env.close()
     got = {n for n, s in zip(lib.names, out) if s}
-    assert "walk" in got and not got & {"idle", "raise_arms", "squat", "wave"}, got
+    assert got == {"walk", "jump"}, got
 
 
 def test_the_clip_root_at_the_teacher_frame_is_what_the_anchor_takes(bundled_library):

@@ -25,6 +25,7 @@ TEACHER_SAMPLING = ("off", "auto", "all")
 TEACHER_WINDOWS = ("all", "balanced")
 TEACHER_REDRAWS = ("jump", "restart")
 SAMPLING_CENTRES = ("carried", "frames")
+SAMPLING_COSTS = ("world", "pose")  # llc/mpc.py's plan costs
 TRACK_MODES = ("nearest", "timed")
 
 
@@ -89,6 +90,9 @@ class TrainLLCConfig:
                                                     "each env's best plan of the last step (the controller cannot see it); "
                                                     "'frames', offsets per clip frame learned from all envs' best plans, "
                                                     "so the labels depend on the state and the clip frame alone")
+    teacher_sampling_cost: str = field("world", "teacher_sampling: how a plan is scored against the clip: 'world', "
+                                                "body positions where the clip is placed; 'pose', the pose seen "
+                                                "from the pelvis, its velocity and heading, wherever the body is")
     teacher_sampling_rate: float = field(0.3, "teacher_sampling_centre 'frames': how far each best plan moves the "
                                               "offsets of the frames it covers toward it")
     teacher_keep_best: bool = field(False, "actor_init 'teacher': after each round's fit, roll the actor out from standing "
@@ -214,6 +218,7 @@ class TrainLLCConfig:
              f"teacher_sampling={self.teacher_sampling} plans in MuJoCo: use backend mujoco or teacher_sampling=off")
         need(self.teacher_sampling_centre in SAMPLING_CENTRES,
              f"teacher_sampling_centre must be one of {', '.join(SAMPLING_CENTRES)}")
+        need(self.teacher_sampling_cost in SAMPLING_COSTS, f"teacher_sampling_cost must be one of {', '.join(SAMPLING_COSTS)}")
         need(0 < self.teacher_sampling_rate <= 1, "teacher_sampling_rate must be in (0, 1]")
         need(self.teacher_samples >= 2 and self.teacher_horizon >= 1 and self.teacher_iterations >= 1 and self.teacher_sigma >= 0,
              "teacher_samples >= 2, teacher_horizon >= 1, teacher_iterations >= 1 and teacher_sigma >= 0")

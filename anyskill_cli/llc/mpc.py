@@ -6,8 +6,9 @@ whose balance comes from where the feet land. This teacher is predictive samplin
 model-predictive controller: at every control step it copies each body's simulator state into
 `samples` bodies of a second MuJoCo model, perturbs the clip's PD targets over the next `horizon`
 steps by one random offset per plan (plan 0: the previous step's best plan, shifted by a step),
-simulates all plans, and scores them by how close their bodies stayed to the clip (body positions
-in the world, the pelvis height 4x on top, a fall 10x). With `iterations` > 1 it samples again
+simulates all plans, and scores them by how close their bodies stayed to the clip (`cost`: "world",
+body positions in the world; "pose", the pose seen from the pelvis in its heading frame, the pelvis's
+horizontal velocity and the heading; either with the pelvis height 4x on top and a fall 10x). With `iterations` > 1 it samples again
 around the mean of the best quarter, at half the spread. It applies the first step of the best plan
 and keeps that plan as the next step's plan 0 (`centre = "carried"`). With `centre = "frames"` the
 search starts instead from a table of offsets per clip frame that every body's best plans teach
@@ -26,6 +27,11 @@ in 1.3 s; with 16 plans of 15 steps (0.5 s), offsets of 0.15 rad and 2 iteration
 walked for 5 s, 11 cm from the clip on average. A 10-step horizon or a single iteration let bodies
 fall. It simulates samples x horizon x iterations control steps (480) per step it labels, which is
 almost all physics.
+On five CMU clips that shift the weight and step (02_05, 02_06, 02_09, 02_10, 13_10; each from 4
+starts spread over the clip, 5 s; docs/results/2026-12-23), where the balance teacher fell from 14
+of 20 starts within 3 s: 16 plans fell from 6 of 20 (world cost) and 3 of 20 (pose cost); 32 plans
+from 1 of 20 either way, with a mean pose error of 0.16 m (world) and 0.09 m (pose). The world cost
+chases where the clip is, which the body cannot reach once it lags; the pose cost lets it lag.
 """
 
 from __future__ import annotations
@@ -39,9 +45,13 @@ import numpy as np
 from anyskill_cli.envs.base import fallen, termination_heights
 from anyskill_cli.geometry.rotations import axis_rotation, heading_angle
 from anyskill_cli.humanoid import spec
+from anyskill_cli.llc.config import SAMPLING_COSTS
 
 FALL_COST = 10.0  # a plan whose body falls pays its step's cost this many times over
 HEIGHT_WEIGHT = 4.0  # the pelvis height error counts this much on top of its share in the positions
+VELOCITY_WEIGHT = 0.1  # cost "pose": per (m/s)^2 of the pelvis's horizontal velocity error (heading frame)
+HEADING_WEIGHT = 0.1  # cost "pose": per rad^2 of heading error
+THIGHS = (spec.BODY_NAMES.index("right_thigh"), spec.BODY_NAMES.index("left_thigh"))
 
 
 @dataclass(frozen=True)
@@ -52,6 +62,7 @@ class SamplingGains:
     iterations: int = 2  # > 1: each further round samples around the mean of the best quarter, spread halved
     centre: str = "carried"  # where each step's search starts: "carried" or "frames" (SamplingTeacher)
     rate: float = 0.3  # "frames": how far each best plan moves its frames' offsets toward it
+    cost: str = "world"  # how a plan is scored: "world" (tracking_cost) or "pose" (pose_cost)
 
 
 @dataclass
@@ -84,6 +95,28 @@ def tracking_cost(body_pos: np.ndarray, ref_pos: np.ndarray) -> np.ndarray:
     return (d ** 2).sum(-1).mean(-1) + HEIGHT_WEIGHT * d[:, 0, 2] ** 2
 
 
+def hip_heading(body_pos: np.ndarray) -> np.ndarray:
+    """(n,) heading (rad about the vertical) from body positions (n, 15, 3): the hips' right-to-left
+    axis turned a quarter back (a body facing +x has its left hip toward +y)."""
+    lr = body_pos[:, THIGHS[1]] - body_pos[:, THIGHS[0]]
+    return np.arctan2(lr[:, 1], lr[:, 0]) - np.pi / 2
+
+
+def pose_cost(body_pos: np.ndarray, pelvis_vel: np.ndarray, ref_pos: np.ndarray, ref_vel: np.ndarray) -> np.ndarray:
+    """(n,) cost of body positions (n, 15, 3) and pelvis velocity (n, 3) against the clip's, wherever
+    the body stands and whichever way it faces: the mean squared error (m^2) of the positions relative
+    to the pelvis in the heading frame, the pelvis height's (weighted), the horizontal pelvis
+    velocity's in the heading frame and the heading's (weighted)."""
+    hb, hr = hip_heading(body_pos), hip_heading(ref_pos)
+    rb, rr = axis_rotation("z", -hb), axis_rotation("z", -hr)
+    pose = np.einsum("nij,nbj->nbi", rb, body_pos - body_pos[:, :1])
+    want = np.einsum("nij,nbj->nbi", rr, ref_pos - ref_pos[:, :1])
+    vel = np.einsum("nij,nj->ni", rb, pelvis_vel)[:, :2] - np.einsum("nij,nj->ni", rr, ref_vel)[:, :2]
+    turn = np.angle(np.exp(1j * (hb - hr)))
+    return (((pose - want) ** 2).sum(-1).mean(-1) + HEIGHT_WEIGHT * (body_pos[:, 0, 2] - ref_pos[:, 0, 2]) ** 2
+            + VELOCITY_WEIGHT * (vel ** 2).sum(-1) + HEADING_WEIGHT * turn ** 2)
+
+
 class SamplingTeacher:
     """Predictive sampling for up to `capacity` bodies at a time (more are done in chunks).
 
@@ -96,6 +129,8 @@ class SamplingTeacher:
 
     def __init__(self, env_cfg: Any, num_envs: int, gains: SamplingGains, rng: np.random.Generator,
                  capacity: int = 8, num_rows: int = 0):
+        if gains.cost not in SAMPLING_COSTS:
+            raise ValueError(f"cost must be one of {', '.join(SAMPLING_COSTS)}")
         self.gains, self.rng, self.capacity, self.env_cfg = gains, rng, capacity, env_cfg
         self.substeps = env_cfg.substeps
         self._sims: dict[int, Any] = {}  # bodies per chunk -> a MuJoCo model of that many x samples
@@ -133,7 +168,8 @@ class SamplingTeacher:
     def _chunk(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any, rows: np.ndarray | None) -> np.ndarray:
         g, k = self.gains, len(ids)
         s = g.samples
-        refs = [ref(ids, h) for h in range(g.horizon)]
+        # the frames from the current one (h = -1) to one past the horizon, for the pelvis velocity
+        refs = [ref(ids, h) for h in range(-1, g.horizon + 1)]
         refs = [(np.repeat(dof, s, 0), np.repeat(self.anchor.apply(ids, pos), s, 0)) for dof, pos in refs]
         by_frames = g.centre == "frames"
         centre, sigma = (self.table[rows] if by_frames else self.plans[ids]), g.sigma
@@ -155,7 +191,7 @@ class SamplingTeacher:
             self._learn(rows, best)
         else:
             self.plans[ids] = np.concatenate([best[:, 1:], best[:, -1:]], 1)
-        return np.clip(refs[0][0][::s] + best[:, 0], spec.DOF_LOWER, spec.DOF_UPPER)
+        return np.clip(refs[1][0][::s] + best[:, 0], spec.DOF_LOWER, spec.DOF_UPPER)
 
     def _learn(self, rows: np.ndarray, best: np.ndarray) -> None:
         """Move each table row covered by the best plans (k, H, 28) toward their mean there."""
@@ -168,15 +204,21 @@ class SamplingTeacher:
         self.table[hit] += self.gains.rate * (total[hit] / count[hit, None] - self.table[hit])
 
     def _rollouts(self, k: int, qpos: np.ndarray, qvel: np.ndarray, plans: np.ndarray, refs: list) -> np.ndarray:
-        """(k * samples,) cost of each plan simulated from its body's state."""
+        """(k * samples,) cost of each plan simulated from its body's state; `refs` the clip from the
+        current frame to one past the horizon."""
         s = self.gains.samples
         sim = self._sim(k)
         sim.set_state(np.arange(k * s), np.repeat(qpos, s, 0), np.repeat(qvel, s, 0))
         cost = np.zeros(k * s)
-        for h, (dof, pos) in enumerate(refs):
+        two_steps = 2 * self.env_cfg.control_dt
+        for h in range(self.gains.horizon):
+            dof, pos = refs[h + 1]
             sim.step(np.clip(dof + plans[:, :, h].reshape(k * s, -1), spec.DOF_LOWER, spec.DOF_UPPER), self.substeps)
             st = sim.body_state()
-            c = tracking_cost(st.body_pos, pos)
+            if self.gains.cost == "world":
+                c = tracking_cost(st.body_pos, pos)
+            else:
+                c = pose_cost(st.body_pos, st.body_lin_vel[:, 0], pos, (refs[h + 2][1][:, 0] - refs[h][1][:, 0]) / two_steps)
             cost += c * (1.0 + FALL_COST * fallen(st, self.heights, self.tolerance))
         return cost
 

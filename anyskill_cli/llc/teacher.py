@@ -243,11 +243,12 @@ def clip_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, per: int = 4,
     return out
 
 
-def unbalanced_clips(env: Any, lib: Any, dt: float, gains: BalanceGains, per: int = 4, steps: int = ENC_FRAMES) -> np.ndarray:
-    """(K,) bool: the clips the balance teacher cannot perform: it falls from any of `per` frames
-    spread over the clip (`clip_falls`; `teacher_sampling = "auto"` gives them to the sampling
-    teacher, llc/mpc.py)."""
-    return clip_falls(env, lib, dt, gains, per, steps) > 0
+def unbalanced_clips(env: Any, lib: Any, dt: float, gains: BalanceGains, per: int = 4, seconds: float = 3.0) -> np.ndarray:
+    """(K,) bool: the clips the balance teacher cannot perform: following the clip for `seconds` it
+    falls from at least half of `per` starts spread over the clip (`clip_falls`).
+    train-llc names them before a fit, and `teacher_sampling = "auto"` gives them to the sampling
+    teacher (llc/mpc.py)."""
+    return 2 * clip_falls(env, lib, dt, gains, per, max(1, round(seconds / dt))) >= per
 
 
 @dataclass

@@ -138,7 +138,7 @@ def _sampling_teacher(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: 
         print(f"train-llc: the sampling teacher performs {', '.join(names) if names else 'no clip'}"
               f"{f' ({why})' if names else ' (the balance teacher stood on every clip)'}", file=sys.stderr)
     gain = mpc.SamplingGains(cfg.teacher_samples, cfg.teacher_horizon, cfg.teacher_sigma, cfg.teacher_iterations,
-                             cfg.teacher_sampling_centre, cfg.teacher_sampling_rate)
+                             cfg.teacher_sampling_centre, cfg.teacher_sampling_rate, cfg.teacher_sampling_cost)
     rng = np.random.default_rng(cfg.seed + 3)
     rows = int(trainer.table.data.shape[0])  # one table row per frame of the demo table
     return mpc.SamplingTeacher(fit_env.cfg, fit_env.num_envs, gain, rng, num_rows=rows), sampled
@@ -164,25 +164,19 @@ def _balanced_windows(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: 
     return windows
 
 
-REACH_STARTS, REACH_STEPS = 4, 90  # _report_reach: starts per clip, steps (3 s)
-
-
 def _report_reach(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: Any, gains: Any) -> None:
-    """A line on the clips the balance teacher falls on within 3 s from most of 4 starts
-    (`teacher.clip_falls`): the fit teaches what the teacher does, so the controller will not
-    perform those clips either."""
+    """A line on the clips the balance teacher falls on (`teacher.unbalanced_clips`: within 3 s from
+    most of 4 starts): the fit teaches what the teacher does, so the controller will not perform
+    those clips either."""
     from anyskill_cli.llc import teacher
 
-    falls = teacher.clip_falls(fit_env, lib, trainer.dt, gains, REACH_STARTS, REACH_STEPS)
-    bad = [name for name, f in zip(lib.names, falls) if 2 * f >= REACH_STARTS]
+    bad = [name for name, b in zip(lib.names, teacher.unbalanced_clips(fit_env, lib, trainer.dt, gains)) if b]
     if not bad:
-        print(f"train-llc: the balance teacher follows every clip for {REACH_STEPS * trainer.dt:.0f} s from most of "
-              f"{REACH_STARTS} starts each", file=sys.stderr)
+        print("train-llc: the balance teacher follows every clip for 3 s from most of 4 starts each", file=sys.stderr)
         return
-    print(f"train-llc: the balance teacher falls within {REACH_STEPS * trainer.dt:.0f} s from most of {REACH_STARTS} "
-          f"starts on {len(bad)} of {lib.num_clips} clips ({', '.join(bad)}); the fit teaches what the teacher does, so "
-          f"expect the controller to fall on them too (teacher_sampling = 'auto' gives such clips to the sampling teacher)",
-          file=sys.stderr)
+    print(f"train-llc: the balance teacher falls within 3 s from most of 4 starts on {len(bad)} of {lib.num_clips} "
+          f"clips ({', '.join(bad)}); the fit teaches what the teacher does, so expect the controller to fall on them "
+          f"too (teacher_sampling = 'auto' gives such clips to the sampling teacher)", file=sys.stderr)
 
 
 def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
