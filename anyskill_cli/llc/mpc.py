@@ -7,15 +7,16 @@ model-predictive controller: at every control step it copies each body's simulat
 `samples` bodies of a second MuJoCo model, perturbs the clip's PD targets over the next `horizon`
 steps by one random offset per plan (plan 0: the previous step's best plan, shifted by a step),
 simulates all plans, and scores them by how close their bodies stayed to the clip (`cost`: "world",
-body positions in the world; "pose", the pose seen from the pelvis in its heading frame, the pelvis's
-horizontal velocity and the heading; either with the pelvis height 4x on top and a fall 10x). With `iterations` > 1 it samples again
-around the mean of the best quarter, at half the spread. It applies the first step of the best plan
-and keeps that plan as the next step's plan 0 (`centre = "carried"`). With `centre = "frames"` the
-search starts instead from a table of offsets per clip frame that every body's best plans teach
-(each moves the frames it covers toward it by `rate`): the clip's own feedforward correction, learned
-while the fit runs, so that the label of a state depends on the state and the clip frame alone, not
-on a plan the controller cannot see. The DAgger fit (llc/teacher.py, `teacher_sampling`)
-labels the states its rollouts visit with it, as with the balance teacher.
+body positions in the world; "pose", the pose seen from the pelvis in its heading frame, the
+pelvis's horizontal velocity and the heading; either with the pelvis height 4x on top and a fall
+10x). With `iterations` > 1 it samples again around the mean of the best quarter, at half the
+spread. It applies the first step of the best plan and keeps that plan as the next step's plan 0
+(`centre = "carried"`). With `centre = "frames"` the search starts instead from a table of offsets
+per clip frame that every body's best plans teach (each moves the frames it covers toward it by
+`rate`): the clip's own feedforward correction, learned while the fit runs, so that the label of a
+state depends on the state and the clip frame alone, not on a plan the controller cannot see. The
+DAgger fit (llc/teacher.py, `teacher_sampling`) labels the states its rollouts visit with it, as
+with the balance teacher.
 
 The clip is followed where the body is: when an env starts a window away from the clip's own
 placement (a window drawn without a reset), the clip is moved on the floor and turned about the
@@ -27,11 +28,12 @@ in 1.3 s; with 16 plans of 15 steps (0.5 s), offsets of 0.15 rad and 2 iteration
 walked for 5 s, 11 cm from the clip on average. A 10-step horizon or a single iteration let bodies
 fall. It simulates samples x horizon x iterations control steps (480) per step it labels, which is
 almost all physics.
-On five CMU clips that shift the weight and step (02_05, 02_06, 02_09, 02_10, 13_10; each from 4
+On five CMU clips that shift the weight and step (02_05, 02_06, 02_09, 02_10, 13_10; each from 8
 starts spread over the clip, 5 s; docs/results/2026-12-23), where the balance teacher fell from 14
-of 20 starts within 3 s: 16 plans fell from 6 of 20 (world cost) and 3 of 20 (pose cost); 32 plans
-from 1 of 20 either way, with a mean pose error of 0.16 m (world) and 0.09 m (pose). The world cost
-chases where the clip is, which the body cannot reach once it lags; the pose cost lets it lag.
+of 20 starts within 3 s, 16 plans fell from 5 of 40 starts scored by the world positions and 6 of 40
+by the pose (`cost = "pose"`), and kept the pose closer (0.14 m mean error against 0.18 m): the
+world cost chases where the clip is, which a body that lags cannot reach within the horizon; the
+pose cost lets it lag.
 """
 
 from __future__ import annotations
@@ -147,8 +149,8 @@ class SamplingTeacher:
     def targets(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any,
                 rows: np.ndarray | None = None) -> np.ndarray:
         """PD targets (k, 28) for envs `ids` at states (qpos, qvel) (k rows). `ref(ids, h)` gives the
-        clip's (dof_pos (k, 28), body_pos (k, 15, 3)) h + 1 steps ahead of each env's frame, in the
-        clip's own placement (the anchor moves it here). `rows` (k, horizon): the table rows of those
+        clip's (dof_pos (k, 28), body_pos (k, 15, 3)) h + 1 steps ahead of each env's frame (h from -1,
+        the frame itself, to the horizon), in the clip's own placement (the anchor moves it here). `rows` (k, horizon): the table rows of those
         frames (needed with centre "frames")."""
         if self.gains.centre == "frames" and rows is None:
             raise ValueError("centre 'frames' needs the table rows of each env's frames")

@@ -55,20 +55,23 @@ def local_cost(pos, vel, ref_pos, ref_vel):
     return c + WH * dh ** 2 + WW * ((pos[:, 0, :2] - ref_pos[:, 0, :2]) ** 2).sum(-1)
 
 
+LABEL = os.environ.get("LABEL", "best")  # "elite": the label (and carried plan) is the last round's best quarter's mean
+
+
 class Teacher(SamplingTeacher):
     def _chunk(self, ids, qpos, qvel, ref, rows):
-        if KNOTS == 1:
+        if KNOTS == 1 and LABEL == "best":
             return super()._chunk(ids, qpos, qvel, ref, rows)
         g, kk = self.gains, len(ids)
         s = g.samples
-        refs = [ref(ids, h) for h in range(g.horizon)]
+        refs = [ref(ids, h) for h in range(-1, g.horizon + 1)]
         refs = [(np.repeat(d, s, 0), np.repeat(self.anchor.apply(ids, p), s, 0)) for d, p in refs]
         centre, sigma = self.plans[ids], g.sigma
         best, best_cost = centre, np.full(kk, np.inf)
         w = np.linspace(0, 1, g.horizon)[None, None, :, None]
         for _ in range(g.iterations):
             o0 = self.rng.standard_normal((kk, s, 1, spec.NUM_DOFS)) * sigma
-            o1 = self.rng.standard_normal((kk, s, 1, spec.NUM_DOFS)) * sigma
+            o1 = self.rng.standard_normal((kk, s, 1, spec.NUM_DOFS)) * sigma if KNOTS == 2 else o0
             offsets = (1 - w) * o0 + w * o1
             offsets[:, 0] = 0.0
             plans = centre[:, None] + offsets
@@ -80,8 +83,10 @@ class Teacher(SamplingTeacher):
             best_cost = np.minimum(best_cost, cost[np.arange(kk), order[:, 0]])
             centre = plans[np.arange(kk)[:, None], order[:, : max(1, s // 4)]].mean(1)
             sigma = sigma * 0.5
+        if LABEL == "elite":
+            best = centre
         self.plans[ids] = np.concatenate([best[:, 1:], best[:, -1:]], 1)
-        return np.clip(refs[0][0][::s] + best[:, 0], spec.DOF_LOWER, spec.DOF_UPPER)
+        return np.clip(refs[1][0][::s] + best[:, 0], spec.DOF_LOWER, spec.DOF_UPPER)
 
     def _rollouts(self, k, qpos, qvel, plans, refs):
         if COST in ("world", "pose"):  # the module's own costs
@@ -112,11 +117,19 @@ teach = Teacher(cfg, N, SamplingGains(S, H, SIG, IT, cost="pose" if COST == "pos
 frame = starts.copy(); ids = np.arange(N)
 st = real.body_state(); r0 = ref(frame)
 teach.anchor.set(ids, st.body_pos[:, 0], st.body_rot[:, 0], r0.root_pos, quat_to_matrix(r0.root_quat))
-fell = np.zeros(N, bool); perr, werr = [], []; t0 = time.time()
+fell = np.zeros(N, bool); perr, werr, spread = [], [], []; t0 = time.time()
 for t in range(T):
     qp, qv = real.qpos_qvel()
     def ahead(ids_, h): s_ = ref(frame[ids_] + 1 + h); return s_.dof_pos, s_.body_pos
-    real.step(teach.targets(ids, qp, qv, ahead), cfg.substeps)
+    if t % 10 == 5:
+        saved, rs = teach.plans.copy(), teach.rng
+        teach.rng = np.random.default_rng(1000 + t)
+        other = teach.targets(ids, qp, qv, ahead)
+        teach.plans, teach.rng = saved, rs
+    tgt = teach.targets(ids, qp, qv, ahead)
+    if t % 10 == 5:
+        spread.append(np.abs(spec.pose_action(tgt) - spec.pose_action(other)).mean())
+    real.step(tgt, cfg.substeps)
     frame += 1
     st = real.body_state(); r = ref(frame)
     fell |= fallen(st, heights, cfg.contact_tolerance)
@@ -127,4 +140,5 @@ for t in range(T):
         print(f"t={t+1:3d} pose {np.mean(perr[-30:]):.3f} world {np.mean(werr[-30:]):.3f} fell {int(fell.sum())} "
               f"pelvis {np.round(st.body_pos[:, 0, 2], 2)} ref {r.body_pos[0, 0, 2]:.2f} ({time.time()-t0:.0f}s)", flush=True)
 print(f"{name} {COST} S{S} H{H} sig{SIG} it{IT} wv{WV} wh{WH} knots{KNOTS} ww{WW} F0={F0}: fell {int(fell.sum())}/{N}, "
-      f"pose err {np.mean(perr):.3f} m, world err {np.mean(werr):.3f} m, {time.time()-t0:.0f}s")
+      f"pose err {np.mean(perr):.3f} m, world err {np.mean(werr):.3f} m, "
+      f"label {LABEL}: two searches from one state differ by {np.mean(spread):.4f} (mean |action|), {time.time()-t0:.0f}s")
