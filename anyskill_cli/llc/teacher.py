@@ -30,7 +30,9 @@ it performed (latent retrieval 0.35-0.58), so the fit also pulls the one toward 
 (0.85-0.91 held, session 16).
 Clips the ankle strategy cannot perform (a walk, a jump) can be given to a sampling teacher
 instead (`teacher_sampling`, llc/mpc.py; `unbalanced_clips` finds them); it walks the bundled walk,
-but controllers fitted to it do not yet (docs/results/2026-12-22).
+but controllers fitted to it do not yet (docs/results/2026-12-22); scored by the pose, it stays up on
+CMU gestures the balance teacher falls on, and controllers fitted to it still fall on them
+(docs/results/2026-12-23, session 25).
 On a library where most clips move the feet (the bundled clips plus 24 CMU trials), most of the
 fit's rollouts fall and its actor falls on nearly every clip; `balanced_windows`
 (`teacher_windows = "balanced"`) finds the 2-s windows the teacher performs from their reference
