@@ -15,11 +15,11 @@ from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.mujoco_env import MuJoCoBackend
 from anyskill_cli.envs.base import fallen, termination_heights
 from anyskill_cli.envs.observations import qpos_qvel_from_state
-from anyskill_cli.geometry.rotations import quat_to_matrix, heading_angle, axis_rotation
+from anyskill_cli.geometry.rotations import quat_to_matrix, axis_rotation
 from anyskill_cli.humanoid import spec
 from anyskill_cli.motion.library import MotionLibrary
 from anyskill_cli.llc import mpc
-from anyskill_cli.llc.mpc import SamplingTeacher, SamplingGains, tracking_cost
+from anyskill_cli.llc.mpc import SamplingTeacher, SamplingGains
 
 a = sys.argv[1:]
 lib = MotionLibrary.load(a[0]); name, COST, T, N = a[1], a[2], int(a[3]), int(a[4])
@@ -33,7 +33,6 @@ k = list(lib.names).index(name); dt = 1 / 30
 
 def local(pos):
     """(n, 15, 3) positions -> relative to the pelvis in its heading frame, and the heading."""
-    n = len(pos)
     hd = heading_of(pos)
     r = axis_rotation("z", -hd)
     return np.einsum("nij,nbj->nbi", r, pos - pos[:, :1]), hd
