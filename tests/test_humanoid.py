@@ -120,6 +120,9 @@ def test_action_mapping():
     assert np.isclose(offset[knee], np.deg2rad(80)) and np.isclose(scale[knee], 0.7 * np.deg2rad(160))
     shoulder = spec.DOF_NAMES.index("right_shoulder_x")
     assert np.isclose(scale[shoulder], np.pi)  # min(pi, 1.2 * 180 deg)
+    a = np.random.default_rng(0).uniform(-1, 1, (5, spec.NUM_DOFS))  # action_pose undoes pose_action
+    np.testing.assert_allclose(spec.pose_action(spec.action_pose(a)), a, atol=1e-12)
+    np.testing.assert_allclose(spec.action_pose(np.full(spec.NUM_DOFS, 3.0)), offset + scale)  # clipped to [-1, 1]
 
 
 def test_random_actions_never_make_the_physics_diverge():

@@ -206,22 +206,66 @@ def test_the_clip_root_at_the_teacher_frame_is_what_the_anchor_takes(bundled_lib
     np.testing.assert_allclose(body, lib.state(np.array([k]), np.array([33 * DT])).body_pos, atol=1e-12)
 
 
+def test_centred_on_the_policy_the_label_is_the_controllers_own_targets_unless_a_plan_near_them_scores_better(bundled_library):
+    """centre "policy": with no spread every plan is the controller's own offset from the clip, held,
+    so the label is its own targets (in range); without them (a round the teacher drives) the search
+    starts from the carried plan; with a spread, the label's plan scores no worse than its own."""
+    lib, k = _walk(bundled_library)
+    cfg = EnvConfig(num_envs=2, num_threads=1)
+    q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.zeros(2)))
+
+    def ahead(ids, h):
+        s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
+        return s.dof_pos, s.body_pos
+
+    clip = ahead(np.arange(2), 0)[0]
+    own = clip + np.random.default_rng(1).normal(0.0, 0.1, clip.shape)
+    t = mpc.SamplingTeacher(cfg, 2, mpc.SamplingGains(samples=4, horizon=3, sigma=0.0, iterations=1, centre="policy"),
+                            np.random.default_rng(0))
+    try:
+        np.testing.assert_allclose(t.targets(np.arange(2), q, v, ahead, own=own),
+                                   np.clip(own, spec.DOF_LOWER, spec.DOF_UPPER), atol=1e-12)
+        t.plans[:] = 0.05
+        np.testing.assert_allclose(t.targets(np.arange(2), q, v, ahead),
+                                   np.clip(clip + 0.05, spec.DOF_LOWER, spec.DOF_UPPER), atol=1e-12)
+    finally:
+        t.close()
+    gains = mpc.SamplingGains(samples=8, horizon=5, sigma=0.15, iterations=2, centre="policy", cost="pose")
+    t = mpc.SamplingTeacher(cfg, 2, gains, np.random.default_rng(0))
+    try:
+        label = t.targets(np.arange(2), q, v, ahead, own=own)
+        best = t.plans.copy()  # the winning plan (offsets held: the carried copy is the same plan)
+        np.testing.assert_allclose(label, np.clip(clip + best[:, 0], spec.DOF_LOWER, spec.DOF_UPPER), atol=1e-12)
+        s = gains.samples  # _rollouts scores `samples` plans per body: the same plan in each
+        refs = [(np.repeat(d, s, 0), np.repeat(p, s, 0)) for d, p in (ahead(np.arange(2), h) for h in range(-1, gains.horizon + 1))]
+
+        def score(plan):  # (2, H, 28) -> (2,)
+            return t._rollouts(2, q, v, np.repeat(plan[:, None], s, 1), refs)[::s]
+
+        mine, won = score(np.repeat((own - clip)[:, None], gains.horizon, 1)), score(best)
+        assert np.all(won <= mine * (1 + 1e-6)) and np.any(won < mine * 0.99)
+    finally:
+        t.close()
+
+
 class _ConstantSampler:
     """A stand-in sampling teacher: the rest pose for every env it is asked about."""
 
-    def __init__(self, n: int):
+    def __init__(self, n: int, centre: str = "carried"):
         self.anchor = mpc.Anchor.identity(n)
-        self.gains = mpc.SamplingGains(horizon=3)
+        self.gains = mpc.SamplingGains(horizon=3, centre=centre)
         self.rows: list[np.ndarray] = []
         self.asked: list[np.ndarray] = []
         self.forgotten: list[np.ndarray] = []
+        self.own: list[np.ndarray | None] = []
 
     def forget(self, ids):
         self.forgotten.append(np.array(ids))
 
-    def targets(self, ids, qpos, qvel, ahead, rows=None):
+    def targets(self, ids, qpos, qvel, ahead, rows=None, own=None):
         self.asked.append(np.array(ids))
         self.rows.append(rows)
+        self.own.append(own)
         dof, pos = ahead(ids, 0)
         assert dof.shape == (len(ids), spec.NUM_DOFS) and pos.shape == (len(ids), spec.NUM_BODIES, 3)
         return np.zeros((len(ids), spec.NUM_DOFS))
@@ -267,3 +311,37 @@ def test_the_fit_labels_the_sampled_clips_envs_with_the_sampling_teacher(bundled
     for rows in sampler.rows:  # each env's next frames, as rows of the demo table, inside the walk
         assert rows.shape[1] == 3 and np.all(np.diff(rows, axis=1) >= 0)
         assert rows.min() >= starts[k] and rows.max() < starts[k] + lengths[k]
+
+
+@pytest.mark.parametrize("centre", ["carried", "policy"])
+def test_the_fit_hands_the_sampling_teacher_the_actors_targets_where_the_actor_acts(bundled_library, monkeypatch, centre):
+    """centre "policy": the sampler is given the actor's mean action as PD targets in the rounds where
+    the actor acts, and nothing in round 0 (the teacher drives); other centres are given nothing."""
+    from test_llc_teacher import _toy_trainer
+
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    trainer, env = _toy_trainer(lib)
+    fit_env = make_mujoco_env(EnvConfig(num_envs=4, num_threads=1, terminate=False, init_ref_prob=0.0,
+                                        recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
+    monkeypatch.setattr(teacher, "fit_actor", lambda *a, **kw: ([0.0], []))
+    sampler = _ConstantSampler(4, centre)
+    steps = 6
+    try:
+        teacher.distil(trainer, fit_env, rounds=2, steps=steps, fit_steps=1, lr=1e-3, gains=teacher.BalanceGains(), batch=8,
+                       hold=(3, 5), sampler=sampler, sampled_clips=np.ones(lib.num_clips, dtype=bool))
+    finally:
+        env.close()
+        fit_env.close()
+    assert len(sampler.own) == 2 * steps  # every env is on a sampled clip: one call per step
+    assert all(o is None for o in sampler.own[:steps])
+    later = sampler.own[steps:]
+    if centre == "carried":
+        assert all(o is None for o in later)
+    else:
+        lo, hi = spec.action_pose(-np.ones(spec.NUM_DOFS)), spec.action_pose(np.ones(spec.NUM_DOFS))
+        for o, ids in zip(later, sampler.asked[steps:]):
+            assert o.shape == (len(ids), spec.NUM_DOFS) and np.all(o >= lo - 1e-9) and np.all(o <= hi + 1e-9)
+        assert np.ptp(np.concatenate(later), axis=0).max() > 0  # states differ: so do the actor's targets

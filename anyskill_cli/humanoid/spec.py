@@ -167,6 +167,12 @@ def action_scale_offset() -> tuple[np.ndarray, np.ndarray]:
     return scale, offset
 
 
+def action_pose(action: np.ndarray) -> np.ndarray:
+    """The PD targets (..., 28) of actions (..., 28) (clipped to [-1, 1]): `pose_action`'s inverse."""
+    scale, offset = action_scale_offset()
+    return offset + scale * np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+
+
 def pose_action(dof_pos: np.ndarray) -> np.ndarray:
     """The actions (..., 28) whose PD targets are the DoF positions `dof_pos` (clipped to [-1, 1])."""
     scale, offset = action_scale_offset()

@@ -24,7 +24,7 @@ ACTOR_INITS = ("zero", "standing", "motion_mean", "imitate", "teacher")
 TEACHER_SAMPLING = ("off", "auto", "all")
 TEACHER_WINDOWS = ("all", "balanced")
 TEACHER_REDRAWS = ("jump", "restart")
-SAMPLING_CENTRES = ("carried", "frames")
+SAMPLING_CENTRES = ("carried", "frames", "policy")
 SAMPLING_COSTS = ("world", "pose")  # llc/mpc.py's plan costs
 TRACK_MODES = ("nearest", "timed")
 
@@ -89,7 +89,10 @@ class TrainLLCConfig:
     teacher_sampling_centre: str = field("carried", "teacher_sampling: where each step's search starts: 'carried', "
                                                     "each env's best plan of the last step (the controller cannot see it); "
                                                     "'frames', offsets per clip frame learned from all envs' best plans, "
-                                                    "so the labels depend on the state and the clip frame alone")
+                                                    "so the labels depend on the state and the clip frame alone; "
+                                                    "'policy', where the controller acts (DAgger rounds after the "
+                                                    "first), its own action held over the horizon, so each label is "
+                                                    "the controller's action or a better one found near it")
     teacher_sampling_cost: str = field("world", "teacher_sampling: how a plan is scored against the clip: 'world', "
                                                 "body positions where the clip is placed; 'pose', the pose seen "
                                                 "from the pelvis, its velocity and heading, wherever the body is")

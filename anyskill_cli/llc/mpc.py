@@ -62,7 +62,7 @@ class SamplingGains:
     horizon: int = 15  # control steps each plan is simulated
     sigma: float = 0.15  # rad: spread of a plan's PD-target offset (one offset per plan, all steps)
     iterations: int = 2  # > 1: each further round samples around the mean of the best quarter, spread halved
-    centre: str = "carried"  # where each step's search starts: "carried" or "frames" (SamplingTeacher)
+    centre: str = "carried"  # where each step's search starts: "carried", "frames" or "policy" (SamplingTeacher)
     rate: float = 0.3  # "frames": how far each best plan moves its frames' offsets toward it
     cost: str = "world"  # how a plan is scored: "world" (tracking_cost) or "pose" (pose_cost)
 
@@ -127,7 +127,10 @@ class SamplingTeacher:
     of PD-target offsets per clip frame (`num_rows` rows, a motion library's frames end to end), the
     same for every body: each best plan moves the rows of the frames it covers toward it by `rate`,
     so the table learns the clip's feedforward correction from all bodies and steps, and the labels
-    depend on the body's state and its clip frame alone."""
+    depend on the body's state and its clip frame alone; "policy", the controller's own PD targets
+    at the state (`targets`' `own`), their offset from the clip held over the horizon, so that a
+    label is the controller's action unless a plan near it scores better (falling back to
+    "carried" where no `own` is given)."""
 
     def __init__(self, env_cfg: Any, num_envs: int, gains: SamplingGains, rng: np.random.Generator,
                  capacity: int = 8, num_rows: int = 0):
@@ -147,17 +150,20 @@ class SamplingTeacher:
         self.plans[ids] = 0.0
 
     def targets(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any,
-                rows: np.ndarray | None = None) -> np.ndarray:
+                rows: np.ndarray | None = None, own: np.ndarray | None = None) -> np.ndarray:
         """PD targets (k, 28) for envs `ids` at states (qpos, qvel) (k rows). `ref(ids, h)` gives the
         clip's (dof_pos (k, 28), body_pos (k, 15, 3)) h + 1 steps ahead of each env's frame (h from -1,
-        the frame itself, to the horizon), in the clip's own placement (the anchor moves it here). `rows` (k, horizon): the table rows of those
-        frames (needed with centre "frames")."""
+        the frame itself, to the horizon), in the clip's own placement (the anchor moves it here).
+        `rows` (k, horizon): the table rows of those frames (needed with centre "frames"). `own`
+        (k, 28): the PD targets the controller applies at those states, the search's centre with
+        centre "policy" (without it, as in a round where the teacher drives, the carried plan)."""
         if self.gains.centre == "frames" and rows is None:
             raise ValueError("centre 'frames' needs the table rows of each env's frames")
         out = np.zeros((len(ids), spec.NUM_DOFS))
         for lo in range(0, len(ids), self.capacity):
             part = slice(lo, min(lo + self.capacity, len(ids)))
-            out[part] = self._chunk(ids[part], qpos[part], qvel[part], ref, None if rows is None else rows[part])
+            out[part] = self._chunk(ids[part], qpos[part], qvel[part], ref, None if rows is None else rows[part],
+                                    None if own is None else own[part])
         return out
 
     def _sim(self, k: int) -> Any:
@@ -167,14 +173,21 @@ class SamplingTeacher:
             self._sims[k] = MuJoCoBackend(dataclasses.replace(self.env_cfg, num_envs=k * self.gains.samples))
         return self._sims[k]
 
-    def _chunk(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any, rows: np.ndarray | None) -> np.ndarray:
+    def _chunk(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any, rows: np.ndarray | None,
+               own: np.ndarray | None) -> np.ndarray:
         g, k = self.gains, len(ids)
         s = g.samples
         # the frames from the current one (h = -1) to one past the horizon, for the pelvis velocity
         refs = [ref(ids, h) for h in range(-1, g.horizon + 1)]
-        refs = [(np.repeat(dof, s, 0), np.repeat(self.anchor.apply(ids, pos), s, 0)) for dof, pos in refs]
         by_frames = g.centre == "frames"
-        centre, sigma = (self.table[rows] if by_frames else self.plans[ids]), g.sigma
+        if by_frames:
+            centre = self.table[rows]
+        elif g.centre == "policy" and own is not None:  # the controller's offset from the clip, held
+            centre = np.repeat((own - refs[1][0])[:, None], g.horizon, 1)
+        else:
+            centre = self.plans[ids]
+        refs = [(np.repeat(dof, s, 0), np.repeat(self.anchor.apply(ids, pos), s, 0)) for dof, pos in refs]
+        sigma = g.sigma
         best, best_cost = centre, np.full(k, np.inf)
         for _ in range(g.iterations):
             offsets = self.rng.standard_normal((k, s, 1, spec.NUM_DOFS)) * sigma

@@ -412,19 +412,22 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             st = env.body_states
             pose = height_targets(pose, st.body_pos[:, 0, 2], ref_pelvis, gains.kh)
             targets = balance_targets(pose, st, gains)
+            own = None  # the actor's mean action (rounds after the first)
+            if r > 0:
+                with torch.no_grad():
+                    o = trainer.obs_norm(torch.as_tensor(obs, device=trainer.device))
+                    own = trainer.actor(o, z).cpu().numpy().astype(np.float64)
             by_sampler = np.flatnonzero(sampled[src.clip.numpy()])
             if len(by_sampler):
                 qpos, qvel = env.backend.qpos_qvel()
+                centred = None if own is None or sampler.gains.centre != "policy" else spec.action_pose(own[by_sampler])
                 targets[by_sampler] = sampler.targets(by_sampler, qpos[by_sampler], qvel[by_sampler], src.ahead,
-                                                      src.rows(by_sampler, sampler.gains.horizon))
+                                                      src.rows(by_sampler, sampler.gains.horizon), centred)
             teacher = spec.pose_action(targets)
-            if r == 0:
+            if own is None:
                 act = teacher
             else:
-                with torch.no_grad():
-                    o = trainer.obs_norm(torch.as_tensor(obs, device=trainer.device))
-                    act = trainer.actor(o, z).cpu().numpy().astype(np.float64)
-                act = act + np.exp(trainer.cfg.log_std) * rng.standard_normal(act.shape)
+                act = own + np.exp(trainer.cfg.log_std) * rng.standard_normal(own.shape)
                 if mix > 0:
                     by_teacher = rng.random(n) < mix ** r
                     act[by_teacher] = teacher[by_teacher]
