@@ -9,7 +9,7 @@ import pytest
 
 from anyskill_cli.envs.base import fallen, termination_heights
 from anyskill_cli.envs.config import EnvConfig
-from anyskill_cli.envs.observations import qpos_qvel_from_state
+from anyskill_cli.envs.observations import body_state, qpos_qvel_from_state
 from anyskill_cli.geometry.rotations import axis_rotation, quat_to_matrix
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import mpc, teacher
@@ -248,6 +248,55 @@ def test_centred_on_the_policy_the_label_is_the_controllers_own_targets_unless_a
         t.close()
 
 
+def test_with_feedback_the_controller_runs_in_every_plan_and_the_label_is_its_action_plus_the_best_offset(bundled_library):
+    """centre "feedback": the policy is asked for every plan's body at every step (its env's id with it),
+    the plans' offsets go on its targets; with no spread the label is the controller's own targets,
+    and with a spread the winning offset's closed-loop rollout scores no worse than the controller's."""
+    lib, k = _walk(bundled_library)
+    cfg = EnvConfig(num_envs=2, num_threads=1)
+    q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.zeros(2)))
+    ids = np.array([3, 5])
+
+    def ahead(env_ids, h):
+        s = lib.state(np.full(len(env_ids), k), np.full(len(env_ids), (1 + h) * DT))
+        return s.dof_pos, s.body_pos
+
+    rest = lib.state(np.array([k]), np.zeros(1)).dof_pos[0]
+    asked = []
+
+    def policy(env_ids, st):  # hold the clip's first pose, pulling the pelvis up when it sinks
+        asked.append(np.array(env_ids))
+        return rest + 0.5 * (0.9 - st.body_pos[:, :1, 2]) * np.ones(spec.NUM_DOFS)
+
+    own = policy(ids, body_state(q, v))
+    asked.clear()
+    gains = mpc.SamplingGains(samples=4, horizon=3, sigma=0.0, iterations=2, centre="feedback")
+    t = mpc.SamplingTeacher(cfg, 6, gains, np.random.default_rng(0))
+    try:
+        out = t.targets(ids, q, v, ahead, own=own, policy=policy)
+        np.testing.assert_allclose(out, np.clip(own, spec.DOF_LOWER, spec.DOF_UPPER), atol=1e-12)
+        assert len(asked) == gains.horizon * gains.iterations
+        assert all(np.array_equal(a, np.repeat(ids, 4)) for a in asked)
+    finally:
+        t.close()
+    gains = mpc.SamplingGains(samples=8, horizon=5, sigma=0.15, iterations=2, centre="feedback", cost="pose")
+    t = mpc.SamplingTeacher(cfg, 6, gains, np.random.default_rng(0))
+    try:
+        label = t.targets(ids, q, v, ahead, own=own, policy=policy)
+        best = t.plans[ids].copy()
+        np.testing.assert_allclose(label, np.clip(own + best[:, 0], spec.DOF_LOWER, spec.DOF_UPPER), atol=1e-12)
+        s = gains.samples
+        refs = [(np.repeat(d, s, 0), np.repeat(p, s, 0)) for d, p in (ahead(ids, h) for h in range(-1, gains.horizon + 1))]
+
+        def score(plan):  # (2, H, 28) offsets on the policy -> (2,)
+            return t._rollouts(2, q, v, np.repeat(plan[:, None], s, 1), refs, (policy, np.repeat(ids, s)))[::s]
+
+        mine, won = score(np.zeros_like(best)), score(best)
+        assert np.all(won <= mine * (1 + 1e-6)) and np.any(won < mine * 0.99)
+    finally:
+        t.close()
+
+
 class _ConstantSampler:
     """A stand-in sampling teacher: the rest pose for every env it is asked about."""
 
@@ -258,14 +307,17 @@ class _ConstantSampler:
         self.asked: list[np.ndarray] = []
         self.forgotten: list[np.ndarray] = []
         self.own: list[np.ndarray | None] = []
+        self.mismatch: list[float] = []
 
     def forget(self, ids):
         self.forgotten.append(np.array(ids))
 
-    def targets(self, ids, qpos, qvel, ahead, rows=None, own=None):
+    def targets(self, ids, qpos, qvel, ahead, rows=None, own=None, policy=None):
         self.asked.append(np.array(ids))
         self.rows.append(rows)
         self.own.append(own)
+        if policy is not None and own is not None:  # the controller at the env's own state: the targets handed
+            self.mismatch.append(np.abs(policy(np.array(ids), body_state(qpos, qvel)) - own).max())
         dof, pos = ahead(ids, 0)
         assert dof.shape == (len(ids), spec.NUM_DOFS) and pos.shape == (len(ids), spec.NUM_BODIES, 3)
         return np.zeros((len(ids), spec.NUM_DOFS))
@@ -313,10 +365,12 @@ def test_the_fit_labels_the_sampled_clips_envs_with_the_sampling_teacher(bundled
         assert rows.min() >= starts[k] and rows.max() < starts[k] + lengths[k]
 
 
-@pytest.mark.parametrize("centre", ["carried", "policy"])
+@pytest.mark.parametrize("centre", ["carried", "policy", "feedback"])
 def test_the_fit_hands_the_sampling_teacher_the_actors_targets_where_the_actor_acts(bundled_library, monkeypatch, centre):
-    """centre "policy": the sampler is given the actor's mean action as PD targets in the rounds where
-    the actor acts, and nothing in round 0 (the teacher drives); other centres are given nothing."""
+    """centres "policy" and "feedback": the sampler is given the actor's mean action as PD targets in
+    the rounds where the actor acts, and nothing in round 0 (the teacher drives); other centres are
+    given nothing. The controller it may run in its plans gives, at an env's own state, the targets
+    it was handed for that env."""
     from test_llc_teacher import _toy_trainer
 
     from anyskill_cli.envs.mujoco_env import make_mujoco_env
@@ -328,6 +382,7 @@ def test_the_fit_hands_the_sampling_teacher_the_actors_targets_where_the_actor_a
                                         recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
     monkeypatch.setattr(teacher, "fit_actor", lambda *a, **kw: ([0.0], []))
     sampler = _ConstantSampler(4, centre)
+
     steps = 6
     try:
         teacher.distil(trainer, fit_env, rounds=2, steps=steps, fit_steps=1, lr=1e-3, gains=teacher.BalanceGains(), batch=8,
@@ -345,3 +400,4 @@ def test_the_fit_hands_the_sampling_teacher_the_actors_targets_where_the_actor_a
         for o, ids in zip(later, sampler.asked[steps:]):
             assert o.shape == (len(ids), spec.NUM_DOFS) and np.all(o >= lo - 1e-9) and np.all(o <= hi + 1e-9)
         assert np.ptp(np.concatenate(later), axis=0).max() > 0  # states differ: so do the actor's targets
+        assert max(sampler.mismatch) < 1e-4

@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -62,7 +62,7 @@ class SamplingGains:
     horizon: int = 15  # control steps each plan is simulated
     sigma: float = 0.15  # rad: spread of a plan's PD-target offset (one offset per plan, all steps)
     iterations: int = 2  # > 1: each further round samples around the mean of the best quarter, spread halved
-    centre: str = "carried"  # where each step's search starts: "carried", "frames" or "policy" (SamplingTeacher)
+    centre: str = "carried"  # where each step's search starts: "carried", "frames", "policy" or "feedback" (SamplingTeacher)
     rate: float = 0.3  # "frames": how far each best plan moves its frames' offsets toward it
     cost: str = "world"  # how a plan is scored: "world" (tracking_cost) or "pose" (pose_cost)
 
@@ -130,7 +130,9 @@ class SamplingTeacher:
     depend on the body's state and its clip frame alone; "policy", the controller's own PD targets
     at the state (`targets`' `own`), their offset from the clip held over the horizon, so that a
     label is the controller's action unless a plan near it scores better (falling back to
-    "carried" where no `own` is given)."""
+    "carried" where no `own` is given); "feedback", the controller itself run in every plan
+    (`targets`' `policy`), each plan's offsets added to its PD targets, so that a label is the
+    controller's action plus the offset whose closed-loop rollout scores best."""
 
     def __init__(self, env_cfg: Any, num_envs: int, gains: SamplingGains, rng: np.random.Generator,
                  capacity: int = 8, num_rows: int = 0):
@@ -150,20 +152,22 @@ class SamplingTeacher:
         self.plans[ids] = 0.0
 
     def targets(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any,
-                rows: np.ndarray | None = None, own: np.ndarray | None = None) -> np.ndarray:
+                rows: np.ndarray | None = None, own: np.ndarray | None = None, policy: Callable | None = None) -> np.ndarray:
         """PD targets (k, 28) for envs `ids` at states (qpos, qvel) (k rows). `ref(ids, h)` gives the
         clip's (dof_pos (k, 28), body_pos (k, 15, 3)) h + 1 steps ahead of each env's frame (h from -1,
         the frame itself, to the horizon), in the clip's own placement (the anchor moves it here).
         `rows` (k, horizon): the table rows of those frames (needed with centre "frames"). `own`
         (k, 28): the PD targets the controller applies at those states, the search's centre with
-        centre "policy" (without it, as in a round where the teacher drives, the carried plan)."""
+        centre "policy" (without it, as in a round where the teacher drives, the carried plan).
+        `policy(env_ids, body_state)`: the controller's PD targets (m, 28) at simulator states of
+        those envs' bodies (m rows), run in every plan with centre "feedback" (with `own`)."""
         if self.gains.centre == "frames" and rows is None:
             raise ValueError("centre 'frames' needs the table rows of each env's frames")
         out = np.zeros((len(ids), spec.NUM_DOFS))
         for lo in range(0, len(ids), self.capacity):
             part = slice(lo, min(lo + self.capacity, len(ids)))
             out[part] = self._chunk(ids[part], qpos[part], qvel[part], ref, None if rows is None else rows[part],
-                                    None if own is None else own[part])
+                                    None if own is None else own[part], policy)
         return out
 
     def _sim(self, k: int) -> Any:
@@ -174,16 +178,19 @@ class SamplingTeacher:
         return self._sims[k]
 
     def _chunk(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, ref: Any, rows: np.ndarray | None,
-               own: np.ndarray | None) -> np.ndarray:
+               own: np.ndarray | None, policy: Callable | None = None) -> np.ndarray:
         g, k = self.gains, len(ids)
         s = g.samples
         # the frames from the current one (h = -1) to one past the horizon, for the pelvis velocity
         refs = [ref(ids, h) for h in range(-1, g.horizon + 1)]
         by_frames = g.centre == "frames"
+        closed = g.centre == "feedback" and own is not None and policy is not None
         if by_frames:
             centre = self.table[rows]
         elif g.centre == "policy" and own is not None:  # the controller's offset from the clip, held
             centre = np.repeat((own - refs[1][0])[:, None], g.horizon, 1)
+        elif closed:  # offsets on top of the controller's own targets
+            centre = np.zeros((k, g.horizon, spec.NUM_DOFS))
         else:
             centre = self.plans[ids]
         refs = [(np.repeat(dof, s, 0), np.repeat(self.anchor.apply(ids, pos), s, 0)) for dof, pos in refs]
@@ -193,7 +200,7 @@ class SamplingTeacher:
             offsets = self.rng.standard_normal((k, s, 1, spec.NUM_DOFS)) * sigma
             offsets[:, 0] = 0.0
             plans = centre[:, None] + offsets  # (k, s, H, 28)
-            cost = self._rollouts(k, qpos, qvel, plans, refs).reshape(k, s)
+            cost = self._rollouts(k, qpos, qvel, plans, refs, (policy, np.repeat(ids, s)) if closed else None).reshape(k, s)
             order = np.argsort(cost, 1)
             top = plans[np.arange(k), order[:, 0]]
             better = cost[np.arange(k), order[:, 0]] < best_cost
@@ -206,7 +213,7 @@ class SamplingTeacher:
             self._learn(rows, best)
         else:
             self.plans[ids] = np.concatenate([best[:, 1:], best[:, -1:]], 1)
-        return np.clip(refs[1][0][::s] + best[:, 0], spec.DOF_LOWER, spec.DOF_UPPER)
+        return np.clip((own if closed else refs[1][0][::s]) + best[:, 0], spec.DOF_LOWER, spec.DOF_UPPER)
 
     def _learn(self, rows: np.ndarray, best: np.ndarray) -> None:
         """Move each table row covered by the best plans (k, H, 28) toward their mean there."""
@@ -218,16 +225,21 @@ class SamplingTeacher:
         hit = count > 0
         self.table[hit] += self.gains.rate * (total[hit] / count[hit, None] - self.table[hit])
 
-    def _rollouts(self, k: int, qpos: np.ndarray, qvel: np.ndarray, plans: np.ndarray, refs: list) -> np.ndarray:
+    def _rollouts(self, k: int, qpos: np.ndarray, qvel: np.ndarray, plans: np.ndarray, refs: list,
+                  closed: tuple[Callable, np.ndarray] | None = None) -> np.ndarray:
         """(k * samples,) cost of each plan simulated from its body's state; `refs` the clip from the
-        current frame to one past the horizon."""
+        current frame to one past the horizon. `closed` (policy, env id of each plan's body): the
+        plans' offsets are added to the policy's targets at each step instead of the clip's."""
         s = self.gains.samples
         sim = self._sim(k)
         sim.set_state(np.arange(k * s), np.repeat(qpos, s, 0), np.repeat(qvel, s, 0))
         cost = np.zeros(k * s)
         two_steps = 2 * self.env_cfg.control_dt
+        st = sim.body_state() if closed is not None else None
         for h in range(self.gains.horizon):
             dof, pos = refs[h + 1]
+            if closed is not None:
+                dof = closed[0](closed[1], st)
             sim.step(np.clip(dof + plans[:, :, h].reshape(k * s, -1), spec.DOF_LOWER, spec.DOF_UPPER), self.substeps)
             st = sim.body_state()
             if self.gains.cost == "world":

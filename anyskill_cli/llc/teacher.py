@@ -58,7 +58,7 @@ import numpy as np
 import torch
 
 from anyskill_cli.envs.interface import ENC_FRAMES
-from anyskill_cli.envs.observations import BodyState, qpos_qvel_from_state
+from anyskill_cli.envs.observations import BodyState, policy_obs, qpos_qvel_from_state
 from anyskill_cli.geometry.rotations import quat_to_matrix
 from anyskill_cli.humanoid import kinematics, spec
 from anyskill_cli.llc.fit import fit_actor
@@ -392,6 +392,12 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             sampler.forget(ids)
             sampler.anchor.set(ids, st.body_pos[ids, 0], st.body_rot[ids, 0], *src.roots(ids))
 
+    def controller(env_ids: np.ndarray, st: BodyState) -> np.ndarray:  # the actor's PD targets, for centre "feedback"
+        obs = torch.as_tensor(policy_obs(st.body_pos, st.body_rot, st.body_lin_vel, st.body_ang_vel), device=trainer.device)
+        with torch.no_grad():
+            a = trainer.actor(trainer.obs_norm(obs), z[torch.from_numpy(env_ids).to(z.device)])
+        return spec.action_pose(a.cpu().numpy())
+
     env.reset()
     for r in range(rounds):
         src.draw(all_ids)
@@ -420,9 +426,10 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             by_sampler = np.flatnonzero(sampled[src.clip.numpy()])
             if len(by_sampler):
                 qpos, qvel = env.backend.qpos_qvel()
-                centred = None if own is None or sampler.gains.centre != "policy" else spec.action_pose(own[by_sampler])
+                centred = None if own is None or sampler.gains.centre not in ("policy", "feedback") \
+                    else spec.action_pose(own[by_sampler])
                 targets[by_sampler] = sampler.targets(by_sampler, qpos[by_sampler], qvel[by_sampler], src.ahead,
-                                                      src.rows(by_sampler, sampler.gains.horizon), centred)
+                                                      src.rows(by_sampler, sampler.gains.horizon), centred, controller)
             teacher = spec.pose_action(targets)
             if own is None:
                 act = teacher
