@@ -264,11 +264,11 @@ def test_with_feedback_the_controller_runs_in_every_plan_and_the_label_is_its_ac
     rest = lib.state(np.array([k]), np.zeros(1)).dof_pos[0]
     asked = []
 
-    def policy(env_ids, st):  # hold the clip's first pose, pulling the pelvis up when it sinks
+    def policy(env_ids, st, ref_dof, ref_pos):  # hold the clip's first pose, pulling the pelvis up when it sinks
         asked.append(np.array(env_ids))
         return rest + 0.5 * (0.9 - st.body_pos[:, :1, 2]) * np.ones(spec.NUM_DOFS)
 
-    own = policy(ids, body_state(q, v))
+    own = policy(ids, body_state(q, v), None, None)
     asked.clear()
     gains = mpc.SamplingGains(samples=4, horizon=3, sigma=0.0, iterations=2, centre="feedback")
     t = mpc.SamplingTeacher(cfg, 6, gains, np.random.default_rng(0))
@@ -316,9 +316,9 @@ class _ConstantSampler:
         self.asked.append(np.array(ids))
         self.rows.append(rows)
         self.own.append(own)
-        if policy is not None and own is not None:  # the controller at the env's own state: the targets handed
-            self.mismatch.append(np.abs(policy(np.array(ids), body_state(qpos, qvel)) - own).max())
         dof, pos = ahead(ids, 0)
+        if policy is not None and own is not None:  # the feedback law at the env's own state: the targets handed
+            self.mismatch.append(np.abs(policy(np.array(ids), body_state(qpos, qvel), dof, pos) - own).max())
         assert dof.shape == (len(ids), spec.NUM_DOFS) and pos.shape == (len(ids), spec.NUM_BODIES, 3)
         return np.zeros((len(ids), spec.NUM_DOFS))
 
@@ -365,12 +365,12 @@ def test_the_fit_labels_the_sampled_clips_envs_with_the_sampling_teacher(bundled
         assert rows.min() >= starts[k] and rows.max() < starts[k] + lengths[k]
 
 
-@pytest.mark.parametrize("centre", ["carried", "policy", "feedback"])
+@pytest.mark.parametrize("centre", ["carried", "policy", "feedback", "balance"])
 def test_the_fit_hands_the_sampling_teacher_the_actors_targets_where_the_actor_acts(bundled_library, monkeypatch, centre):
     """centres "policy" and "feedback": the sampler is given the actor's mean action as PD targets in
-    the rounds where the actor acts, and nothing in round 0 (the teacher drives); other centres are
-    given nothing. The controller it may run in its plans gives, at an env's own state, the targets
-    it was handed for that env."""
+    the rounds where the actor acts, and nothing in round 0 (the teacher drives); "balance": the
+    balance teacher's targets in every round; "carried": nothing. The feedback law it may run in its
+    plans gives, at an env's own state, the targets it was handed for that env."""
     from test_llc_teacher import _toy_trainer
 
     from anyskill_cli.envs.mujoco_env import make_mujoco_env
@@ -391,13 +391,14 @@ def test_the_fit_hands_the_sampling_teacher_the_actors_targets_where_the_actor_a
         env.close()
         fit_env.close()
     assert len(sampler.own) == 2 * steps  # every env is on a sampled clip: one call per step
-    assert all(o is None for o in sampler.own[:steps])
-    later = sampler.own[steps:]
+    first = 0 if centre == "balance" else steps  # the first call handed targets
+    assert all(o is None for o in sampler.own[:first])
+    later = sampler.own[first:]
     if centre == "carried":
         assert all(o is None for o in later)
     else:
         lo, hi = spec.action_pose(-np.ones(spec.NUM_DOFS)), spec.action_pose(np.ones(spec.NUM_DOFS))
-        for o, ids in zip(later, sampler.asked[steps:]):
+        for o, ids in zip(later, sampler.asked[first:]):
             assert o.shape == (len(ids), spec.NUM_DOFS) and np.all(o >= lo - 1e-9) and np.all(o <= hi + 1e-9)
         assert np.ptp(np.concatenate(later), axis=0).max() > 0  # states differ: so do the actor's targets
-        assert max(sampler.mismatch) < 1e-4
+        assert max(sampler.mismatch) < (1e-9 if centre == "balance" else 1e-4)

@@ -24,7 +24,7 @@ ACTOR_INITS = ("zero", "standing", "motion_mean", "imitate", "teacher")
 TEACHER_SAMPLING = ("off", "auto", "all")
 TEACHER_WINDOWS = ("all", "balanced")
 TEACHER_REDRAWS = ("jump", "restart")
-SAMPLING_CENTRES = ("carried", "frames", "policy", "feedback")
+SAMPLING_CENTRES = ("carried", "frames", "policy", "feedback", "balance")
 SAMPLING_COSTS = ("world", "pose")  # llc/mpc.py's plan costs
 TRACK_MODES = ("nearest", "timed")
 
@@ -94,7 +94,8 @@ class TrainLLCConfig:
                                                     "first), its own action held over the horizon, so each label is "
                                                     "the controller's action or a better one found near it; "
                                                     "'feedback', the controller itself run in every plan with the "
-                                                    "plan's offsets on its targets")
+                                                    "plan's offsets on its targets; 'balance', the same with the "
+                                                    "balance teacher's feedback law run in every plan")
     teacher_sampling_cost: str = field("world", "teacher_sampling: how a plan is scored against the clip: 'world', "
                                                 "body positions where the clip is placed; 'pose', the pose seen "
                                                 "from the pelvis, its velocity and heading, wherever the body is")

@@ -62,7 +62,7 @@ class SamplingGains:
     horizon: int = 15  # control steps each plan is simulated
     sigma: float = 0.15  # rad: spread of a plan's PD-target offset (one offset per plan, all steps)
     iterations: int = 2  # > 1: each further round samples around the mean of the best quarter, spread halved
-    centre: str = "carried"  # where each step's search starts: "carried", "frames", "policy" or "feedback" (SamplingTeacher)
+    centre: str = "carried"  # where each step's search starts: see SamplingTeacher
     rate: float = 0.3  # "frames": how far each best plan moves its frames' offsets toward it
     cost: str = "world"  # how a plan is scored: "world" (tracking_cost) or "pose" (pose_cost)
 
@@ -132,7 +132,9 @@ class SamplingTeacher:
     label is the controller's action unless a plan near it scores better (falling back to
     "carried" where no `own` is given); "feedback", the controller itself run in every plan
     (`targets`' `policy`), each plan's offsets added to its PD targets, so that a label is the
-    controller's action plus the offset whose closed-loop rollout scores best."""
+    controller's action plus the offset whose closed-loop rollout scores best; "balance", the same
+    with the balance teacher's feedback law (llc/teacher.py) run in every plan instead of the
+    controller, so that a label is the balance teacher's targets plus the best offset."""
 
     def __init__(self, env_cfg: Any, num_envs: int, gains: SamplingGains, rng: np.random.Generator,
                  capacity: int = 8, num_rows: int = 0):
@@ -159,8 +161,9 @@ class SamplingTeacher:
         `rows` (k, horizon): the table rows of those frames (needed with centre "frames"). `own`
         (k, 28): the PD targets the controller applies at those states, the search's centre with
         centre "policy" (without it, as in a round where the teacher drives, the carried plan).
-        `policy(env_ids, body_state)`: the controller's PD targets (m, 28) at simulator states of
-        those envs' bodies (m rows), run in every plan with centre "feedback" (with `own`)."""
+        `policy(env_ids, body_state, ref_dof, ref_pos)`: PD targets (m, 28) at simulator states of
+        those envs' bodies (m rows) following the clip's (dof_pos, body_pos) of the step, run in
+        every plan with centres "feedback" and "balance" (with `own`, its targets at (qpos, qvel))."""
         if self.gains.centre == "frames" and rows is None:
             raise ValueError("centre 'frames' needs the table rows of each env's frames")
         out = np.zeros((len(ids), spec.NUM_DOFS))
@@ -184,12 +187,12 @@ class SamplingTeacher:
         # the frames from the current one (h = -1) to one past the horizon, for the pelvis velocity
         refs = [ref(ids, h) for h in range(-1, g.horizon + 1)]
         by_frames = g.centre == "frames"
-        closed = g.centre == "feedback" and own is not None and policy is not None
+        closed = g.centre in ("feedback", "balance") and own is not None and policy is not None
         if by_frames:
             centre = self.table[rows]
         elif g.centre == "policy" and own is not None:  # the controller's offset from the clip, held
             centre = np.repeat((own - refs[1][0])[:, None], g.horizon, 1)
-        elif closed:  # offsets on top of the controller's own targets
+        elif closed:  # offsets on top of the feedback law's own targets
             centre = np.zeros((k, g.horizon, spec.NUM_DOFS))
         else:
             centre = self.plans[ids]
@@ -239,7 +242,7 @@ class SamplingTeacher:
         for h in range(self.gains.horizon):
             dof, pos = refs[h + 1]
             if closed is not None:
-                dof = closed[0](closed[1], st)
+                dof = closed[0](closed[1], st, dof, pos)
             sim.step(np.clip(dof + plans[:, :, h].reshape(k * s, -1), spec.DOF_LOWER, spec.DOF_UPPER), self.substeps)
             st = sim.body_state()
             if self.gains.cost == "world":

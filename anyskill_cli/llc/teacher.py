@@ -392,11 +392,16 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             sampler.forget(ids)
             sampler.anchor.set(ids, st.body_pos[ids, 0], st.body_rot[ids, 0], *src.roots(ids))
 
-    def controller(env_ids: np.ndarray, st: BodyState) -> np.ndarray:  # the actor's PD targets, for centre "feedback"
+    def controller(env_ids: np.ndarray, st: BodyState, ref_dof: Any, ref_pos: Any) -> np.ndarray:
+        """The actor's PD targets at simulator states (the sampler's centre "feedback")."""
         obs = torch.as_tensor(policy_obs(st.body_pos, st.body_rot, st.body_lin_vel, st.body_ang_vel), device=trainer.device)
         with torch.no_grad():
             a = trainer.actor(trainer.obs_norm(obs), z[torch.from_numpy(env_ids).to(z.device)])
         return spec.action_pose(a.cpu().numpy())
+
+    def balance_law(env_ids: np.ndarray, st: BodyState, ref_dof: np.ndarray, ref_pos: np.ndarray) -> np.ndarray:
+        """The balance teacher's PD targets at simulator states following the clip's (the sampler's centre "balance")."""
+        return balance_targets(height_targets(ref_dof, st.body_pos[:, 0, 2], ref_pos[:, 0, 2], gains.kh), st, gains)
 
     env.reset()
     for r in range(rounds):
@@ -426,10 +431,14 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             by_sampler = np.flatnonzero(sampled[src.clip.numpy()])
             if len(by_sampler):
                 qpos, qvel = env.backend.qpos_qvel()
-                centred = None if own is None or sampler.gains.centre not in ("policy", "feedback") \
-                    else spec.action_pose(own[by_sampler])
+                centre = sampler.gains.centre
+                if centre == "balance":  # the balance teacher's own targets, and its law in every plan
+                    centred, law = targets[by_sampler].copy(), balance_law
+                else:
+                    law = controller
+                    centred = None if own is None or centre not in ("policy", "feedback") else spec.action_pose(own[by_sampler])
                 targets[by_sampler] = sampler.targets(by_sampler, qpos[by_sampler], qvel[by_sampler], src.ahead,
-                                                      src.rows(by_sampler, sampler.gains.horizon), centred, controller)
+                                                      src.rows(by_sampler, sampler.gains.horizon), centred, law)
             teacher = spec.pose_action(targets)
             if own is None:
                 act = teacher
