@@ -14,9 +14,13 @@ spread. It applies the first step of the best plan and keeps that plan as the ne
 (`centre = "carried"`). With `centre = "frames"` the search starts instead from a table of offsets
 per clip frame that every body's best plans teach (each moves the frames it covers toward it by
 `rate`): the clip's own feedforward correction, learned while the fit runs, so that the label of a
-state depends on the state and the clip frame alone, not on a plan the controller cannot see. The
-DAgger fit (llc/teacher.py, `teacher_sampling`) labels the states its rollouts visit with it, as
-with the balance teacher.
+state depends on the state and the clip frame alone, not on a plan the controller cannot see.
+Three centres put a feedback law under the plans, so that the labels are that law's action plus a
+correction: "policy", the controller's own targets where it acts, their offset from the clip held
+over the horizon; "feedback", the controller itself run in every plan with the plan's offset on its
+targets; "balance", the balance teacher's law (ankle and height strategies) run in every plan so.
+The DAgger fit (llc/teacher.py, `teacher_sampling`) labels the states its rollouts visit with it,
+as with the balance teacher.
 
 The clip is followed where the body is: when an env starts a window away from the clip's own
 placement (a window drawn without a reset), the clip is moved on the floor and turned about the
