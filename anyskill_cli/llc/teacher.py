@@ -32,7 +32,11 @@ Clips the ankle strategy cannot perform (a walk, a jump) can be given to a sampl
 instead (`teacher_sampling`, llc/mpc.py; `unbalanced_clips` finds them); it walks the bundled walk,
 but controllers fitted to it do not yet (docs/results/2026-12-22); scored by the pose, it stays up on
 CMU gestures the balance teacher falls on, and controllers fitted to it still fall on them
-(docs/results/2026-12-23, session 25).
+(docs/results/2026-12-23, session 25): they act like the clip's targets replayed, its corrections
+averaging out. With this module's balance law run in every plan (`teacher_sampling_centre =
+"balance"`) a label is that law's action plus the best plan's offset; fitted so, on 02_10 the actor
+stayed up for 3 s from 6 of 8 reference starts, against 3 of 8 fitted to this teacher alone and 0
+of 8 to the sampling teacher alone (session 26).
 On a library where most clips move the feet (the bundled clips plus 24 CMU trials), most of the
 fit's rollouts fall and its actor falls on nearly every clip; `balanced_windows`
 (`teacher_windows = "balanced"`) finds the 2-s windows the teacher performs from their reference
