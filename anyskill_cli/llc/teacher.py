@@ -122,6 +122,12 @@ def balance_targets(dof: np.ndarray, st: BodyState, gains: BalanceGains) -> np.n
     return np.clip(out, spec.DOF_LOWER, spec.DOF_UPPER)
 
 
+def teacher_targets(dof: np.ndarray, st: BodyState, ref_pelvis: np.ndarray, gains: BalanceGains) -> np.ndarray:
+    """The balance teacher's PD targets (n, 28) following clip pose `dof` (n, 28) with pelvis height
+    `ref_pelvis` (n,) from simulator states `st`: the height strategy, then the ankle strategy."""
+    return balance_targets(height_targets(dof, st.body_pos[:, 0, 2], ref_pelvis, gains.kh), st, gains)
+
+
 class Sources:
     """Per env: the source window (clip, end frame) whose latent it runs, and the clip frame the
     teacher follows (the window's first frame when drawn, one frame per control step)."""
@@ -231,9 +237,7 @@ def teacher_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, pairs: np.
         fell = np.zeros(n, dtype=bool)
         for _ in range(steps):
             ref = lib.state(clip, np.minimum((frame + 1) * dt, lib.durations[clip]))
-            st = env.body_states
-            pose = height_targets(ref.dof_pos, st.body_pos[:, 0, 2], ref.root_pos[:, 2], gains.kh)
-            fell |= env.step(spec.pose_action(balance_targets(pose, st, gains)))[3]["fallen"]
+            fell |= env.step(spec.pose_action(teacher_targets(ref.dof_pos, env.body_states, ref.root_pos[:, 2], gains)))[3]["fallen"]
             frame += 1
         out[lo:lo + m] = fell[:m]
     return out
@@ -404,8 +408,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         return spec.action_pose(a.cpu().numpy())
 
     def balance_law(env_ids: np.ndarray, st: BodyState, ref_dof: np.ndarray, ref_pos: np.ndarray) -> np.ndarray:
-        """The balance teacher's PD targets at simulator states following the clip's (the sampler's centre "balance")."""
-        return balance_targets(height_targets(ref_dof, st.body_pos[:, 0, 2], ref_pos[:, 0, 2], gains.kh), st, gains)
+        """The balance teacher's PD targets at simulator states (the sampler's centre "balance")."""
+        return teacher_targets(ref_dof, st, ref_pos[:, 0, 2], gains)
 
     env.reset()
     for r in range(rounds):
@@ -424,9 +428,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                 frame_all.append(src.frame.copy())
                 run_all.append(run.copy())
             pose, ref_pelvis = src.targets()
-            st = env.body_states
-            pose = height_targets(pose, st.body_pos[:, 0, 2], ref_pelvis, gains.kh)
-            targets = balance_targets(pose, st, gains)
+            targets = teacher_targets(pose, env.body_states, ref_pelvis, gains)
             own = None  # the actor's mean action (rounds after the first)
             if r > 0:
                 with torch.no_grad():
