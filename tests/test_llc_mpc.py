@@ -248,6 +248,35 @@ def test_centred_on_the_policy_the_label_is_the_controllers_own_targets_unless_a
         t.close()
 
 
+def test_the_joint_mask_names_the_legs_and_plans_move_no_other_joint(bundled_library):
+    """joints "legs": the mask is the 14 hip, knee and ankle angles ("lower": and the 3 abdomen ones);
+    with a spread the carried plans and the label leave every other joint at the clip's target."""
+    legs, lower = mpc.offset_mask("legs"), mpc.offset_mask("lower")
+    assert legs.sum() == 14 and lower.sum() == 17 and mpc.offset_mask("all").sum() == spec.NUM_DOFS
+    assert legs[spec.DOF_NAMES.index("left_knee_y")] == 1 and legs[spec.DOF_NAMES.index("abdomen_x")] == 0
+    assert lower[spec.DOF_NAMES.index("abdomen_x")] == 1 and lower[spec.DOF_NAMES.index("right_elbow_y")] == 0
+    with pytest.raises(ValueError, match="joints must be one of all, lower, legs"):
+        mpc.offset_mask("arms")
+    lib, k = _walk(bundled_library)
+    cfg = EnvConfig(num_envs=2, num_threads=1)
+    q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.zeros(2)))
+
+    def ahead(ids, h):
+        s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
+        return s.dof_pos, s.body_pos
+
+    gains = mpc.SamplingGains(samples=8, horizon=5, sigma=0.15, iterations=2, cost="pose", joints="legs")
+    t = mpc.SamplingTeacher(cfg, 2, gains, np.random.default_rng(0))
+    try:
+        label = t.targets(np.arange(2), q, v, ahead)
+        clip = np.clip(ahead(np.arange(2), 0)[0], spec.DOF_LOWER, spec.DOF_UPPER)
+        rest = legs == 0
+        assert np.abs(t.plans[..., rest]).max() == 0.0 and np.abs(t.plans[..., ~rest]).max() > 0.01
+        np.testing.assert_allclose(label[:, rest], clip[:, rest], atol=1e-12)
+    finally:
+        t.close()
+
+
 def test_with_feedback_the_controller_runs_in_every_plan_and_the_label_is_its_action_plus_the_best_offset(bundled_library):
     """centre "feedback": the policy is asked for every plan's body at every step (its env's id with it),
     the plans' offsets go on its targets; with no spread the label is the controller's own targets,

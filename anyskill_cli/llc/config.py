@@ -26,6 +26,7 @@ TEACHER_WINDOWS = ("all", "balanced")
 TEACHER_REDRAWS = ("jump", "restart")
 SAMPLING_CENTRES = ("carried", "frames", "policy", "feedback", "balance")
 SAMPLING_COSTS = ("world", "pose")  # llc/mpc.py's plan costs
+SAMPLING_JOINTS = ("all", "lower", "legs")  # llc/mpc.py: the joints a plan's offsets move
 TRACK_MODES = ("nearest", "timed")
 
 
@@ -99,6 +100,9 @@ class TrainLLCConfig:
     teacher_sampling_cost: str = field("world", "teacher_sampling: how a plan is scored against the clip: 'world', "
                                                 "body positions where the clip is placed; 'pose', the pose seen "
                                                 "from the pelvis, its velocity and heading, wherever the body is")
+    teacher_sampling_joints: str = field("all", "teacher_sampling: the joints a plan's offsets move: 'all', 'legs' "
+                                                "(hips, knees, ankles), or 'lower' (those and the abdomen); the "
+                                                "others follow the clip or the law under the plans")
     teacher_sampling_rate: float = field(0.3, "teacher_sampling_centre 'frames': how far each best plan moves the "
                                               "offsets of the frames it covers toward it")
     teacher_keep_best: bool = field(False, "actor_init 'teacher': after each round's fit, roll the actor out from standing "
@@ -225,6 +229,8 @@ class TrainLLCConfig:
         need(self.teacher_sampling_centre in SAMPLING_CENTRES,
              f"teacher_sampling_centre must be one of {', '.join(SAMPLING_CENTRES)}")
         need(self.teacher_sampling_cost in SAMPLING_COSTS, f"teacher_sampling_cost must be one of {', '.join(SAMPLING_COSTS)}")
+        need(self.teacher_sampling_joints in SAMPLING_JOINTS,
+             f"teacher_sampling_joints must be one of {', '.join(SAMPLING_JOINTS)}")
         need(0 < self.teacher_sampling_rate <= 1, "teacher_sampling_rate must be in (0, 1]")
         need(self.teacher_samples >= 2 and self.teacher_horizon >= 1 and self.teacher_iterations >= 1 and self.teacher_sigma >= 0,
              "teacher_samples >= 2, teacher_horizon >= 1, teacher_iterations >= 1 and teacher_sigma >= 0")

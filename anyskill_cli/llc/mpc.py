@@ -19,6 +19,9 @@ Three centres put a feedback law under the plans, so that the labels are that la
 correction: "policy", the controller's own targets where it acts, their offset from the clip held
 over the horizon; "feedback", the controller itself run in every plan with the plan's offset on its
 targets; "balance", the balance teacher's law (ankle and height strategies) run in every plan so.
+With `joints` "legs" (or "lower", with the abdomen) the offsets move only the leg joints, where a
+standing body's balance is made, and the arms follow the clip or the law: fewer directions for the
+same plans to search.
 The DAgger fit (llc/teacher.py, `teacher_sampling`) labels the states its rollouts visit with it,
 as with the balance teacher.
 
@@ -51,7 +54,7 @@ import numpy as np
 from anyskill_cli.envs.base import fallen, termination_heights
 from anyskill_cli.geometry.rotations import axis_rotation, heading_angle
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc.config import SAMPLING_COSTS
+from anyskill_cli.llc.config import SAMPLING_COSTS, SAMPLING_JOINTS
 
 FALL_COST = 10.0  # a plan whose body falls pays its step's cost this many times over
 HEIGHT_WEIGHT = 4.0  # the pelvis height error counts this much on top of its share in the positions
@@ -69,6 +72,7 @@ class SamplingGains:
     centre: str = "carried"  # where each step's search starts: see SamplingTeacher
     rate: float = 0.3  # "frames": how far each best plan moves its frames' offsets toward it
     cost: str = "world"  # how a plan is scored: "world" (tracking_cost) or "pose" (pose_cost)
+    joints: str = "all"  # the joints a plan's offsets move: see offset_mask
 
 
 @dataclass
@@ -93,6 +97,15 @@ class Anchor:
     def apply(self, ids: np.ndarray, body_pos: np.ndarray) -> np.ndarray:
         """(k, 15, 3) clip body positions of envs `ids`, placed by their anchors."""
         return np.einsum("nij,nbj->nbi", self.rot[ids], body_pos) + self.shift[ids][:, None]
+
+
+def offset_mask(joints: str) -> np.ndarray:
+    """(28,) 1 on the joints a plan's offsets move, 0 elsewhere: "all"; "legs", the hips, knees and
+    ankles, where a standing body's balance is made; "lower", those and the abdomen."""
+    if joints not in SAMPLING_JOINTS:
+        raise ValueError(f"joints must be one of {', '.join(SAMPLING_JOINTS)}")
+    parts = {"all": ("",), "legs": ("hip", "knee", "ankle"), "lower": ("hip", "knee", "ankle", "abdomen")}[joints]
+    return np.array([any(p in name for p in parts) for name in spec.DOF_NAMES], dtype=np.float64)
 
 
 def tracking_cost(body_pos: np.ndarray, ref_pos: np.ndarray) -> np.ndarray:
@@ -152,6 +165,7 @@ class SamplingTeacher:
         self.plans = np.zeros((num_envs, gains.horizon, spec.NUM_DOFS))  # carried best plan per env
         self.table = np.zeros((num_rows, spec.NUM_DOFS))  # "frames": offsets per clip frame
         self.anchor = Anchor.identity(num_envs)
+        self.mask = offset_mask(gains.joints)
 
     def forget(self, ids: np.ndarray) -> None:
         """Envs that start a new window: no carried plan."""
@@ -204,7 +218,7 @@ class SamplingTeacher:
         sigma = g.sigma
         best, best_cost = centre, np.full(k, np.inf)
         for _ in range(g.iterations):
-            offsets = self.rng.standard_normal((k, s, 1, spec.NUM_DOFS)) * sigma
+            offsets = self.rng.standard_normal((k, s, 1, spec.NUM_DOFS)) * (sigma * self.mask)
             offsets[:, 0] = 0.0
             plans = centre[:, None] + offsets  # (k, s, H, 28)
             cost = self._rollouts(k, qpos, qvel, plans, refs, (policy, np.repeat(ids, s)) if closed else None).reshape(k, s)
