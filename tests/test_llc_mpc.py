@@ -277,6 +277,47 @@ def test_the_joint_mask_names_the_legs_and_plans_move_no_other_joint(bundled_lib
         t.close()
 
 
+class _FixedDraws:
+    """An rng whose normal draws are the given array (the same on every call)."""
+
+    def __init__(self, draws):
+        self.draws = draws
+
+    def standard_normal(self, shape):
+        return np.broadcast_to(self.draws, shape).copy()
+
+
+def test_picking_the_mean_labels_the_mean_of_the_last_rounds_best_quarter(monkeypatch, bundled_library):
+    """pick "mean": with 8 plans a round (plan 0 the centre) and costs that rank plans 3 and 5 first,
+    the label is the clip's targets plus the mean of those two plans' offsets, and that mean is the
+    carried plan; pick "best" labels plan 3 alone."""
+    lib, k = _walk(bundled_library)
+    cfg = EnvConfig(num_envs=1, num_threads=1)
+    q, v = qpos_qvel_from_state(lib.state(np.full(1, k), np.zeros(1)))
+
+    def ahead(ids, h):
+        s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
+        return s.dof_pos, s.body_pos
+
+    draws = np.linspace(-1.0, 1.0, 8)[None, :, None, None] * np.ones(spec.NUM_DOFS)  # plan j's offset: draws[j] * 0.1
+    cost = np.array([5.0, 4.0, 3.0, 0.5, 2.0, 1.0, 6.0, 7.0])
+    clip = ahead(np.arange(1), 0)[0]
+    labels = {}
+    for pick in ("best", "mean"):
+        gains = mpc.SamplingGains(samples=8, horizon=3, sigma=0.1, iterations=1, pick=pick)
+        t = mpc.SamplingTeacher(cfg, 1, gains, _FixedDraws(draws))
+        monkeypatch.setattr(t, "_rollouts", lambda *a, **kw: cost.copy())
+        try:
+            labels[pick] = t.targets(np.arange(1), q, v, ahead)
+            np.testing.assert_allclose(t.plans[0, 0], labels[pick][0] - clip[0], atol=1e-12)
+        finally:
+            t.close()
+    offset = draws[0, :, 0, 0] * 0.1
+    np.testing.assert_allclose(labels["best"], np.clip(clip + offset[3], spec.DOF_LOWER, spec.DOF_UPPER), atol=1e-12)
+    mean = np.clip(clip + (offset[3] + offset[5]) / 2, spec.DOF_LOWER, spec.DOF_UPPER)
+    np.testing.assert_allclose(labels["mean"], mean, atol=1e-12)
+
+
 def test_with_feedback_the_controller_runs_in_every_plan_and_the_label_is_its_action_plus_the_best_offset(bundled_library):
     """centre "feedback": the policy is asked for every plan's body at every step (its env's id with it),
     the plans' offsets go on its targets; with no spread the label is the controller's own targets,

@@ -27,6 +27,7 @@ TEACHER_REDRAWS = ("jump", "restart")
 SAMPLING_CENTRES = ("carried", "frames", "policy", "feedback", "balance")
 SAMPLING_COSTS = ("world", "pose")  # llc/mpc.py's plan costs
 SAMPLING_JOINTS = ("all", "lower", "legs")  # llc/mpc.py: the joints a plan's offsets move
+SAMPLING_PICKS = ("best", "mean")  # llc/mpc.py: which plan a step applies and labels
 TRACK_MODES = ("nearest", "timed")
 
 
@@ -103,6 +104,9 @@ class TrainLLCConfig:
     teacher_sampling_joints: str = field("all", "teacher_sampling: the joints a plan's offsets move: 'all', 'legs' "
                                                 "(hips, knees, ankles), or 'lower' (those and the abdomen); the "
                                                 "others follow the clip or the law under the plans")
+    teacher_sampling_pick: str = field("best", "teacher_sampling: the plan each step applies and labels: 'best', "
+                                               "the lowest-cost plan simulated; 'mean', the mean of the last "
+                                               "round's best quarter (a label less at the mercy of one lucky draw)")
     teacher_sampling_rate: float = field(0.3, "teacher_sampling_centre 'frames': how far each best plan moves the "
                                               "offsets of the frames it covers toward it")
     teacher_keep_best: bool = field(False, "actor_init 'teacher': after each round's fit, roll the actor out from standing "
@@ -231,6 +235,8 @@ class TrainLLCConfig:
         need(self.teacher_sampling_cost in SAMPLING_COSTS, f"teacher_sampling_cost must be one of {', '.join(SAMPLING_COSTS)}")
         need(self.teacher_sampling_joints in SAMPLING_JOINTS,
              f"teacher_sampling_joints must be one of {', '.join(SAMPLING_JOINTS)}")
+        need(self.teacher_sampling_pick in SAMPLING_PICKS,
+             f"teacher_sampling_pick must be one of {', '.join(SAMPLING_PICKS)}")
         need(0 < self.teacher_sampling_rate <= 1, "teacher_sampling_rate must be in (0, 1]")
         need(self.teacher_samples >= 2 and self.teacher_horizon >= 1 and self.teacher_iterations >= 1 and self.teacher_sigma >= 0,
              "teacher_samples >= 2, teacher_horizon >= 1, teacher_iterations >= 1 and teacher_sigma >= 0")

@@ -10,8 +10,9 @@ simulates all plans, and scores them by how close their bodies stayed to the cli
 body positions in the world; "pose", the pose seen from the pelvis in its heading frame, the
 pelvis's horizontal velocity and the heading; either with the pelvis height 4x on top and a fall
 10x). With `iterations` > 1 it samples again around the mean of the best quarter, at half the
-spread. It applies the first step of the best plan and keeps that plan as the next step's plan 0
-(`centre = "carried"`). With `centre = "frames"` the search starts instead from a table of offsets
+spread. It applies the first step of the best plan (with `pick = "mean"`, of the mean of the last
+round's best quarter: an average of good plans, less at the mercy of one lucky draw) and keeps that
+plan as the next step's plan 0 (`centre = "carried"`). With `centre = "frames"` the search starts instead from a table of offsets
 per clip frame that every body's best plans teach (each moves the frames it covers toward it by
 `rate`): the clip's own feedforward correction, learned while the fit runs, so that the label of a
 state depends on the state and the clip frame alone, not on a plan the controller cannot see.
@@ -54,7 +55,7 @@ import numpy as np
 from anyskill_cli.envs.base import fallen, termination_heights
 from anyskill_cli.geometry.rotations import axis_rotation, heading_angle
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc.config import SAMPLING_COSTS, SAMPLING_JOINTS
+from anyskill_cli.llc.config import SAMPLING_COSTS, SAMPLING_JOINTS, SAMPLING_PICKS
 
 FALL_COST = 10.0  # a plan whose body falls pays its step's cost this many times over
 HEIGHT_WEIGHT = 4.0  # the pelvis height error counts this much on top of its share in the positions
@@ -73,6 +74,7 @@ class SamplingGains:
     rate: float = 0.3  # "frames": how far each best plan moves its frames' offsets toward it
     cost: str = "world"  # how a plan is scored: "world" (tracking_cost) or "pose" (pose_cost)
     joints: str = "all"  # the joints a plan's offsets move: see offset_mask
+    pick: str = "best"  # the plan applied and labelled: "best" simulated, or "mean" of the last round's best quarter
 
 
 @dataclass
@@ -157,6 +159,8 @@ class SamplingTeacher:
                  capacity: int = 8, num_rows: int = 0):
         if gains.cost not in SAMPLING_COSTS:
             raise ValueError(f"cost must be one of {', '.join(SAMPLING_COSTS)}")
+        if gains.pick not in SAMPLING_PICKS:
+            raise ValueError(f"pick must be one of {', '.join(SAMPLING_PICKS)}")
         self.gains, self.rng, self.capacity, self.env_cfg = gains, rng, capacity, env_cfg
         self.substeps = env_cfg.substeps
         self._sims: dict[int, Any] = {}  # bodies per chunk -> a MuJoCo model of that many x samples
@@ -230,6 +234,8 @@ class SamplingTeacher:
             elite = order[:, : max(1, s // 4)]
             centre = plans[np.arange(k)[:, None], elite].mean(1)
             sigma = sigma * 0.5
+        if g.pick == "mean":
+            best = centre
         if by_frames:
             self._learn(rows, best)
         else:
