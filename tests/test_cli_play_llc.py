@@ -175,3 +175,45 @@ def test_windows_past_a_clips_end_hold_its_last_frame():
     table = DemoTable([torch.arange(10.0)[:, None]], torch.ones(1))
     w = table.windows(torch.tensor([0]), torch.tensor([12]), 5)[0, :, 0]
     assert w.tolist() == [8.0, 9.0, 9.0, 9.0, 9.0]
+
+
+def test_a_run_stopped_during_the_teacher_fit_resumes_after_its_last_round(bundled_library, tmp_path, capsys, monkeypatch):
+    """Ctrl-C in the second round's fit: the run folder holds its config and round 1's fit state (no
+    checkpoint), and says how to go on; `--resume` fits round 2 only and ends with the networks of
+    an unbroken run, bit for bit; the first checkpoint removes the fit state."""
+    import torch
+
+    from anyskill_cli.llc import teacher
+    from anyskill_cli.runs import checkpoint
+
+    common = ["--motions", str(bundled_library), "--config", str(REPO / "pipelines" / "llc_tiny.toml"),
+              "--set", "max_updates=1", "--set", "actor_init=teacher", "--set", "teacher_rounds=2",
+              "--set", "teacher_steps=6", "--set", "teacher_fit_steps=3", "--set", "progress=true"]
+    whole, split = tmp_path / "whole", tmp_path / "split"
+    assert cli.main(["train-llc", *common, "--out", str(whole)]) == 0
+    fit, calls = teacher.fit_actor, []
+
+    def stop_in_round_two(*a, **k):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return fit(*a, **k)
+
+    monkeypatch.setattr(teacher, "fit_actor", stop_in_round_two)
+    capsys.readouterr()
+    assert cli.main(["train-llc", *common, "--out", str(split)]) == 130
+    assert f"teacher round 1 of 2 is saved in {split}; continue with --resume {split}" in capsys.readouterr().err
+    assert (split / "config.json").is_file() and not (split / "checkpoints").exists()
+    assert torch.load(split / "teacher_fit.pt", weights_only=True)["rounds_done"] == 1
+    monkeypatch.setattr(teacher, "fit_actor", fit)
+    assert cli.main(["train-llc", "--resume", str(split)]) == 0
+    err = capsys.readouterr().err
+    assert "resuming the teacher fit after round 1 of 2" in err and "teacher round 1/2" not in err
+    assert not (split / "teacher_fit.pt").exists()
+    a, meta = checkpoint.load(whole, "llc")
+    b, meta_b = checkpoint.load(split, "llc")
+    for name, net in a["networks"].items():
+        for k, v in net.items():
+            assert torch.equal(v, b["networks"][name][k]), (name, k)
+    assert meta_b["counters"]["fit_steps"] == meta["counters"]["fit_steps"]
+    assert len((split / "command.txt").read_text().splitlines()) == 2

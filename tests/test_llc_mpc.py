@@ -318,6 +318,33 @@ def test_picking_the_mean_labels_the_mean_of_the_last_rounds_best_quarter(monkey
     np.testing.assert_allclose(labels["mean"], mean, atol=1e-12)
 
 
+def test_the_samplers_state_brings_back_its_draws_and_table(bundled_library):
+    """state_dict / load_state_dict: after loading a saved state the sampler draws the plans it drew
+    after saving it (same labels from the same state) and has the frame table it had."""
+    lib, k = _walk(bundled_library)
+    cfg = EnvConfig(num_envs=1, num_threads=1)
+    q, v = qpos_qvel_from_state(lib.state(np.full(1, k), np.zeros(1)))
+
+    def ahead(ids, h):
+        s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
+        return s.dof_pos, s.body_pos
+
+    t = mpc.SamplingTeacher(cfg, 1, mpc.SamplingGains(samples=8, horizon=5, sigma=0.15, iterations=2, cost="pose"),
+                            np.random.default_rng(0), num_rows=5)
+    try:
+        t.table[2] = 0.3
+        saved = t.state_dict()
+        first = t.targets(np.arange(1), q, v, ahead)
+        assert np.abs(first - ahead(np.arange(1), 0)[0]).max() > 1e-3  # a drawn plan won, not plan 0
+        t.forget(np.arange(1))
+        t.table[:] = 0.0
+        t.load_state_dict(saved)
+        assert t.table[2, 0] == 0.3 and t.table[1, 0] == 0.0
+        np.testing.assert_array_equal(t.targets(np.arange(1), q, v, ahead), first)
+    finally:
+        t.close()
+
+
 def test_with_feedback_the_controller_runs_in_every_plan_and_the_label_is_its_action_plus_the_best_offset(bundled_library):
     """centre "feedback": the policy is asked for every plan's body at every step (its env's id with it),
     the plans' offsets go on its targets; with no spread the label is the controller's own targets,

@@ -455,3 +455,42 @@ def test_restarting_on_a_draw_puts_the_body_at_the_new_windows_reference_state(b
     else:
         assert sum(len(ids) for ids in later) < 6  # falls only: the bundled clips stand for 5 steps
 
+
+
+def test_a_fit_resumed_from_a_rounds_state_goes_on_as_the_unbroken_fit(bundled_library, tmp_path):
+    """distil's `save` gets a state after each round; a fresh trainer resumed from round 1's state
+    (written to disk and read with weights_only) fits rounds 2 and 3 to the weights of the unbroken
+    fit, bit for bit, keeps the same round and has its metrics; resumed from the last state it only chooses."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    falls = [4, 1, 3]
+
+    def fit(resume=None):
+        trainer, env = _toy_trainer(lib)
+        fit_env = make_mujoco_env(EnvConfig(num_envs=4, num_threads=1, terminate=False, init_ref_prob=0.0,
+                                            recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
+        states, rounds = [], []
+        try:
+            out = teacher.distil(trainer, fit_env, rounds=3, steps=10, fit_steps=20, lr=3e-3, gains=teacher.BalanceGains(),
+                                 batch=16, validate=lambda r: {"held": falls[r], "tracked": 0}, resume=resume,
+                                 save=states.append, progress=lambda r, f, m, n: rounds.append((r, n)))
+        finally:
+            env.close()
+            fit_env.close()
+        return weights(trainer), out, states, rounds
+
+    whole, metrics, states, rounds = fit()
+    assert [s["rounds_done"] for s in states] == [1, 2, 3] and rounds == [(0, 40), (1, 80), (2, 120)]
+    path = tmp_path / "fit.pt"
+    torch.save(states[0], path)
+    again, resumed, _, rounds = fit(torch.load(path, weights_only=True))
+    assert rounds == [(1, 80), (2, 120)]  # the labels of round 0 came back with the state
+    assert resumed["teacher/kept_round"] == metrics["teacher/kept_round"] == 1
+    assert resumed.keys() == metrics.keys()
+    for k in whole:
+        assert torch.equal(again[k], whole[k]), k
+    chosen, _, saved, rounds = fit(states[-1])
+    assert rounds == [] and saved == [] and all(torch.equal(chosen[k], whole[k]) for k in whole)

@@ -47,6 +47,7 @@ pose cost lets it lag.
 from __future__ import annotations
 
 import dataclasses
+import json
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -170,6 +171,17 @@ class SamplingTeacher:
         self.table = np.zeros((num_rows, spec.NUM_DOFS))  # "frames": offsets per clip frame
         self.anchor = Anchor.identity(num_envs)
         self.mask = offset_mask(gains.joints)
+
+    def state_dict(self) -> dict[str, Any]:
+        """What a resumed fit needs to go on as before (a round's start forgets every env's plan and
+        anchors it again): the random generator and the frame table."""
+        import torch
+
+        return {"rng": json.dumps(self.rng.bit_generator.state), "table": torch.from_numpy(self.table.copy())}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.rng.bit_generator.state = json.loads(state["rng"])
+        self.table[:] = state["table"].numpy()
 
     def forget(self, ids: np.ndarray) -> None:
         """Envs that start a new window: no carried plan."""

@@ -55,6 +55,7 @@ updates did not improve it, and the shipped controller is the fit alone.
 from __future__ import annotations
 
 import copy
+import json
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -359,12 +360,72 @@ def keep_round(rounds: list[tuple[int, float]], keep_motion: float) -> int:
     return min(ok, key=lambda i: (rounds[i][0], -i))
 
 
+class FitState:
+    """A DAgger fit's state between rounds, as plain tensors, lists and numbers (a checkpoint loads
+    it with weights_only): the rounds done, the labelled data so far, the actor, encoder,
+    normalisers and optimiser, the kept rounds' candidates, the metrics, and the fit's, the
+    trainer's, torch's and the sampler's random generators."""
+
+    @staticmethod
+    def capture(done: int, trainer: Any, opt: torch.optim.Optimizer, rng: np.random.Generator, sampler: Any,
+                data: dict[str, list], rounds_kept: list, metrics: dict[str, float]) -> dict[str, Any]:
+        def joined(part: list, stack: bool) -> Any:
+            if not part:
+                return None
+            if isinstance(part[0], torch.Tensor):
+                return torch.cat(part)
+            return torch.from_numpy(np.stack(part) if stack else np.concatenate(part))
+
+        return {
+            "rounds_done": done,
+            "data": {k: joined(v, k in ("amp", "frame", "run")) for k, v in data.items()},
+            **copy.deepcopy({  # not the live tensors: the fit goes on changing them
+                "networks": {"actor": trainer.actor.state_dict(), "encoder": trainer.encoder.state_dict()},
+                "normalizers": {"obs": trainer.obs_norm.state_dict(), "amp": trainer.amp_norm.state_dict()},
+                "optimizer": opt.state_dict()}),
+            "rounds_kept": [[f, m, a, e] for f, m, a, e in rounds_kept],
+            "metrics": dict(metrics),
+            "rng": {"fit": json.dumps(rng.bit_generator.state), "trainer": trainer.gen.get_state(),
+                    "torch": torch.get_rng_state()},
+            "sampler": None if sampler is None else sampler.state_dict(),
+        }
+
+    @staticmethod
+    def restore(state: dict[str, Any], trainer: Any, opt: torch.optim.Optimizer, rng: np.random.Generator,
+                sampler: Any, data: dict[str, list], rounds_kept: list, metrics: dict[str, float]) -> int:
+        """Load `state` into the fit's objects (the lists and dicts in place); returns the rounds done."""
+        for k, part in data.items():
+            v = state["data"][k]
+            if v is None:
+                continue
+            if k in ("clip", "end"):
+                part.append(v)
+            elif k in ("amp", "frame", "run"):
+                part.extend(v.numpy())
+            else:
+                part.append(v.numpy())
+        trainer.actor.load_state_dict(state["networks"]["actor"])
+        trainer.encoder.load_state_dict(state["networks"]["encoder"])
+        trainer.obs_norm.load_state_dict(state["normalizers"]["obs"])
+        trainer.amp_norm.load_state_dict(state["normalizers"]["amp"])
+        opt.load_state_dict(state["optimizer"])
+        rounds_kept.extend((int(f), float(m), a, e) for f, m, a, e in state["rounds_kept"])
+        metrics.update(state["metrics"])
+        rng.bit_generator.state = json.loads(state["rng"]["fit"])
+        trainer.gen.set_state(state["rng"]["trainer"])
+        torch.set_rng_state(state["rng"]["torch"])
+        if sampler is not None and state["sampler"] is not None:
+            sampler.load_state_dict(state["sampler"])
+        return int(state["rounds_done"])
+
+
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
            continue_prob: float = 0.0, mix: float = 0.0, align_coef: float = 0.0, progress: Any = None,
            validate: Callable[[int], dict[str, float]] | None = None, keep_motion: float = 0.0, sampler: Any = None,
            sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None,
-           windows: Windows | None = None, redraw: str = "jump") -> dict[str, float]:
+           windows: Windows | None = None, redraw: str = "jump", resume: dict | None = None,
+           save: Callable[[dict], None] | None = None) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. In round r >= 1 the actor acts, each env at each step taking the
@@ -380,8 +441,12 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the
     envs draw, and go on along, only those windows (`balanced_windows`). An env that draws a new
     window rather than going on switches latents where it stands (`redraw` 'jump'), or starts at
-    the new window's reference state, as after a fall ('restart'). Returns the fit's
-    metrics (also logged with the first update)."""
+    the new window's reference state, as after a fall ('restart'). With `save`, the fit's state
+    after each round (`FitState`: the labels so far, the networks, the optimiser and every random
+    generator) is handed to it; `resume`, such a state, goes on from the round after it as the
+    unbroken fit does (each round starts every env afresh), and a state of every round goes
+    straight to choosing the kept round. Returns the fit's metrics
+    (also logged with the first update)."""
     lib, n = env.motion_lib, env.num_envs
     rng = np.random.default_rng(trainer.cfg.seed + 2)
     src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold, windows)
@@ -411,8 +476,13 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         """The balance teacher's PD targets at simulator states (the sampler's centre "balance")."""
         return teacher_targets(ref_dof, st, ref_pos[:, 0, 2], gains)
 
+    data = {"obs": obs_all, "clip": clip_all, "end": end_all, "act": act_all, "amp": amp_all, "frame": frame_all,
+            "run": run_all}
+    first = 0
+    if resume is not None:
+        first = FitState.restore(resume, trainer, opt, rng, sampler, data, rounds_kept, metrics)
     env.reset()
-    for r in range(rounds):
+    for r in range(first, rounds):
         src.draw(all_ids)
         env.set_states(all_ids, *src.start_states(all_ids))
         started(all_ids)
@@ -506,6 +576,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             falls_in_all = int(sum(v for kind, v in val.items() if kind != "motion"))
             rounds_kept.append((falls_in_all, float(val.get("motion", np.nan)),
                                 copy.deepcopy(trainer.actor.state_dict()), copy.deepcopy(trainer.encoder.state_dict())))
+        if save is not None:
+            save(FitState.capture(r + 1, trainer, opt, rng, sampler, data, rounds_kept, metrics))
     if rounds_kept:
         kept = keep_round([(f, m) for f, m, _, _ in rounds_kept], keep_motion)
         metrics["teacher/kept_round"] = kept

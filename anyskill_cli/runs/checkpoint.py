@@ -96,7 +96,7 @@ def restore_env(env: Any, state: dict[str, Any]) -> bool:
     return False
 
 
-def _atomic(path: Path, write) -> None:
+def atomic_write(path: Path, write) -> None:
     tmp = path.with_name(path.name + ".tmp")
     write(tmp)
     os.replace(tmp, path)
@@ -108,8 +108,8 @@ def save(path: str | Path, tensors: dict[str, Any], meta: dict[str, Any], kind: 
     p = Path(path).with_suffix(".pt")
     p.parent.mkdir(parents=True, exist_ok=True)
     payload = dict(tensors, schema=schema)
-    _atomic(p, lambda t: torch.save(payload, t))
-    _atomic(p.with_suffix(".json"), lambda t: t.write_text(json.dumps(dict(meta, schema=schema), indent=2)))
+    atomic_write(p, lambda t: torch.save(payload, t))
+    atomic_write(p.with_suffix(".json"), lambda t: t.write_text(json.dumps(dict(meta, schema=schema), indent=2)))
     return p
 
 

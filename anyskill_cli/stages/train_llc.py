@@ -32,6 +32,15 @@ FIXED_ON_RESUME = ("latent_dim", "enc_hidden", "style_hidden", "style_dim", "act
                    "disc_hidden", "num_envs", "demo_buffer_size", "replay_buffer_size")
 
 
+FIT_STATE = "teacher_fit.pt"  # in the run directory while the teacher fit runs: its state after the last round
+
+
+def fit_in_progress(run: str | Path) -> bool:
+    """A run directory stopped during the teacher fit: its config and fit state, no checkpoint yet."""
+    p = Path(run)
+    return (p / FIT_STATE).is_file() and (p / "config.json").is_file() and not (p / "checkpoints" / "latest.pt").is_file()
+
+
 def build_config(config: str | None = None, overrides: dict[str, Any] | None = None,
                  resume: str = "") -> TrainLLCConfig:
     """The resolved config: defaults < `config` TOML < overrides, or with `resume` the run's saved
@@ -40,6 +49,13 @@ def build_config(config: str | None = None, overrides: dict[str, Any] | None = N
     from anyskill_cli.runs.checkpoint import resolve
 
     overrides = dict(overrides or {})
+    if resume and fit_in_progress(resume):  # stopped during the teacher fit: its saved config
+        if config:
+            raise AnyskillError("--resume uses the run's saved config; change settings with --set instead of --config")
+        saved = config_to_dict(TrainLLCConfig.from_saved(json.loads((Path(resume) / "config.json").read_text())))
+        cfg = load_config(TrainLLCConfig, None, {**saved, **overrides, "resume": resume})
+        refuse_shape_changes(cfg, saved, FIXED_ON_RESUME)
+        return cfg
     if resume:
         meta = resolve(resume, "llc").with_suffix(".json")
         if not meta.is_file():
@@ -180,11 +196,29 @@ def _report_reach(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: Any,
           f"too (teacher_sampling = 'auto' gives such clips to the sampling teacher)", file=sys.stderr)
 
 
-def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
+def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any, run_dir: Path, prepare: Any,
+                    resuming: bool = False) -> None:
     """actor_init 'teacher': DAgger on the balance teacher (llc/teacher.py) in a second,
-    non-terminating env over the same library, before the first update."""
+    non-terminating env over the same library, before the first update. After each round the fit's
+    state goes to `run_dir`/FIT_STATE (`prepare()` makes the run directory first), from which a
+    `resuming` run goes on; the first checkpoint removes it."""
     from anyskill_cli.llc import teacher
     from anyskill_cli.llc.setup import make_llc_env
+    from anyskill_cli.runs.checkpoint import atomic_write
+
+    state_path = run_dir / FIT_STATE
+    resume = torch.load(state_path, map_location="cpu", weights_only=True) if resuming and state_path.is_file() else None
+    before = float(resume.get("seconds", 0.0)) if resume is not None else 0.0
+    if resume is not None and cfg.progress:
+        print(f"train-llc: resuming the teacher fit after round {resume['rounds_done']} of {cfg.teacher_rounds}",
+              file=sys.stderr)
+    done = [0 if resume is None else int(resume["rounds_done"])]
+
+    def save(state: dict) -> None:
+        prepare()
+        state["seconds"] = before + time.perf_counter() - t0
+        atomic_write(state_path, lambda t: torch.save(state, t))
+        done[0] = int(state["rounds_done"])
 
     lib = getattr(env, "motion_lib", None)
     if lib is None:
@@ -218,7 +252,12 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
                              validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None,
                              keep_motion=cfg.teacher_keep_motion,
                              sampler=sampler, sampled_clips=sampled, tick=None if bar is None else bar.update,
-                             windows=windows, redraw=cfg.teacher_redraw)
+                             windows=windows, redraw=cfg.teacher_redraw, resume=resume, save=save)
+    except KeyboardInterrupt:
+        if done[0]:
+            saved = f"round 1 of {cfg.teacher_rounds} is" if done[0] == 1 else f"rounds 1-{done[0]} of {cfg.teacher_rounds} are"
+            print(f"train-llc: teacher {saved} saved in {run_dir}; continue with --resume {run_dir}", file=sys.stderr)
+        raise
     finally:
         if bar is not None:
             bar.close()
@@ -230,7 +269,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any) -> None:
         if cfg.progress:
             print(f"train-llc: kept the actor of teacher round {int(fit['teacher/kept_round']) + 1}", file=sys.stderr)
     # recorded beside the updates' counters (checkpoints, the exported controller's model card)
-    trainer.counters["fit_seconds"] = time.perf_counter() - t0
+    trainer.counters["fit_seconds"] = before + time.perf_counter() - t0
     trainer.counters["fit_steps"] = cfg.teacher_rounds * cfg.teacher_steps * fit_env.num_envs
 
 
@@ -248,10 +287,29 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
     torch.set_flush_denormal(True)  # denormal floats slow CPU matmuls by orders of magnitude
     device = cfg.resolved_device()  # before any work: 'cuda' without a GPU is a one-line error
     resume_state, resume_dir = None, None
-    if cfg.resume:
+    if cfg.resume and fit_in_progress(cfg.resume):
+        resume_dir = Path(cfg.resume)
+    elif cfg.resume:
         resume_state, _ = checkpoint.load(cfg.resume, "llc")
         resume_dir = checkpoint.resolve(cfg.resume, "llc").parent.parent
     run_dir = rundir.plan(cfg.out, resume_dir, cfg.overwrite, "runs/train_llc")
+    if resume_dir is not None and run_dir.resolve() != resume_dir.resolve() and fit_in_progress(resume_dir):
+        raise AnyskillError(f"--resume {cfg.resume}: the run stopped during its teacher fit and goes on in its own "
+                            "folder; leave out --out")
+    made = [resume_dir is not None and run_dir.resolve() == resume_dir.resolve()]  # the folder exists already
+
+    def prepare() -> None:  # the run folder and its files, once (before the fit's first state or the loop)
+        if made[0] is None:
+            return
+        rundir.create(run_dir, cfg.overwrite, made[0])
+        rundir.write_run_files(run_dir, config_to_dict(cfg), argv, cfg.seed)
+        made[0] = None
+
+    def save(name: str, full: bool) -> Path:
+        path = save_checkpoint(trainer, run_dir, name, full)
+        (run_dir / FIT_STATE).unlink(missing_ok=True)  # the checkpoint holds the fitted networks now
+        return path
+
     if env is None or table is None:
         from anyskill_cli.motion.library import MotionLibrary
 
@@ -268,18 +326,16 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
                 print(f"train-llc: imitation init, {cfg.imitate_steps} steps: action MSE {fit['imitate/mse_first']:.4f} "
                       f"-> {fit['imitate/mse_last']:.4f}", file=sys.stderr)
         if cfg.actor_init == "teacher" and resume_state is None:
-            _fit_to_teacher(cfg, trainer, env)
+            _fit_to_teacher(cfg, trainer, env, run_dir, prepare, resuming=resume_dir is not None)
         exact = True
         if resume_state is not None:
             exact = trainer.load_state_dict(resume_state)
             if not exact:
                 print("train-llc: this env cannot save its state; resuming from freshly reset envs "
                       "(not bit-for-bit)", file=sys.stderr)
-        rundir.create(run_dir, cfg.overwrite, resume_dir is not None and run_dir.resolve() == resume_dir.resolve())
-        rundir.write_run_files(run_dir, config_to_dict(cfg), argv, cfg.seed)
+        prepare()
         outcome = train_loop(
-            "train-llc", trainer, run_dir, LoopSettings.from_config(cfg),
-            lambda name, full: save_checkpoint(trainer, run_dir, name, full), panels(cfg),
+            "train-llc", trainer, run_dir, LoopSettings.from_config(cfg), save, panels(cfg),
             lambda m: f"upd {trainer.counters['update']} r {m.get('reward/disc', 0):.2f} "
                       f"len {m.get('episode/running_length', 0):.0f}")
     finally:
