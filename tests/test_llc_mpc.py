@@ -72,6 +72,19 @@ def _walk(bundled_library):
     return lib, list(lib.names).index("walk")
 
 
+def _walk_start(bundled_library, n: int):
+    """The walk, an env config of n envs, n bodies' (qpos, qvel) at its first frame, and `ahead(ids,
+    h)`: the walk's (dof_pos, body_pos) h + 1 steps past that frame for each of `ids`."""
+    lib, k = _walk(bundled_library)
+    q, v = qpos_qvel_from_state(lib.state(np.full(n, k), np.zeros(n)))
+
+    def ahead(ids, h):
+        s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
+        return s.dof_pos, s.body_pos
+
+    return lib, k, EnvConfig(num_envs=n, num_threads=1), q, v, ahead
+
+
 def test_with_no_spread_the_teacher_plays_the_clips_targets_and_carries_its_plan(bundled_library):
     lib, k = _walk(bundled_library)
     cfg = EnvConfig(num_envs=2, num_threads=1)
@@ -210,13 +223,7 @@ def test_centred_on_the_policy_the_label_is_the_controllers_own_targets_unless_a
     """centre "policy": with no spread every plan is the controller's own offset from the clip, held,
     so the label is its own targets (in range); without them (a round the teacher drives) the search
     starts from the carried plan; with a spread, the label's plan scores no worse than its own."""
-    lib, k = _walk(bundled_library)
-    cfg = EnvConfig(num_envs=2, num_threads=1)
-    q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.zeros(2)))
-
-    def ahead(ids, h):
-        s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
-        return s.dof_pos, s.body_pos
+    lib, k, cfg, q, v, ahead = _walk_start(bundled_library, 2)
 
     clip = ahead(np.arange(2), 0)[0]
     own = clip + np.random.default_rng(1).normal(0.0, 0.1, clip.shape)
@@ -257,13 +264,7 @@ def test_the_joint_mask_names_the_legs_and_plans_move_no_other_joint(bundled_lib
     assert lower[spec.DOF_NAMES.index("abdomen_x")] == 1 and lower[spec.DOF_NAMES.index("right_elbow_y")] == 0
     with pytest.raises(ValueError, match="joints must be one of all, lower, legs"):
         mpc.offset_mask("arms")
-    lib, k = _walk(bundled_library)
-    cfg = EnvConfig(num_envs=2, num_threads=1)
-    q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.zeros(2)))
-
-    def ahead(ids, h):
-        s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
-        return s.dof_pos, s.body_pos
+    lib, k, cfg, q, v, ahead = _walk_start(bundled_library, 2)
 
     gains = mpc.SamplingGains(samples=8, horizon=5, sigma=0.15, iterations=2, cost="pose", joints="legs")
     t = mpc.SamplingTeacher(cfg, 2, gains, np.random.default_rng(0))
@@ -291,13 +292,7 @@ def test_picking_the_mean_labels_the_mean_of_the_last_rounds_best_quarter(monkey
     """pick "mean": with 8 plans a round (plan 0 the centre) and costs that rank plans 3 and 5 first,
     the label is the clip's targets plus the mean of those two plans' offsets, and that mean is the
     carried plan; pick "best" labels plan 3 alone."""
-    lib, k = _walk(bundled_library)
-    cfg = EnvConfig(num_envs=1, num_threads=1)
-    q, v = qpos_qvel_from_state(lib.state(np.full(1, k), np.zeros(1)))
-
-    def ahead(ids, h):
-        s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
-        return s.dof_pos, s.body_pos
+    lib, k, cfg, q, v, ahead = _walk_start(bundled_library, 1)
 
     draws = np.linspace(-1.0, 1.0, 8)[None, :, None, None] * np.ones(spec.NUM_DOFS)  # plan j's offset: draws[j] * 0.1
     cost = np.array([5.0, 4.0, 3.0, 0.5, 2.0, 1.0, 6.0, 7.0])
@@ -321,13 +316,7 @@ def test_picking_the_mean_labels_the_mean_of_the_last_rounds_best_quarter(monkey
 def test_the_samplers_state_brings_back_its_draws_and_table(bundled_library):
     """state_dict / load_state_dict: after loading a saved state the sampler draws the plans it drew
     after saving it (same labels from the same state) and has the frame table it had."""
-    lib, k = _walk(bundled_library)
-    cfg = EnvConfig(num_envs=1, num_threads=1)
-    q, v = qpos_qvel_from_state(lib.state(np.full(1, k), np.zeros(1)))
-
-    def ahead(ids, h):
-        s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
-        return s.dof_pos, s.body_pos
+    lib, k, cfg, q, v, ahead = _walk_start(bundled_library, 1)
 
     t = mpc.SamplingTeacher(cfg, 1, mpc.SamplingGains(samples=8, horizon=5, sigma=0.15, iterations=2, cost="pose"),
                             np.random.default_rng(0), num_rows=5)
