@@ -49,24 +49,20 @@ def build_config(config: str | None = None, overrides: dict[str, Any] | None = N
     from anyskill_cli.runs.checkpoint import resolve
 
     overrides = dict(overrides or {})
-    if resume and fit_in_progress(resume):  # stopped during the teacher fit: its saved config
-        if config:
-            raise AnyskillError("--resume uses the run's saved config; change settings with --set instead of --config")
-        saved = config_to_dict(TrainLLCConfig.from_saved(json.loads((Path(resume) / "config.json").read_text())))
-        cfg = load_config(TrainLLCConfig, None, {**saved, **overrides, "resume": resume})
-        refuse_shape_changes(cfg, saved, FIXED_ON_RESUME)
-        return cfg
     if resume:
-        meta = resolve(resume, "llc").with_suffix(".json")
-        if not meta.is_file():
-            raise AnyskillError(f"--resume {resume}: {meta} is missing; pass a train-llc run directory")
+        if fit_in_progress(resume):  # stopped during the teacher fit: the config it saved first
+            record = {"config": json.loads((Path(resume) / "config.json").read_text())}
+        else:
+            meta = resolve(resume, "llc").with_suffix(".json")
+            if not meta.is_file():
+                raise AnyskillError(f"--resume {resume}: {meta} is missing; pass a train-llc run directory")
+            record = json.loads(meta.read_text())
+            if record.get("kind") != "resumable":
+                raise AnyskillError(f"--resume {resume}: {meta.with_suffix('.pt').name} is a policy snapshot or an "
+                                    "exported controller (no optimiser, buffers or critic); pass the run directory "
+                                    "(its checkpoints/latest.pt) to continue training")
         if config:
             raise AnyskillError("--resume uses the run's saved config; change settings with --set instead of --config")
-        record = json.loads(meta.read_text())
-        if record.get("kind") != "resumable":
-            raise AnyskillError(f"--resume {resume}: {meta.with_suffix('.pt').name} is a policy snapshot or an exported "
-                                "controller (no optimiser, buffers or critic); pass the run directory (its "
-                                "checkpoints/latest.pt) to continue training")
         saved = config_to_dict(TrainLLCConfig.from_saved(record["config"]))
         cfg = load_config(TrainLLCConfig, None, {**saved, **overrides, "resume": resume})
         refuse_shape_changes(cfg, saved, FIXED_ON_RESUME)
@@ -245,7 +241,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any, run_dir: Pa
             if sampled.any() and cfg.progress:
                 from anyskill_cli.progress import Progress
 
-                bar = Progress(cfg.teacher_rounds * cfg.teacher_steps, "teacher fit", unit="step")
+                bar = Progress((cfg.teacher_rounds - done[0]) * cfg.teacher_steps, "teacher fit", unit="step")
         fit = teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
                              gains, hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
                              continue_prob=cfg.teacher_continue_prob, mix=cfg.teacher_mix, align_coef=cfg.teacher_align_coef, progress=report,
