@@ -42,6 +42,10 @@ of 20 starts within 3 s, 16 plans fell from 5 of 40 starts scored by the world p
 by the pose (`cost = "pose"`), and kept the pose closer (0.14 m mean error against 0.18 m): the
 world cost chases where the clip is, which a body that lags cannot reach within the horizon; the
 pose cost lets it lag.
+Fitted with the balance law under the plans on the four bundled standing clips and CMU 02_10 (one
+seed), labelling the mean of the best quarter (`pick = "mean"`) left 5 held and 10 tracked of 40
+rollouts fallen in 10 s against 11 and 13 with the best plan, with retrieval 0.83 against 0.94
+(docs/results/2026-12-23, session 27).
 """
 
 from __future__ import annotations
