@@ -205,6 +205,9 @@ def test_a_run_stopped_during_the_teacher_fit_resumes_after_its_last_round(bundl
     assert f"teacher round 1 of 2 is saved in {split}; continue with --resume {split}" in capsys.readouterr().err
     assert (split / "config.json").is_file() and not (split / "checkpoints").exists()
     assert torch.load(split / "teacher_fit.pt", weights_only=True)["rounds_done"] == 1
+    assert cli.main(["play-llc", str(split), "--out", str(tmp_path / "play"), "--no-video"]) == 2
+    assert f"stopped during its teacher fit, before the first checkpoint; continue it with `anyskill train-llc --resume {split}`" \
+        in capsys.readouterr().err
     monkeypatch.setattr(teacher, "fit_actor", fit)
     assert cli.main(["train-llc", "--resume", str(split)]) == 0
     err = capsys.readouterr().err

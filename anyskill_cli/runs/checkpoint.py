@@ -113,6 +113,9 @@ def save(path: str | Path, tensors: dict[str, Any], meta: dict[str, Any], kind: 
     return p
 
 
+FIT_STATE = "teacher_fit.pt"  # train-llc's teacher fit after its last round: a run stopped before its first checkpoint
+
+
 def resolve(path: str | Path, kind: str = "llc") -> Path:
     """A run directory, its checkpoints/ folder or a .pt/.json file -> the checkpoint's .pt path."""
     maker = KINDS[kind][1]
@@ -121,6 +124,9 @@ def resolve(path: str | Path, kind: str = "llc") -> Path:
         for cand in (p / "checkpoints" / "latest.pt", p / "latest.pt"):
             if cand.is_file():
                 return cand
+        if (p / FIT_STATE).is_file():
+            raise AnyskillError(f"{p}: stopped during its teacher fit, before the first checkpoint; continue it with "
+                                f"`anyskill train-llc --resume {p}`")
         raise AnyskillError(f"{p}: no checkpoint found (expected checkpoints/latest.pt); pass a run directory "
                             f"made by `{maker}`")
     if p.suffix == ".json":

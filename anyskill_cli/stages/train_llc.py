@@ -22,6 +22,7 @@ from anyskill_cli.llc.buffers import DemoTable
 from anyskill_cli.llc.config import TrainLLCConfig
 from anyskill_cli.llc.fit import imitate
 from anyskill_cli.llc.trainer import Trainer, panels
+from anyskill_cli.runs.checkpoint import FIT_STATE
 from anyskill_cli.runs.loop import LoopSettings, TrainResult, train_loop
 
 SUMMARY_KEYS = ("reward/disc", "episode/length", "episode/fall_rate", "disc/acc_demo", "disc/acc_agent", "time/steps_per_s")
@@ -30,9 +31,6 @@ SUMMARY_KEYS = ("reward/disc", "episode/length", "episode/fall_rate", "disc/acc_
 # Settings that fix the shapes of what a checkpoint holds; `--resume` refuses a change to them.
 FIXED_ON_RESUME = ("latent_dim", "enc_hidden", "style_hidden", "style_dim", "actor_hidden", "critic_hidden",
                    "disc_hidden", "num_envs", "demo_buffer_size", "replay_buffer_size")
-
-
-FIT_STATE = "teacher_fit.pt"  # in the run directory while the teacher fit runs: its state after the last round
 
 
 def fit_in_progress(run: str | Path) -> bool:
