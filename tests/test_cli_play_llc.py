@@ -208,6 +208,9 @@ def test_a_run_stopped_during_the_teacher_fit_resumes_after_its_last_round(bundl
     assert cli.main(["play-llc", str(split), "--out", str(tmp_path / "play"), "--no-video"]) == 2
     assert f"stopped during its teacher fit, before the first checkpoint; continue it with `anyskill train-llc --resume {split}`" \
         in capsys.readouterr().err
+    assert cli.main(["train-llc", "--resume", str(split), "--out", str(tmp_path / "elsewhere")]) == 2
+    assert "goes on in its own folder; leave out --out" in capsys.readouterr().err
+    assert not (tmp_path / "elsewhere").exists()
     monkeypatch.setattr(teacher, "fit_actor", fit)
     assert cli.main(["train-llc", "--resume", str(split)]) == 0
     err = capsys.readouterr().err

@@ -281,23 +281,24 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
     torch.set_flush_denormal(True)  # denormal floats slow CPU matmuls by orders of magnitude
     device = cfg.resolved_device()  # before any work: 'cuda' without a GPU is a one-line error
     resume_state, resume_dir = None, None
-    if cfg.resume and fit_in_progress(cfg.resume):
+    fit_resume = bool(cfg.resume) and fit_in_progress(cfg.resume)  # stopped during the teacher fit
+    if fit_resume:
         resume_dir = Path(cfg.resume)
     elif cfg.resume:
         resume_state, _ = checkpoint.load(cfg.resume, "llc")
         resume_dir = checkpoint.resolve(cfg.resume, "llc").parent.parent
     run_dir = rundir.plan(cfg.out, resume_dir, cfg.overwrite, "runs/train_llc")
-    if resume_dir is not None and run_dir.resolve() != resume_dir.resolve() and fit_in_progress(resume_dir):
+    resuming_here = resume_dir is not None and run_dir.resolve() == resume_dir.resolve()
+    if fit_resume and not resuming_here:
         raise AnyskillError(f"--resume {cfg.resume}: the run stopped during its teacher fit and goes on in its own "
                             "folder; leave out --out")
-    made = [resume_dir is not None and run_dir.resolve() == resume_dir.resolve()]  # the folder exists already
+    prepared: list[bool] = []
 
     def prepare() -> None:  # the run folder and its files, once (before the fit's first state or the loop)
-        if made[0] is None:
-            return
-        rundir.create(run_dir, cfg.overwrite, made[0])
-        rundir.write_run_files(run_dir, config_to_dict(cfg), argv, cfg.seed)
-        made[0] = None
+        if not prepared:
+            rundir.create(run_dir, cfg.overwrite, resuming_here)
+            rundir.write_run_files(run_dir, config_to_dict(cfg), argv, cfg.seed)
+            prepared.append(True)
 
     def save(name: str, full: bool) -> Path:
         path = save_checkpoint(trainer, run_dir, name, full)
@@ -320,7 +321,7 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
                 print(f"train-llc: imitation init, {cfg.imitate_steps} steps: action MSE {fit['imitate/mse_first']:.4f} "
                       f"-> {fit['imitate/mse_last']:.4f}", file=sys.stderr)
         if cfg.actor_init == "teacher" and resume_state is None:
-            _fit_to_teacher(cfg, trainer, env, run_dir, prepare, resuming=resume_dir is not None)
+            _fit_to_teacher(cfg, trainer, env, run_dir, prepare, resuming=fit_resume)
         exact = True
         if resume_state is not None:
             exact = trainer.load_state_dict(resume_state)
