@@ -153,6 +153,32 @@ def test_checkpoint_is_tensors_plus_json_and_rebuilds_a_policy(tmp_path):
     assert a.shape == (3, 28) and np.isfinite(a).all()
 
 
+def test_a_strided_encoder_reads_every_kth_frame_back_from_the_last(tmp_path):
+    _train(tmp_path / "run", 1, enc_frame_stride=3)
+    policy = FrozenLLC.load(tmp_path / "run")
+    assert policy.encoder.net[0].in_features == 20 * 125
+    w = np.random.default_rng(0).normal(size=(1, 60, 125)).astype(np.float32)
+    z = policy.encode(w)
+    for frame, read in ((59, True), (56, True), (2, True), (58, False), (1, False), (0, False)):
+        v = w.copy()
+        v[0, frame] += 1.0
+        assert torch.equal(policy.encode(v), z) != read, frame
+    # The trainer gathers only the frames read; the same latents as from whole windows.
+    table, clips, ends = _table(), torch.tensor([0, 1, 0]), torch.tensor([70, 39, 10])
+    whole = table.windows(clips, ends, 60)
+    assert torch.equal(table.windows(clips, ends, 60, stride=3), whole[:, 2::3])
+    assert torch.equal(policy.encoder(whole[:, 2::3]), policy.encoder(whole))
+    with pytest.raises(AnyskillError, match="enc_frame_stride must be 1-60"):
+        _train(tmp_path / "bad", 1, enc_frame_stride=0)
+
+
+def test_an_encoder_saved_before_the_stride_reads_all_60_frames():
+    from anyskill_cli.llc.networks import build
+
+    enc = build("encoder", {"amp_dim": 125, "frames": 60, "hidden": [8], "latent_dim": 4})  # no "stride" key
+    assert enc.net[0].in_features == 60 * 125 and enc.arch["stride"] == 1
+
+
 def test_bad_checkpoints_fail_with_a_clear_message(tmp_path):
     with pytest.raises(AnyskillError, match="no checkpoint"):
         checkpoint.resolve(tmp_path)

@@ -171,6 +171,8 @@ def test_followed_windows_pair_each_rollout_window_with_the_clip_window_it_follo
     k = int(torch.nonzero((fw.clips == 6) & (fw.ends == 100 + steps - 1))[0])
     w = fw.rollout_windows(torch.tensor([k]))[0]
     assert torch.equal(w, frames[steps - ENC_FRAMES:, 2])
+    # A strided encoder's frames only: every 3rd, back from the newest.
+    assert torch.equal(fw.rollout_windows(torch.tensor([k]), stride=3)[0], w[2::3])
 
 
 

@@ -112,7 +112,7 @@ def test_resume_config_merge_lives_in_the_stage(bundled_library, tmp_path):
     assert saved["num_envs"] == cfg.num_envs
     # A setting that fixes a saved shape cannot change on resume (it used to end in a state_dict
     # traceback); setting it to its saved value is fine.
-    for key, value in (("actor_hidden", [8]), ("num_envs", cfg.num_envs + 1)):
+    for key, value in (("actor_hidden", [8]), ("num_envs", cfg.num_envs + 1), ("enc_frame_stride", 3)):
         with pytest.raises(AnyskillError, match=f"--set {key}: a resumed run keeps the shapes"):
             build_config(None, {key: value}, resume=str(tmp_path / "r"))
     assert build_config(None, {"num_envs": cfg.num_envs}, resume=str(tmp_path / "r")).num_envs == cfg.num_envs

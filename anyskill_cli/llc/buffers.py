@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import torch
 
+from anyskill_cli.llc.networks import read_frames
+
 
 class DemoTable:
     """Per-clip motion frames at the control rate. `frames[k]`: (F_k, A) tensors; weights (K,)."""
@@ -32,18 +34,20 @@ class DemoTable:
     def amp_dim(self) -> int:
         return int(self.data.shape[1])
 
-    def windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int, data: torch.Tensor | None = None) -> torch.Tensor:
-        """Windows of k frames ending at frame `ends` of `clips`, oldest first: (B, k, A).
+    def windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int, data: torch.Tensor | None = None,
+                stride: int = 1) -> torch.Tensor:
+        """Windows of k frames ending at frame `ends` of `clips`, oldest first: (B, k, A); with
+        `stride` > 1 only the frames a strided encoder reads (`networks.read_frames`).
 
         `data`: frames to gather from instead of `self.data` (the same frames transformed, e.g.
         normalised once for many windows)."""
-        offs = torch.arange(-(k - 1), 1)
+        offs = torch.arange(-(k - 1), 1)[read_frames(k, stride)]
         idx = (ends[:, None] + offs[None, :]).clamp(min=0)
         idx = torch.minimum(idx, self.lengths[clips][:, None] - 1)
         rows = (self.starts[clips][:, None] + idx).reshape(-1)
         src = self.data if data is None else data
         # index_select copies whole rows: about 5x faster than advanced indexing with a 2-D index
-        return torch.index_select(src, 0, rows.to(src.device)).view(clips.shape[0], k, src.shape[1])
+        return torch.index_select(src, 0, rows.to(src.device)).view(clips.shape[0], offs.numel(), src.shape[1])
 
     def sample_clips(self, n: int, gen: torch.Generator) -> torch.Tensor:
         return torch.multinomial(self.weights, n, replacement=True, generator=gen)

@@ -53,6 +53,8 @@ class TrainLLCConfig:
     # networks
     latent_dim: int = field(64, "latent size (unit sphere S^{d-1})")
     enc_hidden: list[int] = field([1024, 1024, 512], "encoder hidden layers (60-frame window -> latent)")
+    enc_frame_stride: int = field(1, "the encoder reads every k-th frame of its 60-frame window, counted back "
+                                     "from the last (1: all; 3: 20 frames at 10 Hz, a third of its first layer's work)")
     style_hidden: list[int] = field([512, 256], "z-branch hidden layers of actor and discriminator")
     style_dim: int = field(64, "z-branch output (tanh style vector)")
     actor_hidden: list[int] = field([1024, 1024, 512], "actor hidden layers")
@@ -211,6 +213,8 @@ class TrainLLCConfig:
         need(self.actor_init in ACTOR_INITS, f"actor_init must be one of {', '.join(ACTOR_INITS)}, got {self.actor_init!r}")
         need(self.disc_loss in ("ternary", "binary"), f"disc_loss must be 'ternary' or 'binary', got {self.disc_loss!r}")
         need(self.num_envs >= 1 and self.horizon >= 1, "num_envs and horizon must be at least 1")
+        need(1 <= self.enc_frame_stride <= 60, f"enc_frame_stride must be 1-60 (frames of the encoder's window), "
+                                               f"got {self.enc_frame_stride}")
         need(self.max_updates >= 0, "max_updates must be >= 0")
         need(self.imitate_steps >= 0 and self.imitate_lr > 0, "imitate_steps >= 0 and imitate_lr > 0")
         need(self.teacher_rounds >= 1 and self.teacher_steps >= 1 and self.teacher_fit_steps >= 0,

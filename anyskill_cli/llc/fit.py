@@ -44,7 +44,7 @@ def fit_actor(trainer: Any, opt: torch.optim.Optimizer, obs_n: torch.Tensor, cli
         mse = (trainer.actor(obs_n[i.to(trainer.device)], z) - target[j.to(trainer.device)]).pow(2).mean()
         loss = mse + trainer.cfg.enc_uniform_coef * L.uniformity_loss(z)
         if aligned:
-            align = L.alignment_loss(trainer.encoder(followed.rollout_windows(k)), followed_z)
+            align = L.alignment_loss(trainer.encoder(followed.rollout_windows(k, trainer.encoder.stride)), followed_z)
             loss = loss + align_coef * align
             aligns.append(float(align.detach()))
         opt.zero_grad(set_to_none=True)

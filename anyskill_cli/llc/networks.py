@@ -1,7 +1,7 @@
 """Networks of the low-level controller (docs/method.md section 4). All ReLU MLPs.
 
 Shapes: B = batch, O = 223 observation, A = 125 motion ("AMP") frame, Z = 64 latent.
-    Encoder       (B, 60, A) normalised frames -> (B, Z) unit vectors
+    Encoder       (B, 60, A) normalised frames -> (B, Z) unit vectors (every `stride`-th frame read)
     Actor         (B, O) normalised obs, (B, Z) -> (B, 28) action means (fixed log-std)
     Critic        (B, O), (B, Z) -> (B,) normalised value
     Discriminator (B, 10, A) normalised frames, (B, Z) -> (B,) logit
@@ -31,15 +31,31 @@ def mlp(in_dim: int, hidden: list[int], out_dim: int | None) -> nn.Sequential:
     return nn.Sequential(*layers)
 
 
-class Encoder(nn.Module):
-    """Motion encoder E: a 60-frame window (flattened) -> a latent on the unit sphere."""
+def read_frames(frames: int, stride: int) -> slice:
+    """The frames of a `frames`-long window an encoder of `stride` reads: every stride-th, counted
+    back from the last (the newest frame is always read)."""
+    return slice((frames - 1) % stride, frames, stride)
 
-    def __init__(self, amp_dim: int, frames: int, hidden: list[int], latent_dim: int):
+
+class Encoder(nn.Module):
+    """Motion encoder E: a 60-frame window (flattened) -> a latent on the unit sphere.
+
+    `stride` > 1 reads every stride-th frame of the window, counted back from its last (3: 20
+    frames at 10 Hz), which divides the first layer's work, the largest in the controller's fit,
+    by the stride. `forward` takes the whole window, or only the frames it reads (the trainer
+    gathers just those: `buffers.DemoTable.windows(..., stride=)`)."""
+
+    def __init__(self, amp_dim: int, frames: int, hidden: list[int], latent_dim: int, stride: int = 1):
         super().__init__()
-        self.arch = {"amp_dim": amp_dim, "frames": frames, "hidden": list(hidden), "latent_dim": latent_dim}
-        self.net = mlp(amp_dim * frames, hidden, latent_dim)
+        self.arch = {"amp_dim": amp_dim, "frames": frames, "hidden": list(hidden), "latent_dim": latent_dim,
+                     "stride": stride}
+        self.stride, self.read = stride, read_frames(frames, stride)
+        self.frames_read = len(range(frames)[self.read])
+        self.net = mlp(amp_dim * self.frames_read, hidden, latent_dim)
 
     def forward(self, windows: torch.Tensor) -> torch.Tensor:
+        if windows.shape[1] != self.frames_read:
+            windows = windows[:, self.read]
         e = self.net(windows.flatten(1))
         return nn.functional.normalize(e, dim=-1)
 

@@ -79,7 +79,7 @@ class Trainer:
         # counters and the rollout storage stay on the CPU (a CPU index gathers from a GPU tensor).
         self.device = dev = torch.device(device)
         z = cfg.latent_dim
-        self.encoder = Encoder(amp, ENC_FRAMES, cfg.enc_hidden, z)
+        self.encoder = Encoder(amp, ENC_FRAMES, cfg.enc_hidden, z, cfg.enc_frame_stride)
         self.actor = Actor(o, z, cfg.style_hidden, cfg.style_dim, cfg.actor_hidden, a, cfg.log_std)
         self.critic = Critic(o, z, cfg.critic_hidden)
         self.disc = Discriminator(amp, DISC_FRAMES, z, cfg.style_hidden, cfg.style_dim, cfg.disc_hidden)
@@ -146,18 +146,20 @@ class Trainer:
         key = clips * (int(self.table.lengths.max()) + 1) + ends
         uniq, inverse = torch.unique(key, return_inverse=True)
         first = torch.zeros(uniq.shape[0], dtype=torch.long).scatter_(0, inverse, torch.arange(key.shape[0]))
-        return self.encoder(self.demo_windows(clips[first], ends[first], ENC_FRAMES))[inverse.to(self.device)]
+        windows = self.demo_windows(clips[first], ends[first], ENC_FRAMES, self.encoder.stride)
+        return self.encoder(windows)[inverse.to(self.device)]
 
-    def demo_windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int) -> torch.Tensor:
+    def demo_windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int, stride: int = 1) -> torch.Tensor:
         """Normalised demo windows (B, k, A), gathered from the demo table normalised once per
         normaliser state: the same numbers as normalising each gathered window, without repeating
-        the work for every frame of every overlapping window (measured: 12% less time per update)."""
+        the work for every frame of every overlapping window (measured: 12% less time per update).
+        `stride`: only the frames a strided encoder reads."""
         count = float(self.amp_norm.count)
         if count != self._demo_norm_count:
             with torch.no_grad():
                 self._demo_norm = self.amp_norm(self.table.data)
             self._demo_norm_count = count
-        return self.table.windows(clips, ends, k, data=self._demo_norm)
+        return self.table.windows(clips, ends, k, data=self._demo_norm, stride=stride)
 
     @torch.no_grad()
     def _resample_latents(self, mask: torch.Tensor) -> None:

@@ -293,11 +293,11 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
     clips = "\n".join(f"| {n} | {lib.entries[k].get('primary', '')} | {float(lib.durations[k]):.1f} s "
                        f"| {float(lib.weights[k]):.3f} |" for k, n in enumerate(lib.names))
     fit_only = c.get("update", 1) == 0
-    keys = (("num_envs", "log_std", "actor_init", "teacher_rounds", "teacher_steps", "teacher_fit_steps",
-             "teacher_hold_steps", "teacher_continue_prob", "teacher_kh", "teacher_align_coef",
+    keys = (("num_envs", "log_std", "enc_frame_stride", "actor_init", "teacher_rounds", "teacher_steps",
+             "teacher_fit_steps", "teacher_hold_steps", "teacher_continue_prob", "teacher_kh", "teacher_align_coef",
              "teacher_keep_best", "teacher_keep_motion", "imitate_lr") if fit_only else
             ("num_envs", "horizon", "lr", "actor_lr_bounds", "track_reward_weight", "ref_start_latent", "disc_loss",
-             "log_std", "actor_init", "update_normalizers", "actor_warmup_updates"))
+             "log_std", "enc_frame_stride", "actor_init", "update_normalizers", "actor_warmup_updates"))
     settings = ", ".join(f"{k} = {cfg[k]}" for k in keys if k in cfg)
     fit = ""
     if cfg.get("actor_init") == "teacher":

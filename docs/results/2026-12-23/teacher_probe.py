@@ -1,0 +1,91 @@
+"""Session 28 probe: can the fit's teacher itself follow a clip for SECONDS? N bodies start at the
+reference state of clip CLIP at N frames spread over it (as ref_probe.py) and follow it, one frame
+per step (its last frame held at the end), under the teacher of RUN's config: the balance teacher,
+or with SAMPLER=1 the sampling teacher with RUN's teacher_sampling_* settings (its centre "balance":
+the balance law in every plan). Prints each body's first fall (s) and the pose error while up.
+KEY=VALUE after SAMPLER overrides RUN's settings (teacher_samples=32 teacher_horizon=30 ...).
+    python docs/results/2026-12-23/teacher_probe.py RUN LIB CLIP N SECONDS [SAMPLER [KEY=VALUE ...]]"""
+import json
+import sys
+
+import numpy as np
+
+from anyskill_cli.envs.config import EnvConfig
+from anyskill_cli.envs.base import fallen, termination_heights
+from anyskill_cli.envs.mujoco_env import MuJoCoBackend
+from anyskill_cli.envs.observations import qpos_qvel_from_state
+from anyskill_cli.geometry.rotations import axis_rotation, quat_to_matrix
+from anyskill_cli.llc import mpc, teacher
+from anyskill_cli.motion.library import MotionLibrary
+
+a = sys.argv[1:]
+cfg = json.load(open(f"{a[0]}/config.json"))
+for kv in a[6:]:
+    key, value = kv.split("=", 1)
+    cfg[key] = json.loads(value) if value[:1] in "0123456789-[" else value
+lib = MotionLibrary.load(a[1])
+k, n, seconds = list(lib.names).index(a[2]), int(a[3]), float(a[4])
+use_sampler = len(a) > 5 and a[5] == "1"
+dt, substeps = 1 / 30, 4
+env_cfg = EnvConfig(**dict(cfg["env"], num_envs=n, num_threads=1))
+real = MuJoCoBackend(env_cfg)
+heights = termination_heights(env_cfg)
+frames = int(round(lib.durations[k] / dt)) + 1
+start = np.array([round((j + 0.5) / n * (frames - 1)) for j in range(n)])
+ids = np.arange(n)
+
+
+def ref(f):
+    return lib.state(np.full(len(f), k), np.minimum(f * dt, lib.durations[k]))
+
+
+q0, v0 = qpos_qvel_from_state(ref(start))
+real.set_state(ids, q0, v0)
+gains = teacher.BalanceGains(cfg["teacher_kp"], cfg["teacher_kd"], cfg["teacher_kh"])
+sampler = None
+if use_sampler:
+    g = mpc.SamplingGains(cfg["teacher_samples"], cfg["teacher_horizon"], cfg["teacher_sigma"], cfg["teacher_iterations"],
+                          cfg["teacher_sampling_centre"], cfg["teacher_sampling_rate"], cfg["teacher_sampling_cost"],
+                          cfg.get("teacher_sampling_joints", "all"), cfg.get("teacher_sampling_pick", "best"))
+    sampler = mpc.SamplingTeacher(env_cfg, n, g, np.random.default_rng(cfg["seed"] + 3))
+    st, r0 = real.body_state(), ref(start)
+    sampler.anchor.set(ids, st.body_pos[:, 0], st.body_rot[:, 0], r0.root_pos, quat_to_matrix(r0.root_quat))
+
+
+def law(env_ids, st, ref_dof, ref_pos):
+    return teacher.teacher_targets(ref_dof, st, ref_pos[:, 0, 2], gains)
+
+
+def local(pos):
+    r = axis_rotation("z", -mpc.hip_heading(pos))
+    return np.einsum("nij,nbj->nbi", r, pos - pos[:, :1])
+
+
+frame = start.copy()
+fell_at, err, cnt = np.full(n, np.nan), np.zeros(n), np.zeros(n)
+for t in range(int(round(seconds / dt))):
+    nxt = ref(frame + 1)
+    st = real.body_state()
+    tgt = teacher.teacher_targets(nxt.dof_pos, st, nxt.root_pos[:, 2], gains)
+    if sampler is not None:
+        qp, qv = real.qpos_qvel()
+
+        def ahead(ids_, h):
+            s_ = ref(frame[ids_] + 1 + h)
+            return s_.dof_pos, s_.body_pos
+
+        centred = tgt.copy() if sampler.gains.centre == "balance" else None
+        tgt = sampler.targets(ids, qp, qv, ahead, None, centred, law if centred is not None else None)
+    real.step(tgt, substeps)
+    frame += 1
+    st = real.body_state()
+    up = np.isnan(fell_at)
+    e = np.sqrt(((local(st.body_pos) - local(ref(frame).body_pos)) ** 2).sum(-1)).mean(-1)
+    err[up] += e[up]
+    cnt[up] += 1
+    fell_at[up & fallen(st, heights, env_cfg.contact_tolerance)] = (t + 1) * dt
+who = "sampling teacher" if sampler is not None else "balance teacher"
+print(f"{a[0]} {a[2]} ({who}{', ' + ' '.join(a[6:]) if a[6:] else ''}): starts (frames) {start.tolist()}")
+print("first fall (s):", " ".join("-" if np.isnan(f) else f"{f:.1f}" for f in fell_at))
+print(f"fell {int(np.isfinite(fell_at).sum())}/{n} within {seconds:g} s, {int((fell_at <= 3.0).sum())}/{n} within 3 s; "
+      f"pose error while up {np.sum(err) / max(np.sum(cnt), 1):.3f} m")
