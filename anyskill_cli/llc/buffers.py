@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import torch
 
-from anyskill_cli.llc.networks import read_frames
+from anyskill_cli.llc.networks import window_offsets
 
 
 class DemoTable:
@@ -37,11 +37,11 @@ class DemoTable:
     def windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int, data: torch.Tensor | None = None,
                 stride: int = 1) -> torch.Tensor:
         """Windows of k frames ending at frame `ends` of `clips`, oldest first: (B, k, A); with
-        `stride` > 1 only the frames a strided encoder reads (`networks.read_frames`).
+        `stride` > 1 only the frames a strided encoder reads (`networks.window_offsets`).
 
         `data`: frames to gather from instead of `self.data` (the same frames transformed, e.g.
         normalised once for many windows)."""
-        offs = torch.arange(-(k - 1), 1)[read_frames(k, stride)]
+        offs = window_offsets(k, stride)
         idx = (ends[:, None] + offs[None, :]).clamp(min=0)
         idx = torch.minimum(idx, self.lengths[clips][:, None] - 1)
         rows = (self.starts[clips][:, None] + idx).reshape(-1)

@@ -37,6 +37,12 @@ def read_frames(frames: int, stride: int) -> slice:
     return slice((frames - 1) % stride, frames, stride)
 
 
+def window_offsets(frames: int, stride: int = 1) -> torch.Tensor:
+    """Offsets from a window's last frame of the frames read, oldest first: (-(frames - 1) .. 0)
+    with every stride-th kept (`read_frames`)."""
+    return torch.arange(-(frames - 1), 1)[read_frames(frames, stride)]
+
+
 class Encoder(nn.Module):
     """Motion encoder E: a 60-frame window (flattened) -> a latent on the unit sphere.
 

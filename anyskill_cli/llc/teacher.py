@@ -67,7 +67,7 @@ from anyskill_cli.envs.observations import BodyState, policy_obs, qpos_qvel_from
 from anyskill_cli.geometry.rotations import quat_to_matrix
 from anyskill_cli.humanoid import kinematics, spec
 from anyskill_cli.llc.fit import fit_actor
-from anyskill_cli.llc.networks import read_frames
+from anyskill_cli.llc.networks import window_offsets
 
 ANKLE_PITCH = [spec.DOF_NAMES.index(f"{s}_ankle_y") for s in ("right", "left")]
 ANKLE_ROLL = [spec.DOF_NAMES.index(f"{s}_ankle_x") for s in ("right", "left")]
@@ -348,7 +348,7 @@ class FollowedWindows:
     def rollout_windows(self, k: torch.Tensor, stride: int = 1) -> torch.Tensor:
         """(B,) pair ids -> (B, 60, A) rollout windows, oldest frame first; with `stride` > 1 only
         the frames a strided encoder reads."""
-        offs = torch.arange(-(ENC_FRAMES - 1), 1)[read_frames(ENC_FRAMES, stride)]
+        offs = window_offsets(ENC_FRAMES, stride)
         rows = self.rows[k][:, None] + self.n * offs[None, :]
         return torch.index_select(self.frames, 0, rows.reshape(-1).to(self.frames.device)).view(len(k), offs.numel(), -1)
 
