@@ -292,13 +292,14 @@ def run(cfg: TrainLLCConfig, env: Any = None, table: DemoTable | None = None,
     if fit_resume and not resuming_here:
         raise AnyskillError(f"--resume {cfg.resume}: the run stopped during its teacher fit and goes on in its own "
                             "folder; leave out --out")
-    prepared: list[bool] = []
+    prepared = False
 
     def prepare() -> None:  # the run folder and its files, once (before the fit's first state or the loop)
+        nonlocal prepared
         if not prepared:
             rundir.create(run_dir, cfg.overwrite, resuming_here)
             rundir.write_run_files(run_dir, config_to_dict(cfg), argv, cfg.seed)
-            prepared.append(True)
+            prepared = True
 
     def save(name: str, full: bool) -> Path:
         path = save_checkpoint(trainer, run_dir, name, full)
