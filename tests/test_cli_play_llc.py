@@ -117,7 +117,7 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     from anyskill_cli.runs import checkpoint
     from anyskill_cli.stages import train_llc
 
-    monkeypatch.setattr(train_llc, "VALIDATE_STEPS", 20)  # teacher_keep_best's rollouts, shortened
+    monkeypatch.setattr(train_llc, "VALIDATE_STEPS", 60)  # teacher_keep_best's rollouts, shortened to one window
     run = tmp_path / "teach"
     assert cli.main(["train-llc", "--motions", str(bundled_library), "--config", str(REPO / "pipelines" / "llc_tiny.toml"),
                      "--out", str(run), "--set", "max_updates=1", "--set", "actor_init=teacher", "--set", "teacher_rounds=2",
@@ -126,12 +126,16 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     err = capsys.readouterr().err
     line = next(x for x in err.splitlines() if "the balance teacher falls within 3 s from most of 4 starts" in x)
     assert "walk" in line and "squat" not in line, line
-    assert "motion while standing" in err  # the validation's line
+    assert "motion while standing" in err and "held retrieval" in err  # the validation's line
     _, meta = checkpoint.load(run, "llc")
     counters = meta["counters"]
     assert counters["fit_steps"] == 2 * 6 * 4 and counters["fit_seconds"] > 0  # rounds x steps x envs
     rows = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
     assert {"teacher/round0_falls_per_1k_steps", "teacher/round1_mse", "teacher/round1_val_tracked_falls"} <= set(rows[0])
+    # each held rollout's one full window, encoded at its last step: a share of 6 clips x 4 envs
+    share = rows[0]["teacher/round1_val_retrieval"]
+    assert 0.0 <= share <= 1.0 and round(share * 24) == share * 24, share
+    assert "teacher/round1_val_retrieval_falls" not in rows[0]
     assert counters["fit_kept_round"] == rows[0]["teacher/kept_round"] in (0, 1)
     pkg = tmp_path / "pkg"
     assert cli.main(["play-llc", str(run), "--out", str(tmp_path / "play"), "--steps", "4", "--envs-per-clip", "1",

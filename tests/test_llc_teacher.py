@@ -405,7 +405,8 @@ def test_the_mixture_lets_the_teacher_act_in_later_rounds_with_probability_mix_t
 def test_the_fit_validation_counts_the_falls_of_held_and_tracked_rollouts(bundled_library, monkeypatch):
     """The validation behind teacher_keep_best, on an actor that holds one pose whatever its latent:
     the rest pose stands in every rollout and hardly moves; every joint at its lower limit crumples
-    in every one (no motion)."""
+    in every one (no motion). Its held latent retrieval is chance: a body that ignores its latent
+    makes one window whatever the clip, nearest to one clip's windows."""
     from anyskill_cli.humanoid import spec
     from anyskill_cli.motion.library import MotionLibrary
     from anyskill_cli.stages import train_llc
@@ -424,9 +425,10 @@ def test_the_fit_validation_counts_the_falls_of_held_and_tracked_rollouts(bundle
     finally:
         env.close()
     n = lib.num_clips * train_llc.VALIDATE_ENVS_PER_CLIP
-    falls = {name: {k: v for k, v in o.items() if k != "motion"} for name, o in out.items()}
+    falls = {name: {k: v for k, v in o.items() if k not in ("motion", "retrieval")} for name, o in out.items()}
     assert falls["rest"] == {"held": 0, "tracked": 0} and falls["limits"] == {"held": n, "tracked": n}, out
     assert out["rest"]["motion"] < 0.05 and out["limits"]["motion"] == 0.0, out  # a held pose, a fall: no motion
+    assert out["rest"]["retrieval"] == pytest.approx(1 / lib.num_clips), out
 
 
 @pytest.mark.parametrize("restart", [False, True])

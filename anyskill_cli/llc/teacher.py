@@ -318,6 +318,7 @@ def balanced_windows(env: Any, lib: Any, dt: float, gains: BalanceGains, stride:
     return Windows(stride, ok)
 
 
+VALIDATION_SCORES = ("motion", "retrieval")  # a validation's entries that are not fall counts
 ALIGN_SETTLE = 5  # steps after a new window before a rollout's frames count as following it
 
 
@@ -435,7 +436,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     teacher's action instead with probability `mix` ** r (DAgger's mixture of the two).
     `align_coef` weighs the pull of each rollout window's encoding toward its followed clip window's
     (`FollowedWindows`). With `validate` (round -> falls of the actor as fitted so far, by kind,
-    and how much it moves while staying up: {"held": n, "tracked": m, "motion": x}), called after
+    how much it moves while staying up and, optionally, its latent retrieval: {"held": n,
+    "tracked": m, "motion": x, "retrieval": y}), called after
     each round's fit, the actor and encoder of the round with the fewest falls in all are kept (a
     tie: the later round), among the rounds whose motion is at least `keep_motion` times the
     largest (0: every round; an actor that stands still never falls). With
@@ -575,8 +577,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         if validate is not None:
             val = validate(r)
             for kind, value in val.items():
-                metrics[f"teacher/round{r}_val_{kind}" + ("" if kind == "motion" else "_falls")] = float(value)
-            falls_in_all = int(sum(v for kind, v in val.items() if kind != "motion"))
+                metrics[f"teacher/round{r}_val_{kind}" + ("" if kind in VALIDATION_SCORES else "_falls")] = float(value)
+            falls_in_all = int(sum(v for kind, v in val.items() if kind not in VALIDATION_SCORES))
             rounds_kept.append((falls_in_all, float(val.get("motion", np.nan)),
                                 copy.deepcopy(trainer.actor.state_dict()), copy.deepcopy(trainer.encoder.state_dict())))
         if save is not None:

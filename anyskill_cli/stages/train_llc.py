@@ -96,13 +96,18 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
     standing, every clip under held latents (windows spread over the clip) and under latents that
     track the clip (switched every 5 steps, as a high-level policy drives it), and returns the falls
     of each kind and how much the bodies move while staying up (`standing_motion`, the mean of
-    both kinds). Each call makes its own play env, so every round starts from the same states (a
-    reused env's reset turns the bodies to new headings) and the fit's random draws are untouched."""
+    both kinds) and the held rollouts' latent retrieval (`retrieval`: the share of their windows,
+    encoded every 10 steps, nearest to a window of their own clip; NaN under 60 steps). Each call
+    makes its own play env, so every round starts from the same states (a reused env's reset turns
+    the bodies to new headings) and the fit's random draws are untouched."""
     import numpy as np
+    import torch
+
+    from anyskill_cli.envs.interface import ENC_FRAMES
 
     from anyskill_cli.eval.fidelity import clip_qpos, standing_motion
     from anyskill_cli.eval.rollout import latent_policy, rollout
-    from anyskill_cli.llc.evaluation import clip_encodings
+    from anyskill_cli.llc.evaluation import Retrieval, clip_encodings
     from anyskill_cli.llc.policy import FrozenLLC
     from anyskill_cli.llc.setup import make_play_env
     from anyskill_cli.stages.play_llc import env_latents, tracking_policy
@@ -110,22 +115,30 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
     per, saved = VALIDATE_ENVS_PER_CLIP, config_to_dict(cfg)
     policy = FrozenLLC(trainer.actor, trainer.encoder, trainer.obs_norm, trainer.amp_norm, {}, device=trainer.device)
     references, clips = clip_qpos(lib, trainer.dt), np.repeat(np.arange(lib.num_clips), per)
+    env_clip = torch.from_numpy(clips)
 
     def validate(r: int) -> dict[str, float]:
         env = make_play_env(saved, lib, lib.num_clips * per, VALIDATE_STEPS, cfg.seed)
+        retrieval = Retrieval(clip_encodings(policy, trainer.table, 10))
+
+        def encode(t: int, obs: dict, info: dict) -> None:
+            if (t + 1) % 10 == 0 and t + 1 >= ENC_FRAMES:
+                retrieval.add(policy.encode(obs["amp_hist60"]).cpu(), env_clip)
+
         try:
-            held = env_latents(clip_encodings(policy, trainer.table, 10), "spread", per)
-            trajs = {"held": rollout(env, latent_policy(policy, held), VALIDATE_STEPS),
+            held = env_latents(retrieval.encodings, "spread", per)
+            trajs = {"held": rollout(env, latent_policy(policy, held), VALIDATE_STEPS, on_step=encode),
                      "tracked": rollout(env, tracking_policy(policy, trainer.table, per, 5, VALIDATE_STEPS), VALIDATE_STEPS)}
         finally:
             env.close()
         out: dict[str, float] = {kind: int(t.fell.sum()) for kind, t in trajs.items()}
         motion = [standing_motion(t.qpos, t.fallen, clips, references, trainer.dt) for t in trajs.values()]
         out["motion"] = float("nan") if None in motion else float(np.mean(motion))  # NaN: no clip moves
+        out["retrieval"] = retrieval.overall()["accuracy"]
         if cfg.progress:
             print(f"train-llc: teacher round {r + 1}/{cfg.teacher_rounds} validation: {out['held']} held and "
                   f"{out['tracked']} tracked of {lib.num_clips * per} rollouts each fell in 10 s; motion while "
-                  f"standing {out['motion']:.2f}", file=sys.stderr)
+                  f"standing {out['motion']:.2f}; held retrieval {out['retrieval']:.2f}", file=sys.stderr)
         return out
 
     return validate
