@@ -86,7 +86,8 @@ class TrainLLCConfig:
                                          "(walking, jumping) to a sampling teacher that plans PD targets by simulating "
                                          "them (llc/mpc.py), 'all' gives it every clip, 'off' none; MuJoCo only")
     teacher_samples: int = field(16, "teacher_sampling: plans simulated per body, step and iteration")
-    teacher_horizon: int = field(15, "teacher_sampling: control steps each plan is simulated (15: 0.5 s)")
+    teacher_horizon: int = field(15, "teacher_sampling: control steps each plan is simulated (15: 0.5 s; 60, 2 s, "
+                                     "stands on CMU clips where 15 falls, at about 3x the time)")
     teacher_sigma: float = field(0.15, "teacher_sampling: spread (rad) of a plan's PD-target offset")
     teacher_iterations: int = field(2, "teacher_sampling: sampling rounds per step, each around the best quarter's mean "
                                        "of the last with half its spread")

@@ -46,6 +46,11 @@ Fitted with the balance law under the plans on the four bundled standing clips a
 seed), labelling the mean of the best quarter (`pick = "mean"`) left 5 held and 10 tracked of 40
 rollouts fallen in 10 s against 11 and 13 with the best plan, with retrieval 0.83 against 0.94
 (docs/results/2026-12-23, session 27).
+With the balance law under the plans, the pose cost and the mean of the best quarter, on the same
+five CMU clips for 10 s (8 starts each): a 15-step horizon fell from 28 of 40 starts, a 60-step
+(2-s) one from 4, with the pose 0.049 m from the clip's against 0.073 m. Twice the plans or a third
+iteration alone changed nothing; plans stepped at half the physics rate fell sooner
+(docs/results/2026-12-24).
 """
 
 from __future__ import annotations
