@@ -436,12 +436,11 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     teacher's action instead with probability `mix` ** r (DAgger's mixture of the two).
     `align_coef` weighs the pull of each rollout window's encoding toward its followed clip window's
     (`FollowedWindows`). With `validate` (round -> falls of the actor as fitted so far, by kind,
-    how much it moves while staying up and, optionally, its latent retrieval: {"held": n,
-    "tracked": m, "motion": x, "retrieval": y}), called after
-    each round's fit, the actor and encoder of the round with the fewest falls in all are kept (a
-    tie: the later round), among the rounds whose motion is at least `keep_motion` times the
-    largest (0: every round; an actor that stands still never falls). With
-    `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
+    how much it moves while staying up and, optionally, its latent retrieval, recorded only:
+    {"held": n, "tracked": m, "motion": x, "retrieval": y}), called after each round's fit, the
+    actor and encoder of the round with the fewest falls in all are kept (a tie: the later round),
+    among the rounds whose motion is at least `keep_motion` times the largest (0: every round; an
+    actor that stands still never falls). With `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
     are labelled (and in round 0 driven) by it instead, each anchored where it stands whenever it
     starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the
     envs draw, and go on along, only those windows (`balanced_windows`). An env that draws a new

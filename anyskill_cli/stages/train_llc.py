@@ -104,7 +104,6 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
     import torch
 
     from anyskill_cli.envs.interface import ENC_FRAMES
-
     from anyskill_cli.eval.fidelity import clip_qpos, standing_motion
     from anyskill_cli.eval.rollout import latent_policy, rollout
     from anyskill_cli.llc.evaluation import Retrieval, clip_encodings
