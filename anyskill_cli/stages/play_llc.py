@@ -295,7 +295,7 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
     fit_only = c.get("update", 1) == 0
     keys = (("num_envs", "log_std", "enc_frame_stride", "actor_init", "teacher_rounds", "teacher_steps",
              "teacher_fit_steps", "teacher_hold_steps", "teacher_continue_prob", "teacher_kh", "teacher_align_coef",
-             "teacher_keep_best", "teacher_keep_motion", "imitate_lr") if fit_only else
+             "teacher_keep_best", "teacher_keep_motion", "teacher_sampling", "teacher_horizon", "imitate_lr") if fit_only else
             ("num_envs", "horizon", "lr", "actor_lr_bounds", "track_reward_weight", "ref_start_latent", "disc_loss",
              "log_std", "enc_frame_stride", "actor_init", "update_normalizers", "actor_warmup_updates"))
     settings = ", ".join(f"{k} = {cfg[k]}" for k in keys if k in cfg)
