@@ -3,7 +3,9 @@ reference state of clip CLIP at N frames spread over it (as ref_probe.py) and fo
 per step (its last frame held at the end), under the teacher of RUN's config: the balance teacher,
 or with SAMPLER=1 the sampling teacher with RUN's teacher_sampling_* settings (its centre "balance":
 the balance law in every plan). Prints each body's first fall (s) and the pose error while up.
-KEY=VALUE after SAMPLER overrides RUN's settings (teacher_samples=32 teacher_horizon=30 ...).
+KEY=VALUE after SAMPLER overrides RUN's settings (teacher_samples=32 teacher_horizon=30 ...);
+repeat=R (session 30) applies the mean of R independent searches from each state: about the
+expected label there, which is what a regression on the labels learns.
     python docs/results/2026-12-23/teacher_probe.py RUN LIB CLIP N SECONDS [SAMPLER [KEY=VALUE ...]]"""
 import json
 import sys
@@ -20,8 +22,12 @@ from anyskill_cli.motion.library import MotionLibrary
 
 a = sys.argv[1:]
 cfg = json.load(open(f"{a[0]}/config.json"))
+repeat = 1
 for kv in a[6:]:
     key, value = kv.split("=", 1)
+    if key == "repeat":
+        repeat = int(value)
+        continue
     cfg[key] = json.loads(value) if value[:1] in "0123456789-[" else value
 lib = MotionLibrary.load(a[1])
 k, n, seconds = list(lib.names).index(a[2]), int(a[3]), float(a[4])
@@ -75,7 +81,8 @@ for t in range(int(round(seconds / dt))):
             return s_.dof_pos, s_.body_pos
 
         centred = tgt.copy() if sampler.gains.centre == "balance" else None
-        tgt = sampler.targets(ids, qp, qv, ahead, None, centred, law if centred is not None else None)
+        tgt = np.mean([sampler.targets(ids, qp, qv, ahead, None, centred, law if centred is not None else None)
+                       for _ in range(repeat)], 0)
     real.step(tgt, substeps)
     frame += 1
     st = real.body_state()
