@@ -57,6 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 0
+    previous = _stop_on_sigterm()
     try:
         return int(args.func(args) or 0)
     except AnyskillError as exc:
@@ -70,3 +71,25 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"anyskill {args.command}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        if previous is not None:
+            import signal
+
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _stop_on_sigterm():
+    """Make `kill` (SIGTERM) stop a command as Ctrl-C does, so that long jobs started in the
+    background (where the shell has SIGINT ignored) say what they saved and how to resume.
+    Returns the handler it replaced (None off the main thread, where none can be set)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def _interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    return signal.SIG_DFL if previous is None else previous

@@ -184,3 +184,49 @@ def test_max_minutes_stops_cleanly_and_motion_mean_starts_from_the_mean_pose(sma
     assert main(["train-llc", "--motions", str(small_library), "--config", TINY, "--out", str(tmp_path / "bad"),
                  "--set", "actor_init=mean"]) == 2
     assert "actor_init" in capsys.readouterr().err
+
+
+def test_kill_stops_a_background_run_as_ctrl_c_does(small_library, tmp_path):
+    """Started as `nohup ... &` starts it (SIGINT ignored), a run stopped with `kill` (SIGTERM)
+    finishes its update, saves a resumable checkpoint and exits 130."""
+    import signal
+    import time
+
+    run_dir = tmp_path / "bg"
+    proc = subprocess.Popen([sys.executable, "-m", "anyskill_cli", "train-llc", "--motions", str(small_library),
+                             "--config", TINY, "--out", str(run_dir), "--set", "max_updates=100000"],
+                            cwd=REPO, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    latest = run_dir / "checkpoints" / "latest.json"
+    deadline = time.monotonic() + 120
+    while not latest.is_file() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert latest.is_file(), proc.stderr.read() if proc.poll() is not None else "no checkpoint in 120 s"
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "SIGTERM - saving a checkpoint after this update" in err
+    meta = json.loads(latest.read_text())
+    assert 1 <= meta["counters"]["update"] < 100000
+    rows = (run_dir / "metrics.jsonl").read_text().splitlines()
+    assert json.loads(rows[-1])["update"] == meta["counters"]["update"]  # nothing half-written
+
+
+def test_kill_outside_the_update_loop_interrupts_as_ctrl_c():
+    """Where no loop catches it (the teacher fit, retargeting), SIGTERM raises KeyboardInterrupt, which
+    each command turns into what it saved and exit 130, and main puts the old handler back."""
+    import os
+    import signal
+
+    from anyskill_cli import cli
+
+    before = signal.getsignal(signal.SIGTERM)
+    previous = cli._stop_on_sigterm()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGTERM)
+            for _ in range(1000):  # the handler runs between bytecodes
+                pass
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert signal.getsignal(signal.SIGTERM) == before

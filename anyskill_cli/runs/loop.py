@@ -101,14 +101,17 @@ def train_loop(stage: str, trainer: Trainable, run_dir: Path, s: LoopSettings,
 
     metrics_path, plot_path = run_dir / "metrics.jsonl", run_dir / "learning_curves.png"
     stop = {"requested": False}
-    previous = None
+    previous: dict[int, Any] = {}
     if threading.current_thread() is threading.main_thread():
-        def _on_sigint(signum, frame):  # first Ctrl-C: finish this update, save, exit
+        def _on_stop(signum, frame):  # first Ctrl-C or `kill`: finish this update, save, exit
             if stop["requested"]:
                 raise KeyboardInterrupt
             stop["requested"] = True
-            print(f"\n{stage}: Ctrl-C - saving a checkpoint after this update (again to abort)", file=sys.stderr)
-        previous = signal.signal(signal.SIGINT, _on_sigint)
+            how = "Ctrl-C" if signum == signal.SIGINT else signal.Signals(signum).name
+            print(f"\n{stage}: {how} - saving a checkpoint after this update (again to abort)", file=sys.stderr)
+        # SIGTERM too: a run started in the background (nohup ... &) ignores SIGINT, and `kill`
+        # is how it is stopped.
+        previous = {sig: signal.signal(sig, _on_stop) for sig in (signal.SIGINT, signal.SIGTERM)}
 
     start_update = trainer.counters["update"]
     last: dict[str, float] = {}
@@ -138,6 +141,6 @@ def train_loop(stage: str, trainer: Trainable, run_dir: Path, s: LoopSettings,
         ckpt = save("latest", True)
         plot_learning_curves(metrics_path, plot_path, panels)
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     return LoopOutcome(ckpt, last, time.perf_counter() - t0, stop["requested"], timed_out)
