@@ -142,5 +142,6 @@ def train_loop(stage: str, trainer: Trainable, run_dir: Path, s: LoopSettings,
         plot_learning_curves(metrics_path, plot_path, panels)
     finally:
         for sig, handler in previous.items():
-            signal.signal(sig, handler)
+            if handler is not None:  # None: a handler set outside Python, which cannot be put back
+                signal.signal(sig, handler)
     return LoopOutcome(ckpt, last, time.perf_counter() - t0, stop["requested"], timed_out)
