@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
 
 from anyskill_cli import __version__
 from anyskill_cli.errors import AnyskillError
@@ -73,8 +75,6 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     finally:
         if previous is not None:
-            import signal
-
             signal.signal(signal.SIGTERM, previous)
 
 
@@ -82,9 +82,6 @@ def _stop_on_sigterm():
     """Make `kill` (SIGTERM) stop a command as Ctrl-C does, so that long jobs started in the
     background (where the shell has SIGINT ignored) say what they saved and how to resume.
     Returns the handler it replaced (None off the main thread, where none can be set)."""
-    import signal
-    import threading
-
     if threading.current_thread() is not threading.main_thread():
         return None
 

@@ -442,8 +442,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     among the rounds whose motion is at least `keep_motion` times the largest (0: every round; an
     actor that stands still never falls). With `sampler` (llc/mpc.py's SamplingTeacher) the envs
     on the clips marked in `sampled_clips` (K,) are labelled (and in round 0 driven) by it instead,
-    each anchored where it stands whenever it starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the
-    envs draw, and go on along, only those windows (`balanced_windows`). An env that draws a new
+    each anchored where it stands whenever it starts a window. `tick` is called once per rollout
+    step (a progress bar). With `windows` the envs draw, and go on along, only those windows (`balanced_windows`). An env that draws a new
     window rather than going on switches latents where it stands (`redraw` 'jump'), or starts at
     the new window's reference state, as after a fall ('restart'). With `save`, the fit's state
     after each round (`FitState`: the labels so far, the networks, the optimiser and every random
