@@ -136,6 +136,9 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     share = rows[0]["teacher/round1_val_retrieval"]
     assert 0.0 <= share <= 1.0 and round(share * 24) == share * 24, share
     assert "teacher/round1_val_retrieval_falls" not in rows[0]
+    for kind in ("held", "tracked"):  # mean seconds up of 60-step rollouts: all 2 s exactly when none fell
+        up, fell = rows[0][f"teacher/round1_val_{kind}_up_s"], rows[0][f"teacher/round1_val_{kind}_falls"]
+        assert 0.0 < up <= 2.0 + 1e-9 and (abs(up - 2.0) < 1e-9) == (fell == 0), (kind, up, fell)
     assert counters["fit_kept_round"] == rows[0]["teacher/kept_round"] in (0, 1)
     pkg = tmp_path / "pkg"
     assert cli.main(["play-llc", str(run), "--out", str(tmp_path / "play"), "--steps", "4", "--envs-per-clip", "1",

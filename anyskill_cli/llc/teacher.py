@@ -318,7 +318,7 @@ def balanced_windows(env: Any, lib: Any, dt: float, gains: BalanceGains, stride:
     return Windows(stride, ok)
 
 
-VALIDATION_SCORES = ("motion", "retrieval")  # a validation's entries that are not fall counts
+VALIDATION_SCORES = ("motion", "retrieval", "held_up_s", "tracked_up_s")  # a validation's entries that are not fall counts
 ALIGN_SETTLE = 5  # steps after a new window before a rollout's frames count as following it
 
 

@@ -94,10 +94,12 @@ VALIDATE_STEPS = 300  # 10 s
 def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
     """teacher_keep_best: a function of the round that rolls the actor as fitted so far out from
     standing, every clip under held latents (windows spread over the clip) and under latents that
-    track the clip (switched every 5 steps, as a high-level policy drives it), and returns the falls
-    of each kind and how much the bodies move while staying up (`standing_motion`, the mean of
-    both kinds) and the held rollouts' latent retrieval (`retrieval`: the share of their windows,
-    encoded every 10 steps, nearest to a window of their own clip; NaN under 60 steps). Each call
+    track the clip (switched every `teacher_hold_steps[0]` steps, the fit's shortest hold: 5 in
+    llc_cpu.toml, as a high-level policy drives it), and returns the falls of each kind, the mean
+    seconds up before the first fall (`held_up_s`, `tracked_up_s`), how much the bodies move while
+    staying up (`standing_motion`, the mean of both kinds) and the held rollouts' latent retrieval
+    (`retrieval`: the share of their windows, encoded every 10 steps, nearest to a window of their
+    own clip; NaN under 60 steps). Each call
     makes its own play env, so every round starts from the same states (a reused env's reset turns
     the bodies to new headings) and the fit's random draws are untouched."""
     import numpy as np
@@ -127,16 +129,19 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
         try:
             held = env_latents(retrieval.encodings, "spread", per)
             trajs = {"held": rollout(env, latent_policy(policy, held), VALIDATE_STEPS, on_step=encode),
-                     "tracked": rollout(env, tracking_policy(policy, trainer.table, per, 5, VALIDATE_STEPS), VALIDATE_STEPS)}
+                     "tracked": rollout(env, tracking_policy(policy, trainer.table, per, cfg.teacher_hold_steps[0], VALIDATE_STEPS), VALIDATE_STEPS)}
         finally:
             env.close()
         out: dict[str, float] = {kind: int(t.fell.sum()) for kind, t in trajs.items()}
+        for kind, t in trajs.items():  # seconds up before the first fall, the whole 10 s for those that stood
+            out[f"{kind}_up_s"] = float(np.nan_to_num(t.first_fall_time(), nan=VALIDATE_STEPS * t.dt).mean())
         motion = [standing_motion(t.qpos, t.fallen, clips, references, trainer.dt) for t in trajs.values()]
         out["motion"] = float("nan") if None in motion else float(np.mean(motion))  # NaN: no clip moves
         out["retrieval"] = retrieval.overall()["accuracy"]
         if cfg.progress:
             print(f"train-llc: teacher round {r + 1}/{cfg.teacher_rounds} validation: {out['held']} held and "
-                  f"{out['tracked']} tracked of {lib.num_clips * per} rollouts each fell in 10 s; motion while "
+                  f"{out['tracked']} tracked of {lib.num_clips * per} rollouts each fell in 10 s (up for "
+                  f"{out['held_up_s']:.1f} and {out['tracked_up_s']:.1f} s on average); motion while "
                   f"standing {out['motion']:.2f}; held retrieval {out['retrieval']:.2f}", file=sys.stderr)
         return out
 
