@@ -425,8 +425,10 @@ def test_the_fit_validation_counts_the_falls_of_held_and_tracked_rollouts(bundle
     finally:
         env.close()
     n = lib.num_clips * train_llc.VALIDATE_ENVS_PER_CLIP
-    falls = {name: {k: v for k, v in o.items() if k not in ("motion", "retrieval")} for name, o in out.items()}
+    falls = {name: {k: v for k, v in o.items() if k not in teacher.VALIDATION_SCORES} for name, o in out.items()}
     assert falls["rest"] == {"held": 0, "tracked": 0} and falls["limits"] == {"held": n, "tracked": n}, out
+    for kind in ("held", "tracked"):  # 90 steps: 3 s up when none fell; a crumpling body is down well before
+        assert out["rest"][f"{kind}_up_s"] == pytest.approx(3.0) and out["limits"][f"{kind}_up_s"] < 2.0, out
     assert out["rest"]["motion"] < 0.05 and out["limits"]["motion"] == 0.0, out  # a held pose, a fall: no motion
     assert out["rest"]["retrieval"] == pytest.approx(1 / lib.num_clips), out
 

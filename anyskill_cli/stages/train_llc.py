@@ -140,7 +140,7 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
         out["retrieval"] = retrieval.overall()["accuracy"]
         if cfg.progress:
             print(f"train-llc: teacher round {r + 1}/{cfg.teacher_rounds} validation: {out['held']} held and "
-                  f"{out['tracked']} tracked of {lib.num_clips * per} rollouts each fell in 10 s (up for "
+                  f"{out['tracked']} tracked of {lib.num_clips * per} rollouts each fell in {VALIDATE_STEPS * trainer.dt:.0f} s (up for "
                   f"{out['held_up_s']:.1f} and {out['tracked_up_s']:.1f} s on average); motion while "
                   f"standing {out['motion']:.2f}; held retrieval {out['retrieval']:.2f}", file=sys.stderr)
         return out
