@@ -5,7 +5,8 @@ or with SAMPLER=1 the sampling teacher with RUN's teacher_sampling_* settings (i
 the balance law in every plan). Prints each body's first fall (s) and the pose error while up.
 KEY=VALUE after SAMPLER overrides RUN's settings (teacher_samples=32 teacher_horizon=30 ...);
 repeat=R (session 30) applies the mean of R independent searches from each state: about the
-expected label there, which is what a regression on the labels learns.
+expected label there, which is what a regression on the labels learns. Session 31 added the
+labels' mean squared correction to the clip's targets, in action units, while the bodies are up.
     python docs/results/2026-12-23/teacher_probe.py RUN LIB CLIP N SECONDS [SAMPLER [KEY=VALUE ...]]"""
 import json
 import sys
@@ -17,6 +18,7 @@ from anyskill_cli.envs.base import fallen, termination_heights
 from anyskill_cli.envs.mujoco_env import MuJoCoBackend
 from anyskill_cli.envs.observations import qpos_qvel_from_state
 from anyskill_cli.geometry.rotations import axis_rotation, quat_to_matrix
+from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import mpc, teacher
 from anyskill_cli.motion.library import MotionLibrary
 
@@ -68,7 +70,7 @@ def local(pos):
 
 
 frame = start.copy()
-fell_at, err, cnt = np.full(n, np.nan), np.zeros(n), np.zeros(n)
+fell_at, err, cnt, corr = np.full(n, np.nan), np.zeros(n), np.zeros(n), np.zeros(n)
 for t in range(int(round(seconds / dt))):
     nxt = ref(frame + 1)
     st = real.body_state()
@@ -83,6 +85,8 @@ for t in range(int(round(seconds / dt))):
         centred = tgt.copy() if sampler.gains.centre == "balance" else None
         tgt = np.mean([sampler.targets(ids, qp, qv, ahead, None, centred, law if centred is not None else None)
                        for _ in range(repeat)], 0)
+    up = np.isnan(fell_at)
+    corr[up] += ((spec.pose_action(tgt) - spec.pose_action(nxt.dof_pos)) ** 2).mean(-1)[up]  # the label's correction
     real.step(tgt, substeps)
     frame += 1
     st = real.body_state()
@@ -95,4 +99,5 @@ who = "sampling teacher" if sampler is not None else "balance teacher"
 print(f"{a[0]} {a[2]} ({who}{', ' + ' '.join(a[6:]) if a[6:] else ''}): starts (frames) {start.tolist()}")
 print("first fall (s):", " ".join("-" if np.isnan(f) else f"{f:.1f}" for f in fell_at))
 print(f"fell {int(np.isfinite(fell_at).sum())}/{n} within {seconds:g} s, {int((fell_at <= 3.0).sum())}/{n} within 3 s; "
-      f"pose error while up {np.sum(err) / max(np.sum(cnt), 1):.3f} m")
+      f"pose error while up {np.sum(err) / max(np.sum(cnt), 1):.3f} m; the labels' mean squared correction to the "
+      f"clip's targets (action units) {np.sum(corr) / max(np.sum(cnt), 1):.4f}")
