@@ -99,9 +99,9 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
     seconds up before the first fall (`held_up_s`, `tracked_up_s`), how much the bodies move while
     staying up (`standing_motion`, the mean of both kinds) and the held rollouts' latent retrieval
     (`retrieval`: the share of their windows, encoded every 10 steps, nearest to a window of their
-    own clip; NaN under 60 steps). Each call
-    makes its own play env, so every round starts from the same states (a reused env's reset turns
-    the bodies to new headings) and the fit's random draws are untouched."""
+    own clip; NaN under 60 steps). Each call makes its own play env, so every round starts from the
+    same states (a reused env's reset turns the bodies to new headings) and the fit's random draws
+    are untouched."""
     import numpy as np
     import torch
 
@@ -133,7 +133,7 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
         finally:
             env.close()
         out: dict[str, float] = {kind: int(t.fell.sum()) for kind, t in trajs.items()}
-        for kind, t in trajs.items():  # seconds up before the first fall, the whole 10 s for those that stood
+        for kind, t in trajs.items():  # seconds up before the first fall; the rollout's length for those that stood
             out[f"{kind}_up_s"] = float(np.nan_to_num(t.first_fall_time(), nan=VALIDATE_STEPS * t.dt).mean())
         motion = [standing_motion(t.qpos, t.fallen, clips, references, trainer.dt) for t in trajs.values()]
         out["motion"] = float("nan") if None in motion else float(np.mean(motion))  # NaN: no clip moves
