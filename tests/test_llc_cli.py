@@ -193,10 +193,11 @@ def test_kill_stops_a_background_run_as_ctrl_c_does(small_library, tmp_path):
     import time
 
     run_dir = tmp_path / "bg"
-    proc = subprocess.Popen([sys.executable, "-m", "anyskill_cli", "train-llc", "--motions", str(small_library),
-                             "--config", TINY, "--out", str(run_dir), "--set", "max_updates=100000"],
-                            cwd=REPO, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    # as a non-interactive shell starts a background job: SIGINT ignored, which exec keeps
+    proc = subprocess.Popen(["sh", "-c", 'trap "" INT; exec "$0" "$@"', sys.executable, "-m", "anyskill_cli",
+                             "train-llc", "--motions", str(small_library), "--config", TINY, "--out", str(run_dir),
+                             "--set", "max_updates=100000"],
+                            cwd=REPO, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
     latest = run_dir / "checkpoints" / "latest.json"
     deadline = time.monotonic() + 120
     while not latest.is_file() and proc.poll() is None and time.monotonic() < deadline:

@@ -128,8 +128,9 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
 
         try:
             held = env_latents(retrieval.encodings, "spread", per)
+            tracked = tracking_policy(policy, trainer.table, per, cfg.teacher_hold_steps[0], VALIDATE_STEPS)
             trajs = {"held": rollout(env, latent_policy(policy, held), VALIDATE_STEPS, on_step=encode),
-                     "tracked": rollout(env, tracking_policy(policy, trainer.table, per, cfg.teacher_hold_steps[0], VALIDATE_STEPS), VALIDATE_STEPS)}
+                     "tracked": rollout(env, tracked, VALIDATE_STEPS)}
         finally:
             env.close()
         out: dict[str, float] = {kind: int(t.fell.sum()) for kind, t in trajs.items()}
@@ -140,7 +141,8 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
         out["retrieval"] = retrieval.overall()["accuracy"]
         if cfg.progress:
             print(f"train-llc: teacher round {r + 1}/{cfg.teacher_rounds} validation: {out['held']} held and "
-                  f"{out['tracked']} tracked of {lib.num_clips * per} rollouts each fell in {VALIDATE_STEPS * trainer.dt:.0f} s (up for "
+                  f"{out['tracked']} tracked of {lib.num_clips * per} rollouts each fell in "
+                  f"{VALIDATE_STEPS * trainer.dt:.0f} s (up for "
                   f"{out['held_up_s']:.1f} and {out['tracked_up_s']:.1f} s on average); motion while "
                   f"standing {out['motion']:.2f}; held retrieval {out['retrieval']:.2f}", file=sys.stderr)
         return out

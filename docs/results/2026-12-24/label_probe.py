@@ -17,10 +17,10 @@ clip. Modes, one question each:
     python docs/results/2026-12-24/label_probe.py MODE RUN LIB [STEPS]
 """
 import sys
-import tomllib
 from typing import Any
 
 import numpy as np
+import tomllib
 import torch
 
 from anyskill_cli.envs.interface import ENC_FRAMES
@@ -61,7 +61,8 @@ def main() -> None:
     obs, clip, end, act = d["obs"], d["clip"], d["end"], d["act"]
     T, E = d["frame"].shape
     frame = d["frame"].reshape(-1)
-    clips = tomllib.load(open(f"{lib}/library.toml", "rb"))["clips"]
+    with open(f"{lib}/library.toml", "rb") as f:
+        clips = tomllib.load(f)["clips"]
     K, longest = len(clips), max(c["frames"] for c in clips)
     env = torch.arange(E).repeat(T)
     test = env >= E - HELD_OUT
