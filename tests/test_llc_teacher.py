@@ -49,6 +49,32 @@ def test_ankle_feedback_pushes_the_centre_of_mass_back_over_the_soles():
     assert (far[0, p] == spec.DOF_UPPER[p]).all()  # kept in range
 
 
+def test_a_support_band_lets_the_ankle_targets_follow_a_lifting_foot_without_a_jump():
+    """A foot raised 1 mm at a time from the floor: with hard contact the support centre moves to
+    the other sole in one millimetre, and the ankle targets jump with it; with a 4-cm band they
+    move by a small step each millimetre and end where hard contact puts them."""
+    base = np.zeros((1, spec.NUM_DOFS))
+    foot = spec.FOOT_IDS[1]
+    lifts = np.arange(0.0, 0.1, 0.001)
+    ankles = teacher.ANKLE_PITCH + teacher.ANKLE_ROLL
+    paths = {}
+    for band in (0.0, 0.04):
+        g = teacher.BalanceGains(kp=6.0, kd=1.0, band=band)
+        rows = []
+        for h in lifts:
+            st = _standing(shift_x=0.03)
+            st.body_pos[0, foot, 2] += h
+            rows.append(teacher.balance_targets(base, st, g)[0, ankles])
+        paths[band] = np.array(rows)
+    hard, soft = (np.abs(np.diff(paths[b], axis=0)).max() for b in (0.0, 0.04))
+    assert hard > 0.3  # half the feet's spacing at 6 rad/m, in one millimetre
+    assert soft < hard / 10  # at most twice the jump spread evenly over the band's 40 mm
+    np.testing.assert_allclose(paths[0.04][[0, -1]], paths[0.0][[0, -1]], atol=1e-9)  # flat, and clear of the floor
+    w = teacher.support_weights(np.array([0.0, teacher.SOLE_CONTACT_M, 0.06]), 0.04)
+    np.testing.assert_allclose(w, [1.0, 0.5, 0.0])
+    assert (teacher.support_weights(np.array([0.029, 0.031]), 0.0) == [1.0, 0.0]).all()
+
+
 def test_the_teacher_holds_squat_frames_that_the_servos_alone_drop(bundled_library):
     """Frames of the bundled squat, held 5 s from rest: with PD targets alone some fall; with the
     ankle feedback every one stands (measured: 3 of 8 and 8 of 8 over 10 s)."""

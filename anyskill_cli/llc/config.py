@@ -132,6 +132,9 @@ class TrainLLCConfig:
     teacher_kd: float = field(1.0, "actor_init 'teacher': ankle target change (rad) per m/s of centre-of-mass velocity")
     teacher_kh: float = field(0.0, "actor_init 'teacher': the legs' pitch targets scaled toward straight by 1 - kh x the "
                                    "pelvis's height below the clip's (m), so a sagging squat rises (0: off)")
+    teacher_sole_band: float = field(0.0, "actor_init 'teacher': metres over which a foot's share of the support "
+                                          "fades as it lifts (0: a foot supports below 3 cm and not above, so the "
+                                          "balance law's ankle targets jump when a walking foot lifts or lands)")
     teacher_align_coef: float = field(0.0, "actor_init 'teacher': weight of a term in the fit that pulls the encoding of "
                                            "each rollout's last 60 frames toward the encoding of the clip window they "
                                            "followed, so the encoder reads a performed motion as the clip's (0: off)")

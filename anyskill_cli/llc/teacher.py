@@ -82,6 +82,21 @@ class BalanceGains:
     kp: float = 6.0  # rad of ankle target per m of centre-of-mass offset
     kd: float = 1.0  # rad per m/s of centre-of-mass velocity
     kh: float = 0.0  # per m of pelvis height below the clip's: the legs' pitch targets scaled toward straight
+    band: float = 0.0  # m over which a foot's support weight fades around SOLE_CONTACT_M (0: on or off)
+
+
+def support_weights(low: np.ndarray, band: float) -> np.ndarray:
+    """How much each foot supports the body (..., 2) in [0, 1], from its lowest point's height (m).
+
+    With `band` 0 a foot supports fully below SOLE_CONTACT_M and not at all above it. In a walk
+    the support centre then jumps by half a stride whenever a foot lifts or lands, and the law's
+    ankle targets with it (about 1 rad at the default gains): a target no smooth function of the
+    state can follow. A band makes the weight fall linearly from 1 to 0 over `band` metres
+    centred on SOLE_CONTACT_M, so centre and targets move continuously; a foot flat on the floor
+    still weighs 1, which leaves standing clips' labels as they were."""
+    if band <= 0:
+        return (low < SOLE_CONTACT_M).astype(np.float64)
+    return np.clip(0.5 + (SOLE_CONTACT_M - low) / band, 0.0, 1.0)
 
 
 def height_targets(dof: np.ndarray, pelvis: np.ndarray, ref_pelvis: np.ndarray, kh: float) -> np.ndarray:
@@ -107,20 +122,19 @@ def balance_targets(dof: np.ndarray, st: BodyState, gains: BalanceGains) -> np.n
     vel = kinematics.centre_of_mass_velocity(st.body_rot, st.body_lin_vel, st.body_ang_vel)
     feet = list(spec.FOOT_IDS)
     sole = st.body_pos[:, feet] + np.einsum("nfij,j->nfi", st.body_rot[:, feet], spec.FOOT_BOX_CENTER)
-    touching = kinematics.lowest_points(st.body_pos, st.body_rot)[:, feet] < SOLE_CONTACT_M
-    weight = touching.astype(np.float64)
+    weight = support_weights(kinematics.lowest_points(st.body_pos, st.body_rot)[:, feet], gains.band)
     n_touch = weight.sum(1)
-    centre = np.einsum("nf,nfi->ni", weight, sole) / np.maximum(n_touch, 1.0)[:, None]
+    centre = np.einsum("nf,nfi->ni", weight, sole) / np.maximum(n_touch, 1e-9)[:, None]
     fwd = st.body_rot[:, 0, :2, 0]
     fwd = fwd / np.maximum(np.linalg.norm(fwd, axis=-1, keepdims=True), 1e-9)
     left = np.stack([-fwd[:, 1], fwd[:, 0]], axis=-1)
     err, v = com[:, :2] - centre[:, :2], vel[:, :2]
     pitch = gains.kp * np.sum(err * fwd, -1) + gains.kd * np.sum(v * fwd, -1)
     roll = -(gains.kp * np.sum(err * left, -1) + gains.kd * np.sum(v * left, -1))
-    on = n_touch > 0
+    on = np.minimum(n_touch, 1.0)  # 1 with a foot down; fades to 0 as the last one lifts
     out = dof.copy()
-    out[:, ANKLE_PITCH] += np.where(on, pitch, 0.0)[:, None]
-    out[:, ANKLE_ROLL] += np.where(on, roll, 0.0)[:, None]
+    out[:, ANKLE_PITCH] += (on * pitch)[:, None]
+    out[:, ANKLE_ROLL] += (on * roll)[:, None]
     return np.clip(out, spec.DOF_LOWER, spec.DOF_UPPER)
 
 

@@ -244,7 +244,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any, run_dir: Pa
                   f"{falls:.1f} falls per 1k steps, fit MSE {mse:.4f} on {samples} samples", file=sys.stderr)
 
     t0 = time.perf_counter()
-    gains = teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh)
+    gains = teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh, cfg.teacher_sole_band)
     sampler, sampled = None, None
     windows = None
     bar = None

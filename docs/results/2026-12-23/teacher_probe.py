@@ -6,7 +6,9 @@ the balance law in every plan). Prints each body's first fall (s) and the pose e
 KEY=VALUE after SAMPLER overrides RUN's settings (teacher_samples=32 teacher_horizon=30 ...);
 repeat=R (session 30) applies the mean of R independent searches from each state: about the
 expected label there, which is what a regression on the labels learns. Session 31 added the
-labels' mean squared correction to the clip's targets, in action units, while the bodies are up.
+labels' mean squared correction to the clip's targets, in action units, while the bodies are up;
+session 32 the mean squared change of that correction from one step to the next (how jumpy the
+labels are) and teacher_sole_band=B (the balance law's support weights fading over B metres).
     python docs/results/2026-12-23/teacher_probe.py RUN LIB CLIP N SECONDS [SAMPLER [KEY=VALUE ...]]"""
 import json
 import sys
@@ -49,7 +51,7 @@ def ref(f):
 
 q0, v0 = qpos_qvel_from_state(ref(start))
 real.set_state(ids, q0, v0)
-gains = teacher.BalanceGains(cfg["teacher_kp"], cfg["teacher_kd"], cfg["teacher_kh"])
+gains = teacher.BalanceGains(cfg["teacher_kp"], cfg["teacher_kd"], cfg["teacher_kh"], cfg.get("teacher_sole_band", 0.0))
 sampler = None
 if use_sampler:
     g = mpc.SamplingGains(cfg["teacher_samples"], cfg["teacher_horizon"], cfg["teacher_sigma"], cfg["teacher_iterations"],
@@ -71,6 +73,7 @@ def local(pos):
 
 frame = start.copy()
 fell_at, err, cnt, corr = np.full(n, np.nan), np.zeros(n), np.zeros(n), np.zeros(n)
+jump, prev = np.zeros(n), None
 for t in range(int(round(seconds / dt))):
     nxt = ref(frame + 1)
     st = real.body_state()
@@ -86,7 +89,11 @@ for t in range(int(round(seconds / dt))):
         tgt = np.mean([sampler.targets(ids, qp, qv, ahead, None, centred, law if centred is not None else None)
                        for _ in range(repeat)], 0)
     up = np.isnan(fell_at)
-    corr[up] += ((spec.pose_action(tgt) - spec.pose_action(nxt.dof_pos)) ** 2).mean(-1)[up]  # the label's correction
+    c = spec.pose_action(tgt) - spec.pose_action(nxt.dof_pos)
+    corr[up] += (c ** 2).mean(-1)[up]  # the label's correction
+    if prev is not None:
+        jump[up] += ((c - prev) ** 2).mean(-1)[up]
+    prev = c
     real.step(tgt, substeps)
     frame += 1
     st = real.body_state()
@@ -100,4 +107,5 @@ print(f"{a[0]} {a[2]} ({who}{', ' + ' '.join(a[6:]) if a[6:] else ''}): starts (
 print("first fall (s):", " ".join("-" if np.isnan(f) else f"{f:.1f}" for f in fell_at))
 print(f"fell {int(np.isfinite(fell_at).sum())}/{n} within {seconds:g} s, {int((fell_at <= 3.0).sum())}/{n} within 3 s; "
       f"pose error while up {np.sum(err) / max(np.sum(cnt), 1):.3f} m; the labels' mean squared correction to the "
-      f"clip's targets (action units) {np.sum(corr) / max(np.sum(cnt), 1):.4f}")
+      f"clip's targets (action units) {np.sum(corr) / max(np.sum(cnt), 1):.4f}, its step-to-step change "
+      f"{np.sum(jump) / max(np.sum(cnt), 1):.5f}")
