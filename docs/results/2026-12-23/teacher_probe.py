@@ -8,7 +8,10 @@ repeat=R (session 30) applies the mean of R independent searches from each state
 expected label there, which is what a regression on the labels learns. Session 31 added the
 labels' mean squared correction to the clip's targets, in action units, while the bodies are up;
 session 32 the mean squared change of that correction from one step to the next (how jumpy the
-labels are) and teacher_sole_band=B (the balance law's support weights fading over B metres).
+labels are), with repeat=R the variance of one search's label about the mean (the labels' own
+noise, unbiased over R), standing=1 (each body starts in the rest pose, as validation and play
+start, instead of at the clip's state), starts=F,F,... (the clip frames to start from, N of them),
+and teacher_sole_band=B (the balance law's support weights fading over B metres).
     python docs/results/2026-12-23/teacher_probe.py RUN LIB CLIP N SECONDS [SAMPLER [KEY=VALUE ...]]"""
 import json
 import sys
@@ -26,11 +29,13 @@ from anyskill_cli.motion.library import MotionLibrary
 
 a = sys.argv[1:]
 cfg = json.load(open(f"{a[0]}/config.json"))
-repeat = 1
+repeat, standing, starts = 1, False, None
 for kv in a[6:]:
     key, value = kv.split("=", 1)
-    if key == "repeat":
-        repeat = int(value)
+    if key in ("repeat", "standing", "starts"):
+        repeat = int(value) if key == "repeat" else repeat
+        standing = value == "1" if key == "standing" else standing
+        starts = [int(f) for f in value.split(",")] if key == "starts" else starts
         continue
     cfg[key] = json.loads(value) if value[:1] in "0123456789-[" else value
 lib = MotionLibrary.load(a[1])
@@ -41,7 +46,7 @@ env_cfg = EnvConfig(**dict(cfg["env"], num_envs=n, num_threads=1))
 real = MuJoCoBackend(env_cfg)
 heights = termination_heights(env_cfg)
 frames = int(round(lib.durations[k] / dt)) + 1
-start = np.array([round((j + 0.5) / n * (frames - 1)) for j in range(n)])
+start = np.array(starts if starts else [round((j + 0.5) / n * (frames - 1)) for j in range(n)])
 ids = np.arange(n)
 
 
@@ -50,6 +55,9 @@ def ref(f):
 
 
 q0, v0 = qpos_qvel_from_state(ref(start))
+if standing:  # the rest pose on the floor, as validation, play and a high-level policy start
+    q0, v0 = np.zeros_like(q0), np.zeros_like(v0)
+    q0[:, 2], q0[:, 3] = spec.SPAWN_HEIGHT - 0.0085, 1.0
 real.set_state(ids, q0, v0)
 gains = teacher.BalanceGains(cfg["teacher_kp"], cfg["teacher_kd"], cfg["teacher_kh"], cfg.get("teacher_sole_band", 0.0))
 sampler = None
@@ -73,7 +81,7 @@ def local(pos):
 
 frame = start.copy()
 fell_at, err, cnt, corr = np.full(n, np.nan), np.zeros(n), np.zeros(n), np.zeros(n)
-jump, prev = np.zeros(n), None
+jump, prev, noise = np.zeros(n), None, np.zeros(n)
 for t in range(int(round(seconds / dt))):
     nxt = ref(frame + 1)
     st = real.body_state()
@@ -86,8 +94,12 @@ for t in range(int(round(seconds / dt))):
             return s_.dof_pos, s_.body_pos
 
         centred = tgt.copy() if sampler.gains.centre == "balance" else None
-        tgt = np.mean([sampler.targets(ids, qp, qv, ahead, None, centred, law if centred is not None else None)
-                       for _ in range(repeat)], 0)
+        runs = np.array([sampler.targets(ids, qp, qv, ahead, None, centred, law if centred is not None else None)
+                         for _ in range(repeat)])
+        tgt = runs.mean(0)
+        if repeat > 1:  # how far one search's label is from the mean of R: the labels' own noise
+            spread_ = (spec.pose_action(runs) - spec.pose_action(tgt)) ** 2
+            noise[np.isnan(fell_at)] += spread_.mean(-1).sum(0)[np.isnan(fell_at)] / (repeat - 1)
     up = np.isnan(fell_at)
     c = spec.pose_action(tgt) - spec.pose_action(nxt.dof_pos)
     corr[up] += (c ** 2).mean(-1)[up]  # the label's correction
@@ -108,4 +120,5 @@ print("first fall (s):", " ".join("-" if np.isnan(f) else f"{f:.1f}" for f in fe
 print(f"fell {int(np.isfinite(fell_at).sum())}/{n} within {seconds:g} s, {int((fell_at <= 3.0).sum())}/{n} within 3 s; "
       f"pose error while up {np.sum(err) / max(np.sum(cnt), 1):.3f} m; the labels' mean squared correction to the "
       f"clip's targets (action units) {np.sum(corr) / max(np.sum(cnt), 1):.4f}, its step-to-step change "
-      f"{np.sum(jump) / max(np.sum(cnt), 1):.5f}")
+      f"{np.sum(jump) / max(np.sum(cnt), 1):.5f}"
+      + (f"; one search's label varies about the mean by {np.sum(noise) / max(np.sum(cnt), 1):.5f}" if repeat > 1 else ""))

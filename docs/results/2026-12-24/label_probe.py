@@ -14,8 +14,12 @@ clip. Modes, one question each:
   steps     one fit, scored after 1k, 3k, 10k and 20k minibatches (does it overfit?)
   width     networks of 256-128, 512-256 (the actor's in llc_cpu.toml), 1024-512 and 1024-1024-512
 
-    python docs/results/2026-12-24/label_probe.py MODE RUN LIB [STEPS]
+ROUNDS (session 32) keeps the first ROUNDS rounds' labels only, so fits stopped at different
+rounds compare on the same data.
+
+    python docs/results/2026-12-24/label_probe.py MODE RUN LIB [STEPS [ROUNDS]]
 """
+import json
 import sys
 from typing import Any
 
@@ -58,8 +62,12 @@ def main() -> None:
     steps = int(sys.argv[4]) if len(sys.argv) > 4 else 3000
     torch.set_num_threads(1)
     d = torch.load(f"{run}/teacher_fit.pt", weights_only=False)["data"]
-    obs, clip, end, act = d["obs"], d["clip"], d["end"], d["act"]
     T, E = d["frame"].shape
+    if len(sys.argv) > 5:  # the first ROUNDS rounds, teacher_steps steps each
+        with open(f"{run}/config.json") as f:
+            T = min(T, json.load(f)["teacher_steps"] * int(sys.argv[5]))
+        d = {k: v[:T] if v.shape[:2] == (len(d["frame"]), E) else v[:T * E] for k, v in d.items()}
+    obs, clip, end, act = d["obs"], d["clip"], d["end"], d["act"]
     frame = d["frame"].reshape(-1)
     with open(f"{lib}/library.toml", "rb") as f:
         clips = tomllib.load(f)["clips"]
