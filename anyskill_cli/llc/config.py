@@ -228,6 +228,8 @@ class TrainLLCConfig:
         need(0.0 <= self.teacher_continue_prob <= 1.0, "teacher_continue_prob must be in [0, 1]")
         need(0.0 <= self.teacher_mix < 1.0, "teacher_mix must be in [0, 1)")
         need(self.teacher_kh >= 0.0, "teacher_kh must be >= 0")
+        need(0.0 <= self.teacher_sole_band <= 0.2, "teacher_sole_band must be 0-0.2 (m; 0: off, 0.04 fades a sole out "
+                                                   "between 1 and 5 cm above the floor)")
         need(self.teacher_align_coef >= 0.0, "teacher_align_coef must be >= 0")
         need(self.teacher_windows in TEACHER_WINDOWS, f"teacher_windows must be one of {', '.join(TEACHER_WINDOWS)}")
         need(self.teacher_redraw in TEACHER_REDRAWS, f"teacher_redraw must be one of {', '.join(TEACHER_REDRAWS)}")

@@ -90,7 +90,7 @@ def support_weights(low: np.ndarray, band: float) -> np.ndarray:
 
     With `band` 0 a foot supports fully below SOLE_CONTACT_M and not at all above it. In a walk
     the support centre then jumps by half a stride whenever a foot lifts or lands, and the law's
-    ankle targets with it (about 1 rad at the default gains): a target no smooth function of the
+    ankle targets with it (over a radian at the default gains): a target no smooth function of the
     state can follow. A band makes the weight fall linearly from 1 to 0 over `band` metres
     centred on SOLE_CONTACT_M, so centre and targets move continuously; a foot flat on the floor
     still weighs 1, which leaves standing clips' labels as they were."""
