@@ -220,7 +220,8 @@ def hierarchy() -> list[str]:
     return lines
 
 
-def write_clip(name: str, fn, duration: float) -> Path:
+def write_clip(name: str, fn, duration: float, out: Path = OUT) -> Path:
+    """out/NAME.bvh: `fn(t)` (a pose dict) at FPS for `duration` seconds."""
     frames = int(round(duration * FPS))
     lines = hierarchy() + ["MOTION", f"Frames: {frames}", f"Frame Time: {1 / FPS:.7f}"]
     for k in range(frames):
@@ -229,8 +230,8 @@ def write_clip(name: str, fn, duration: float) -> Path:
         for jname in NAMES:
             vals += list(p.get(jname, (0.0, 0.0, 0.0)))
         lines.append(" ".join(f"{v:.4f}" for v in vals))
-    OUT.mkdir(parents=True, exist_ok=True)
-    path = OUT / f"{name}.bvh"
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / f"{name}.bvh"
     path.write_text("\n".join(lines) + "\n")
     return path
 

@@ -22,6 +22,7 @@ from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.base import fallen, termination_heights
 from anyskill_cli.envs.mujoco_env import MuJoCoBackend
 from anyskill_cli.envs.observations import qpos_qvel_from_state
+from anyskill_cli.envs.resets import standing_states
 from anyskill_cli.geometry.rotations import axis_rotation, quat_to_matrix
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import mpc, teacher
@@ -29,15 +30,15 @@ from anyskill_cli.motion.library import MotionLibrary
 
 a = sys.argv[1:]
 cfg = json.load(open(f"{a[0]}/config.json"))
-repeat, standing, starts = 1, False, None
+probe = {"repeat": "1", "standing": "0", "starts": ""}  # the probe's own options; the rest are RUN's settings
 for kv in a[6:]:
     key, value = kv.split("=", 1)
-    if key in ("repeat", "standing", "starts"):
-        repeat = int(value) if key == "repeat" else repeat
-        standing = value == "1" if key == "standing" else standing
-        starts = [int(f) for f in value.split(",")] if key == "starts" else starts
+    if key in probe:
+        probe[key] = value
         continue
     cfg[key] = json.loads(value) if value[:1] in "0123456789-[" else value
+repeat, standing = int(probe["repeat"]), probe["standing"] == "1"
+starts = [int(f) for f in probe["starts"].split(",")] if probe["starts"] else None
 lib = MotionLibrary.load(a[1])
 k, n, seconds = list(lib.names).index(a[2]), int(a[3]), float(a[4])
 use_sampler = len(a) > 5 and a[5] == "1"
@@ -55,9 +56,8 @@ def ref(f):
 
 
 q0, v0 = qpos_qvel_from_state(ref(start))
-if standing:  # the rest pose on the floor, as validation, play and a high-level policy start
-    q0, v0 = np.zeros_like(q0), np.zeros_like(v0)
-    q0[:, 2], q0[:, 3] = spec.SPAWN_HEIGHT - 0.0085, 1.0
+if standing:  # the env's standing start, as validation, play and a high-level policy start
+    q0, v0 = standing_states(n, np.random.default_rng(0), random_heading=False)
 real.set_state(ids, q0, v0)
 gains = teacher.BalanceGains(cfg["teacher_kp"], cfg["teacher_kd"], cfg["teacher_kh"], cfg.get("teacher_sole_band", 0.0))
 sampler = None
@@ -97,10 +97,9 @@ for t in range(int(round(seconds / dt))):
         runs = np.array([sampler.targets(ids, qp, qv, ahead, None, centred, law if centred is not None else None)
                          for _ in range(repeat)])
         tgt = runs.mean(0)
-        if repeat > 1:  # how far one search's label is from the mean of R: the labels' own noise
-            spread_ = (spec.pose_action(runs) - spec.pose_action(tgt)) ** 2
-            noise[np.isnan(fell_at)] += spread_.mean(-1).sum(0)[np.isnan(fell_at)] / (repeat - 1)
     up = np.isnan(fell_at)
+    if sampler is not None and repeat > 1:  # one search's label about the mean of R: the labels' own noise
+        noise[up] += ((spec.pose_action(runs) - spec.pose_action(tgt)) ** 2).mean(-1).sum(0)[up] / (repeat - 1)
     c = spec.pose_action(tgt) - spec.pose_action(nxt.dof_pos)
     corr[up] += (c ** 2).mean(-1)[up]  # the label's correction
     if prev is not None:

@@ -96,18 +96,9 @@ def make(duration: float):
 
 
 def main() -> None:
-    out = Path(sys.argv[1])
     duration = float(sys.argv[2]) if len(sys.argv) > 2 else 6.6
     poses = make(duration)
-    lines = gen.hierarchy() + ["MOTION", f"Frames: {len(poses)}", f"Frame Time: {1 / gen.FPS:.7f}"]
-    for p in poses:
-        vals = list(p["pos"])
-        for name in gen.NAMES:
-            vals += list(p.get(name, (0.0, 0.0, 0.0)))
-        lines.append(" ".join(f"{v:.4f}" for v in vals))
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "walk_start.bvh").write_text("\n".join(lines) + "\n")
-    print(out / "walk_start.bvh")
+    print(gen.write_clip("walk_start", lambda t: poses[round(t * gen.FPS)], len(poses) / gen.FPS, Path(sys.argv[1])))
 
 
 if __name__ == "__main__":
