@@ -220,8 +220,9 @@ def hierarchy() -> list[str]:
     return lines
 
 
-def write_clip(name: str, fn, duration: float, out: Path = OUT) -> Path:
-    """out/NAME.bvh: `fn(t)` (a pose dict) at FPS for `duration` seconds."""
+def write_clip(name: str, fn, duration: float, out: Path | None = None) -> Path:
+    """NAME.bvh in `out` (default OUT, read when called): `fn(t)`, a pose dict, at FPS for `duration` s."""
+    out = OUT if out is None else out
     frames = int(round(duration * FPS))
     lines = hierarchy() + ["MOTION", f"Frames: {frames}", f"Frame Time: {1 / FPS:.7f}"]
     for k in range(frames):
