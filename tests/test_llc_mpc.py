@@ -12,7 +12,7 @@ from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.observations import body_state, qpos_qvel_from_state
 from anyskill_cli.geometry.rotations import axis_rotation, quat_to_matrix
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc import mpc, teacher
+from anyskill_cli.llc import balance, mpc, teacher
 
 DT = 1 / 30
 
@@ -195,7 +195,7 @@ def test_the_fit_hands_the_sampling_teacher_the_clips_the_balance_teacher_falls_
     env = make_mujoco_env(EnvConfig(num_envs=8, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
                                     recovery_episode_prob=0.0), lib)
     try:
-        out = teacher.unbalanced_clips(env, lib, DT, teacher.BalanceGains(kh=5.0))
+        out = balance.unbalanced_clips(env, lib, DT, balance.BalanceGains(kh=5.0))
     finally:
         env.close()
     got = {n for n, s in zip(lib.names, out) if s}
@@ -432,7 +432,7 @@ def test_the_fit_labels_the_sampled_clips_envs_with_the_sampling_teacher(bundled
     sampled = np.array([n == "walk" for n in lib.names])
     sampler = _ConstantSampler(6)
     try:
-        teacher.distil(trainer, fit_env, rounds=1, steps=12, fit_steps=1, lr=1e-3, gains=teacher.BalanceGains(), batch=8,
+        teacher.distil(trainer, fit_env, rounds=1, steps=12, fit_steps=1, lr=1e-3, gains=balance.BalanceGains(), batch=8,
                        hold=(3, 5), sampler=sampler, sampled_clips=sampled)
     finally:
         env.close()
@@ -471,7 +471,7 @@ def test_the_fit_hands_the_sampling_teacher_the_actors_targets_where_the_actor_a
 
     steps = 6
     try:
-        teacher.distil(trainer, fit_env, rounds=2, steps=steps, fit_steps=1, lr=1e-3, gains=teacher.BalanceGains(), batch=8,
+        teacher.distil(trainer, fit_env, rounds=2, steps=steps, fit_steps=1, lr=1e-3, gains=balance.BalanceGains(), batch=8,
                        hold=(3, 5), sampler=sampler, sampled_clips=np.ones(lib.num_clips, dtype=bool))
     finally:
         env.close()

@@ -9,7 +9,7 @@ import torch
 
 from anyskill_cli.envs.observations import body_state, qpos_qvel_from_state
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc import teacher
+from anyskill_cli.llc import balance, teacher
 from anyskill_cli.llc.fit import fit_actor
 
 
@@ -27,12 +27,12 @@ def _standing(shift_x: float = 0.0, lift: float = 0.0, vx: float = 0.0):
 
 
 def test_ankle_feedback_pushes_the_centre_of_mass_back_over_the_soles():
-    g = teacher.BalanceGains(kp=6.0, kd=1.0)
+    g = balance.BalanceGains(kp=6.0, kd=1.0)
     base = np.zeros((1, spec.NUM_DOFS))
-    still = teacher.balance_targets(base, _standing(), g)
-    ahead = teacher.balance_targets(base, _standing(shift_x=0.05), g)
-    moving = teacher.balance_targets(base, _standing(vx=0.2), g)
-    p = teacher.ANKLE_PITCH
+    still = balance.balance_targets(base, _standing(), g)
+    ahead = balance.balance_targets(base, _standing(shift_x=0.05), g)
+    moving = balance.balance_targets(base, _standing(vx=0.2), g)
+    p = balance.ANKLE_PITCH
     # the rest pose's centre of mass is 4.5 cm behind the soles' middle: toes up a little
     assert (still[0, p] < 0).all()
     # 5 cm further forward (all but the feet: the centre of mass moves by that share of the mass):
@@ -40,12 +40,12 @@ def test_ankle_feedback_pushes_the_centre_of_mass_back_over_the_soles():
     share = 1.0 - spec.MASSES[list(spec.FOOT_IDS)].sum() / spec.TOTAL_MASS
     np.testing.assert_allclose(ahead[0, p] - still[0, p], 6.0 * 0.05 * share, atol=1e-6)
     np.testing.assert_allclose(moving[0, p] - still[0, p], 0.2, atol=1e-6)
-    np.testing.assert_allclose(still[0, teacher.ANKLE_ROLL], 0.0, atol=1e-6)  # centred sideways
-    others = [i for i in range(spec.NUM_DOFS) if i not in p + teacher.ANKLE_ROLL]
+    np.testing.assert_allclose(still[0, balance.ANKLE_ROLL], 0.0, atol=1e-6)  # centred sideways
+    others = [i for i in range(spec.NUM_DOFS) if i not in p + balance.ANKLE_ROLL]
     assert (ahead[0, others] == 0).all()
-    flight = teacher.balance_targets(base, _standing(lift=0.2, shift_x=0.05), g)
+    flight = balance.balance_targets(base, _standing(lift=0.2, shift_x=0.05), g)
     assert (flight == 0).all()  # no foot on the floor: nothing to push with
-    far = teacher.balance_targets(base, _standing(shift_x=1.0), g)
+    far = balance.balance_targets(base, _standing(shift_x=1.0), g)
     assert (far[0, p] == spec.DOF_UPPER[p]).all()  # kept in range
 
 
@@ -56,23 +56,23 @@ def test_a_support_band_lets_the_ankle_targets_follow_a_lifting_foot_without_a_j
     base = np.zeros((1, spec.NUM_DOFS))
     foot = spec.FOOT_IDS[1]
     lifts = np.arange(0.0, 0.1, 0.001)
-    ankles = teacher.ANKLE_PITCH + teacher.ANKLE_ROLL
+    ankles = balance.ANKLE_PITCH + balance.ANKLE_ROLL
     paths = {}
     for band in (0.0, 0.04):
-        g = teacher.BalanceGains(kp=6.0, kd=1.0, band=band)
+        g = balance.BalanceGains(kp=6.0, kd=1.0, band=band)
         rows = []
         for h in lifts:
             st = _standing(shift_x=0.03)
             st.body_pos[0, foot, 2] += h
-            rows.append(teacher.balance_targets(base, st, g)[0, ankles])
+            rows.append(balance.balance_targets(base, st, g)[0, ankles])
         paths[band] = np.array(rows)
     hard, soft = (np.abs(np.diff(paths[b], axis=0)).max() for b in (0.0, 0.04))
     assert hard > 0.3  # half the feet's spacing at 6 rad/m, in one millimetre
     assert soft < hard / 10  # at most twice the jump spread evenly over the band's 40 mm
     np.testing.assert_allclose(paths[0.04][[0, -1]], paths[0.0][[0, -1]], atol=1e-9)  # flat, and clear of the floor
-    w = teacher.support_weights(np.array([0.0, teacher.SOLE_CONTACT_M, 0.06]), 0.04)
+    w = balance.support_weights(np.array([0.0, balance.SOLE_CONTACT_M, 0.06]), 0.04)
     np.testing.assert_allclose(w, [1.0, 0.5, 0.0])
-    assert (teacher.support_weights(np.array([0.029, 0.031]), 0.0) == [1.0, 0.0]).all()
+    assert (balance.support_weights(np.array([0.029, 0.031]), 0.0) == [1.0, 0.0]).all()
 
 
 def test_the_teacher_holds_squat_frames_that_the_servos_alone_drop(bundled_library):
@@ -91,12 +91,12 @@ def test_the_teacher_holds_squat_frames_that_the_servos_alone_drop(bundled_libra
     qpos, qvel = qpos_qvel_from_state(pose)
     up = {}
     try:
-        for name, gains in (("servos", None), ("teacher", teacher.BalanceGains())):
+        for name, gains in (("servos", None), ("teacher", balance.BalanceGains())):
             env.reset()
             env.set_states(np.arange(8), qpos, np.zeros_like(qvel))
             fell = np.zeros(8, bool)
             for _ in range(150):
-                dof = pose.dof_pos if gains is None else teacher.balance_targets(pose.dof_pos, env.body_states, gains)
+                dof = pose.dof_pos if gains is None else balance.balance_targets(pose.dof_pos, env.body_states, gains)
                 fell |= env.step(spec.pose_action(dof))[3]["fallen"]
             up[name] = int((~fell).sum())
     finally:
@@ -133,7 +133,7 @@ def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
             a = trainer.actor(trainer.obs_norm(obs).expand(2, -1), trainer.encode_sources(clips, ends))
         before = (a[0] - a[1]).abs().max()
         rounds = []
-        fit = teacher.distil(trainer, fit_env, rounds=2, steps=40, fit_steps=150, lr=3e-3, gains=teacher.BalanceGains(), batch=64,
+        fit = teacher.distil(trainer, fit_env, rounds=2, steps=40, fit_steps=150, lr=3e-3, gains=balance.BalanceGains(), batch=64,
                              progress=lambda r, falls, mse, n: rounds.append((r, n)))
     finally:
         train_env.close()
@@ -170,11 +170,11 @@ def test_height_feedback_straightens_the_legs_of_a_body_that_sinks_below_the_cli
     """teacher_kh: leg pitch targets scale toward straight by 1 - kh x (pelvis below the clip's);
     a pelvis at or above the clip's keeps the clip's targets; no other joint moves."""
     dof = np.full((3, spec.NUM_DOFS), 0.8)
-    out = teacher.height_targets(dof, np.array([0.30, 0.40, 0.50]), np.array([0.40, 0.40, 0.40]), kh=5.0)
-    legs = teacher.LEG_PITCH
+    out = balance.height_targets(dof, np.array([0.30, 0.40, 0.50]), np.array([0.40, 0.40, 0.40]), kh=5.0)
+    legs = balance.LEG_PITCH
     assert np.allclose(out[0, legs], 0.8 * 0.5) and np.allclose(out[1:, legs], 0.8)
     others = [i for i in range(spec.NUM_DOFS) if i not in legs]
-    assert np.allclose(out[:, others], 0.8) and np.allclose(teacher.height_targets(dof, out[:, 0], dof[:, 0] + 1, 0.0), dof)
+    assert np.allclose(out[:, others], 0.8) and np.allclose(balance.height_targets(dof, out[:, 0], dof[:, 0] + 1, 0.0), dof)
 
 
 def test_followed_windows_pair_each_rollout_window_with_the_clip_window_it_followed():
@@ -255,7 +255,7 @@ def test_balanced_windows_keep_the_standing_clips_and_leave_out_the_walk(bundled
     env = make_mujoco_env(EnvConfig(num_envs=48, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
                                     recovery_episode_prob=0.0), lib)
     try:
-        w = teacher.balanced_windows(env, lib, 1 / 30, teacher.BalanceGains(kh=5.0), stride=10)
+        w = balance.balanced_windows(env, lib, 1 / 30, balance.BalanceGains(kh=5.0), stride=10)
     finally:
         env.close()
     by = dict(zip(lib.names, w.ok))
@@ -278,7 +278,7 @@ def test_the_teacher_follows_the_standing_clips_for_3_s_and_falls_on_the_walk_an
     env = make_mujoco_env(EnvConfig(num_envs=24, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
                                     recovery_episode_prob=0.0), lib)
     try:
-        falls = dict(zip(lib.names, teacher.clip_falls(env, lib, 1 / 30, teacher.BalanceGains(kh=5.0), 4, 90)))
+        falls = dict(zip(lib.names, balance.clip_falls(env, lib, 1 / 30, balance.BalanceGains(kh=5.0), 4, 90)))
     finally:
         env.close()
     assert all(falls[n] <= 1 for n in ("idle", "raise_arms", "squat", "wave")) and falls["idle"] == 0, falls
@@ -300,7 +300,7 @@ def test_teacher_falls_from_standing_starts_at_the_standing_pose_not_the_window(
         pairs = np.array([[squat, 55], [squat, 55]])
         heights = {}
         for standing in (False, True):
-            assert not teacher.teacher_falls(env, lib, 1 / 30, teacher.BalanceGains(kh=5.0), pairs, steps=1,
+            assert not balance.teacher_falls(env, lib, 1 / 30, balance.BalanceGains(kh=5.0), pairs, steps=1,
                                              from_standing=standing).any()
             heights[standing] = env.body_states.body_pos[:, 0, 2].copy()
     finally:
@@ -314,7 +314,7 @@ def test_sources_draw_and_go_on_only_inside_the_window_set():
     from types import SimpleNamespace
 
     table = SimpleNamespace(lengths=torch.tensor([100, 50, 130]), weights=torch.tensor([0.2, 0.3, 0.5]))
-    w = teacher.Windows(10, [np.array([False, True, False, False, False]), np.array([False]),
+    w = balance.Windows(10, [np.array([False, True, False, False, False]), np.array([False]),
                              np.array([True, False, False, False, False, False, True, True])])
     src = teacher.Sources(table, None, 400, 1 / 30, torch.Generator().manual_seed(0), np.random.default_rng(0), windows=w)
     src.draw(np.arange(400))
@@ -328,7 +328,7 @@ def test_sources_draw_and_go_on_only_inside_the_window_set():
     src.frame[:3] = [72, 40, 10]
     assert src.can_go_on(np.arange(3)).tolist() == [True, False, True]
     with pytest.raises(ValueError):
-        teacher.Windows(10, [np.array([False]), np.array([False, False])])
+        balance.Windows(10, [np.array([False]), np.array([False, False])])
 
 
 def _toy_trainer(lib):
@@ -380,7 +380,7 @@ def test_keeping_the_best_round_restores_the_actor_and_encoder_of_the_round_that
             return {"held": falls[r] // 2, "tracked": falls[r] - falls[r] // 2}
 
         try:
-            fit = teacher.distil(trainer, fit_env, rounds=3, steps=10, fit_steps=20, lr=3e-3, gains=teacher.BalanceGains(),
+            fit = teacher.distil(trainer, fit_env, rounds=3, steps=10, fit_steps=20, lr=3e-3, gains=balance.BalanceGains(),
                                  batch=16, validate=validate)
         finally:
             env.close()
@@ -406,7 +406,7 @@ def _share_of_round_one_actions_that_are_labels(lib, mix: float) -> float:
     teacher.fit_actor = lambda tr, opt, obs, clip, end, target, *a, **k: (labels.append(target.numpy()),
                                                                            fit_actor(tr, opt, obs, clip, end, target, *a, **k))[1]
     try:
-        teacher.distil(trainer, fit_env, rounds=2, steps=10, fit_steps=5, lr=3e-3, gains=teacher.BalanceGains(),
+        teacher.distil(trainer, fit_env, rounds=2, steps=10, fit_steps=5, lr=3e-3, gains=balance.BalanceGains(),
                        batch=16, mix=mix)
     finally:
         teacher.fit_actor = fit_actor
@@ -475,7 +475,7 @@ def test_restarting_on_a_draw_puts_the_body_at_the_new_windows_reference_state(b
     set_states = fit_env.set_states
     fit_env.set_states = lambda ids, *a: (restarted.append(np.asarray(ids).copy()), set_states(ids, *a))[1]
     try:
-        teacher.distil(trainer, fit_env, rounds=1, steps=5, fit_steps=1, lr=1e-3, gains=teacher.BalanceGains(),
+        teacher.distil(trainer, fit_env, rounds=1, steps=5, fit_steps=1, lr=1e-3, gains=balance.BalanceGains(),
                        batch=16, hold=(1, 2), redraw="restart" if restart else "jump")
     finally:
         env.close()
@@ -506,7 +506,7 @@ def test_a_fit_resumed_from_a_rounds_state_goes_on_as_the_unbroken_fit(bundled_l
                                             recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
         states, rounds = [], []
         try:
-            out = teacher.distil(trainer, fit_env, rounds=3, steps=10, fit_steps=20, lr=3e-3, gains=teacher.BalanceGains(),
+            out = teacher.distil(trainer, fit_env, rounds=3, steps=10, fit_steps=20, lr=3e-3, gains=balance.BalanceGains(),
                                  batch=16, validate=lambda r: {"held": falls[r], "tracked": 0}, resume=resume,
                                  save=states.append, progress=lambda r, f, m, n: rounds.append((r, n)))
         finally:

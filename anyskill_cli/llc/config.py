@@ -66,7 +66,7 @@ class TrainLLCConfig:
                                     "or 'imitate' (standing, then actor and encoder fitted before the first update: under "
                                     "the latent of a demo window, from any state, the PD targets of the window's mean pose) "
                                     "or 'teacher' (standing, then fitted by DAgger to a balance teacher that performs "
-                                    "each window: the clip's PD targets plus ankle feedback; llc/teacher.py)")
+                                    "each window: the clip's PD targets plus ankle feedback; llc/balance.py)")
     imitate_steps: int = field(2000, "actor_init 'imitate': minibatch steps of that fit (new runs only)")
     imitate_lr: float = field(1e-3, "actor_init 'imitate' and 'teacher': the fit's Adam learning rate")
     teacher_rounds: int = field(4, "actor_init 'teacher': DAgger rounds (round 0 rolls out the teacher, later ones the actor)")

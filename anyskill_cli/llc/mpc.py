@@ -1,6 +1,6 @@
 """A sampling teacher for clips the balance teacher cannot perform (walking, jumping).
 
-The balance teacher (llc/teacher.py) plays a clip's joint angles as PD targets and moves the ankles
+The balance teacher (llc/balance.py) plays a clip's joint angles as PD targets and moves the ankles
 to keep the centre of mass over the feet: enough for standing gestures and squats, not for a walk,
 whose balance comes from where the feet land. This teacher is predictive sampling, the simplest
 model-predictive controller: at every control step it copies each body's simulator state into
@@ -162,7 +162,7 @@ class SamplingTeacher:
     "carried" where no `own` is given); "feedback", the controller itself run in every plan
     (`targets`' `policy`), each plan's offsets added to its PD targets, so that a label is the
     controller's action plus the offset whose closed-loop rollout scores best; "balance", the same
-    with the balance teacher's feedback law (llc/teacher.py) run in every plan instead of the
+    with the balance teacher's feedback law (llc/balance.py) run in every plan instead of the
     controller, so that a label is the balance teacher's targets plus the best offset."""
 
     def __init__(self, env_cfg: Any, num_envs: int, gains: SamplingGains, rng: np.random.Generator,

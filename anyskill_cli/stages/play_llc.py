@@ -304,7 +304,7 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
         took = (f"{c['fit_steps']:,} control steps and {float(c['fit_seconds']) / 3600:.2f} h" if "fit_seconds" in c
                 else "its time was not recorded (runs before that counter)")
         fit = (f"\n- Before the first update, fitted by DAgger to the balance teacher (the clips' PD targets plus "
-               f"ankle feedback; `anyskill_cli/llc/teacher.py`): {cfg.get('teacher_rounds')} rounds of "
+               f"ankle feedback; `anyskill_cli/llc/balance.py`): {cfg.get('teacher_rounds')} rounds of "
                f"{cfg.get('teacher_steps')} steps in every env, {took}.")
         if "fit_kept_round" in c:
             share = float(cfg.get("teacher_keep_motion", 0.0))

@@ -152,15 +152,15 @@ def _fit_validator(cfg: TrainLLCConfig, trainer: Trainer, lib: Any) -> Any:
 
 def _sampling_teacher(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: Any, gains: Any) -> tuple[Any, Any]:
     """teacher_sampling: the sampling teacher (llc/mpc.py) and the clips it performs (K,) bool: every
-    clip ('all') or those the balance teacher falls on ('auto', `teacher.unbalanced_clips`)."""
+    clip ('all') or those the balance teacher falls on ('auto', `balance.unbalanced_clips`)."""
     import numpy as np
 
-    from anyskill_cli.llc import mpc, teacher
+    from anyskill_cli.llc import balance, mpc
 
     if cfg.teacher_sampling == "all":
         sampled = np.ones(lib.num_clips, dtype=bool)
     else:
-        sampled = teacher.unbalanced_clips(fit_env, lib, trainer.dt, gains)
+        sampled = balance.unbalanced_clips(fit_env, lib, trainer.dt, gains)
     names = [n for n, s in zip(lib.names, sampled) if s]
     if cfg.progress:
         why = "every clip" if cfg.teacher_sampling == "all" else "the balance teacher fell on them"
@@ -175,12 +175,12 @@ def _sampling_teacher(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: 
 
 
 def _balanced_windows(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: Any, gains: Any) -> Any:
-    """teacher_windows 'balanced': the windows the balance teacher performs (llc/teacher.py), with
+    """teacher_windows 'balanced': the windows the balance teacher performs (llc/balance.py), with
     a line on how many per clip; a library where it performs none is a one-line error."""
-    from anyskill_cli.llc import teacher
+    from anyskill_cli.llc import balance
 
     try:
-        windows = teacher.balanced_windows(fit_env, lib, trainer.dt, gains, cfg.teacher_window_stride)
+        windows = balance.balanced_windows(fit_env, lib, trainer.dt, gains, cfg.teacher_window_stride)
     except ValueError:
         raise AnyskillError("teacher_windows=balanced: the balance teacher falls in every window of this library; "
                             "use teacher_windows=all (or add clips that stand: idle, gestures)") from None
@@ -195,12 +195,12 @@ def _balanced_windows(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: 
 
 
 def _report_reach(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: Any, gains: Any) -> None:
-    """A line on the clips the balance teacher falls on (`teacher.unbalanced_clips`: within 3 s from
+    """A line on the clips the balance teacher falls on (`balance.unbalanced_clips`: within 3 s from
     most of 4 starts): the fit teaches what the teacher does, so the controller will not perform
     those clips either."""
-    from anyskill_cli.llc import teacher
+    from anyskill_cli.llc import balance
 
-    bad = [name for name, b in zip(lib.names, teacher.unbalanced_clips(fit_env, lib, trainer.dt, gains)) if b]
+    bad = [name for name, b in zip(lib.names, balance.unbalanced_clips(fit_env, lib, trainer.dt, gains)) if b]
     if not bad:
         print("train-llc: the balance teacher follows every clip for 3 s from most of 4 starts each", file=sys.stderr)
         return
@@ -215,7 +215,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any, run_dir: Pa
     non-terminating env over the same library, before the first update. After each round the fit's
     state goes to `run_dir`/FIT_STATE (`prepare()` makes the run directory first), from which a
     `resuming` run goes on; the first checkpoint removes it."""
-    from anyskill_cli.llc import teacher
+    from anyskill_cli.llc import balance, teacher
     from anyskill_cli.llc.setup import make_llc_env
     from anyskill_cli.runs.checkpoint import atomic_write
 
@@ -244,7 +244,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any, run_dir: Pa
                   f"{falls:.1f} falls per 1k steps, fit MSE {mse:.4f} on {samples} samples", file=sys.stderr)
 
     t0 = time.perf_counter()
-    gains = teacher.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh, cfg.teacher_sole_band)
+    gains = balance.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh, cfg.teacher_sole_band)
     sampler, sampled = None, None
     windows = None
     bar = None

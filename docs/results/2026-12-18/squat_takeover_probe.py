@@ -6,7 +6,7 @@ from anyskill_cli.llc.setup import build_demo_table, make_play_env
 from anyskill_cli.motion.library import MotionLibrary
 from anyskill_cli.stages.play_llc import tracking_policy
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc import teacher
+from anyskill_cli.llc import balance
 pol = FrozenLLC.load(sys.argv[1]); lib = MotionLibrary.load("runs/lib4")
 T = int(sys.argv[2]); hip = float(sys.argv[3]) if len(sys.argv) > 3 else 0.0
 per = 8; steps = 200
@@ -20,7 +20,7 @@ for t in range(steps):
     a = act(min(t, n - 1) if t >= T else t, obs)   # after T the student would hold the clip's end
     if t >= T:
         st = lib.state(np.full(env.num_envs, k), np.full(env.num_envs, min(t + 1, n - 1) / 30))  # the clip at its own pace
-        tgt = teacher.height_targets(st.dof_pos, env.body_states.body_pos[:, 0, 2], st.root_pos[:, 2], 5.0)
+        tgt = balance.height_targets(st.dof_pos, env.body_states.body_pos[:, 0, 2], st.root_pos[:, 2], 5.0)
         from anyskill_cli.humanoid import kinematics
         bs = env.body_states
         com = kinematics.centre_of_mass(bs.body_pos, bs.body_rot)
@@ -31,7 +31,7 @@ for t in range(steps):
         err_f = np.sum((com[:, :2] - centre[:, :2]) * fwd, -1)
         HIPS = [spec.DOF_NAMES.index(f"{s}_hip_y") for s in ("right", "left")]
         tgt = tgt.copy(); tgt[:, HIPS] += hip * err_f[:, None]
-        tgt = teacher.balance_targets(tgt, env.body_states, teacher.BalanceGains())
+        tgt = balance.balance_targets(tgt, env.body_states, balance.BalanceGains())
         a = np.where(np.arange(env.num_envs)[:, None] // per == k, spec.pose_action(tgt), a)
     obs, _, _, info = env.step(a)
     f = info["fallen"]; fell[(fell < 0) & f] = t

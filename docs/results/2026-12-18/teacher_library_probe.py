@@ -9,7 +9,7 @@ from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.mujoco_env import make_mujoco_env
 from anyskill_cli.envs.observations import qpos_qvel_from_state
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc import teacher
+from anyskill_cli.llc import balance
 from anyskill_cli.motion.library import MotionLibrary
 
 lib = MotionLibrary.load(sys.argv[1])
@@ -24,7 +24,7 @@ for feedback in (False, True):
     fell_at = np.full(n, -1.0)
     for t in range(int(horizon.max() / dt)):
         pose = lib.state(ids, np.minimum((t + 1) * dt, lib.durations)).dof_pos
-        target = teacher.balance_targets(pose, env.body_states, teacher.BalanceGains()) if feedback else pose
+        target = balance.balance_targets(pose, env.body_states, balance.BalanceGains()) if feedback else pose
         fell = env.step(spec.pose_action(target))[3]["fallen"]
         new = fell & (fell_at < 0) & ((t + 1) * dt <= horizon)
         fell_at[new] = (t + 1) * dt

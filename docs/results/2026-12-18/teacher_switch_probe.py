@@ -9,7 +9,7 @@ from anyskill_cli.llc.setup import build_demo_table, make_play_env
 from anyskill_cli.llc.policy import FrozenLLC, resolve_llc
 from anyskill_cli.motion.library import MotionLibrary
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc import teacher
+from anyskill_cli.llc import balance, teacher
 llc = FrozenLLC.load(resolve_llc("default")); lib = MotionLibrary.load(llc.motions)
 n = 32
 Bs = [int(b) for b in sys.argv[1].split(",")] if len(sys.argv) > 1 else [0, 10, 20, 30]
@@ -20,7 +20,7 @@ for every in (15, 30, 60):
     src = teacher.Sources(table, lib, n, float(env.control_dt), torch.Generator().manual_seed(0), np.random.default_rng(0), (every + B, every + B + 1))
     env.reset(); ids = np.arange(n); src.draw(ids)
     left = np.full(n, B); q0 = env.qpos()[:, 7:].copy(); h0 = env.body_states.body_pos[:, 0, 2].copy()
-    gains = teacher.BalanceGains(kh=5.0); fell = np.zeros(n, bool)
+    gains = balance.BalanceGains(kh=5.0); fell = np.zeros(n, bool)
     for t in range(300):
         pose, ref = src.targets(); st = env.body_states
         if B:
@@ -28,8 +28,8 @@ for every in (15, 30, 60):
             bl = left > 0
             pose = np.where(bl[:, None], q0 + (pose - q0) * s[:, None], pose)
             ref = np.where(bl, h0 + (ref - h0) * s, ref)
-        pose = teacher.height_targets(pose, st.body_pos[:, 0, 2], ref, gains.kh)
-        fell |= env.step(spec.pose_action(teacher.balance_targets(pose, st, gains)))[3]["fallen"]
+        pose = balance.height_targets(pose, st.body_pos[:, 0, 2], ref, gains.kh)
+        fell |= env.step(spec.pose_action(balance.balance_targets(pose, st, gains)))[3]["fallen"]
         blending = left > 0
         drawn = src.advance()
         src.frame[blending] -= 1; left[blending] -= 1

@@ -9,7 +9,7 @@ import numpy as np
 from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.mujoco_env import make_mujoco_env
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc import teacher
+from anyskill_cli.llc import balance
 from anyskill_cli.motion.library import MotionLibrary
 
 lib = MotionLibrary.load(sys.argv[1])
@@ -25,7 +25,7 @@ for name in ("squat", "raise_arms", "wave"):
     fell, low = np.zeros(8, bool), np.full(8, 9.0)
     for t in range(300):
         pose = lib.state(np.full(8, k), np.minimum(firsts + t + 1, n_frames - 1) * dt).dof_pos
-        target = teacher.balance_targets(pose, env.body_states, teacher.BalanceGains())
+        target = balance.balance_targets(pose, env.body_states, balance.BalanceGains())
         fell |= env.step(spec.pose_action(target))[3]["fallen"]
         low = np.minimum(low, env.body_states.body_pos[:, 0, 2])
     env.close()

@@ -10,7 +10,7 @@ from anyskill_cli.llc.setup import build_demo_table, make_play_env
 from anyskill_cli.llc.policy import FrozenLLC, resolve_llc
 from anyskill_cli.motion.library import MotionLibrary
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc import teacher
+from anyskill_cli.llc import balance, teacher
 torch.set_num_threads(1)
 llc = FrozenLLC.load(resolve_llc("default")); lib = MotionLibrary.load(llc.motions)
 n = 32
@@ -20,7 +20,7 @@ for every in (15, 30, 60):
     table = build_demo_table(lib, float(env.control_dt))
     src = teacher.Sources(table, lib, n, float(env.control_dt), torch.Generator().manual_seed(0), np.random.default_rng(0), (every, every + 1))
     env.reset(); ids = np.arange(n); src.draw(ids)
-    gains = teacher.BalanceGains(kh=5.0); fell = np.zeros(n, bool)
+    gains = balance.BalanceGains(kh=5.0); fell = np.zeros(n, bool)
     approaching = np.ones(n, bool) if delta > 0 else np.zeros(n, bool)
     waits = []
     wait = np.zeros(n, int)
@@ -34,8 +34,8 @@ for every in (15, 30, 60):
             approaching &= far
             pose = np.where(approaching[:, None], q + np.clip(err, -delta, delta), pose)
             if noh: ref = np.where(approaching, 0.0, ref)
-        pose = teacher.height_targets(pose, st.body_pos[:, 0, 2], ref, gains.kh)
-        fell |= env.step(spec.pose_action(teacher.balance_targets(pose, st, gains)))[3]["fallen"]
+        pose = balance.height_targets(pose, st.body_pos[:, 0, 2], ref, gains.kh)
+        fell |= env.step(spec.pose_action(balance.balance_targets(pose, st, gains)))[3]["fallen"]
         wait[approaching] += 1
         drawn = src.advance()
         src.frame[approaching] -= 1; src.left[approaching] += 1

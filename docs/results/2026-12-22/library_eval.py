@@ -1,6 +1,6 @@
 """Session 23: one controller played on a library (held: `--latent spread`; tracked: `--latent track`),
 summarised per clip, with the clips the balance teacher performs at least one window of apart from
-the rest (`teacher.balanced_windows`, teacher_kh 5 as in llc_cpu.toml).
+the rest (`balance.balanced_windows`, teacher_kh 5 as in llc_cpu.toml).
     python docs/results/2026-12-22/library_eval.py LIB RUN/play_spread RUN/play_track"""
 import json
 import sys
@@ -9,14 +9,14 @@ import numpy as np
 
 from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.mujoco_env import make_mujoco_env
-from anyskill_cli.llc import teacher
+from anyskill_cli.llc import balance
 from anyskill_cli.motion.library import MotionLibrary
 
 lib = MotionLibrary.load(sys.argv[1])
 held, tracked = (json.load(open(f"{d}/eval_info.json")) for d in sys.argv[2:4])
 env = make_mujoco_env(EnvConfig(num_envs=64, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
                                 recovery_episode_prob=0.0), lib)
-windows = teacher.balanced_windows(env, lib, 1 / 30, teacher.BalanceGains(kh=5.0), 10)
+windows = balance.balanced_windows(env, lib, 1 / 30, balance.BalanceGains(kh=5.0), 10)
 env.close()
 per = held["envs_per_clip"]
 f = lambda x: "   -" if x is None else f"{x:4.2f}"  # noqa: E731

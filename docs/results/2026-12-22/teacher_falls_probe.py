@@ -11,7 +11,7 @@ import torch
 from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.mujoco_env import make_mujoco_env
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc import teacher
+from anyskill_cli.llc import balance, teacher
 from anyskill_cli.llc.setup import build_demo_table
 from anyskill_cli.motion.library import MotionLibrary
 
@@ -20,11 +20,11 @@ mode, cont = sys.argv[2], float(sys.argv[3])
 redraw = sys.argv[4] if len(sys.argv) > 4 else "jump"
 reset_on_draw = redraw == "restart"
 n, steps, dt = 64, 300, 1 / 30
-gains = teacher.BalanceGains(kh=5.0)
+gains = balance.BalanceGains(kh=5.0)
 env = make_mujoco_env(EnvConfig(num_envs=n, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
                                 recovery_episode_prob=0.0), lib)
 table = build_demo_table(lib, dt)
-windows = teacher.balanced_windows(env, lib, dt, gains, 10) if mode == "balanced" else None
+windows = balance.balanced_windows(env, lib, dt, gains, 10) if mode == "balanced" else None
 rng = np.random.default_rng(3)
 src = teacher.Sources(table, lib, n, dt, torch.Generator().manual_seed(1), rng, (5, 30), windows)
 ids = np.arange(n)
@@ -37,7 +37,7 @@ falls_after_jump, falls_after_start, jumps = [], [], 0
 for _ in range(steps):
     pose, ref_pelvis = src.targets()
     st = env.body_states
-    act = spec.pose_action(teacher.balance_targets(teacher.height_targets(pose, st.body_pos[:, 0, 2], ref_pelvis, gains.kh),
+    act = spec.pose_action(balance.balance_targets(balance.height_targets(pose, st.body_pos[:, 0, 2], ref_pelvis, gains.kh),
                                                    st, gains))
     fell = np.flatnonzero(env.step(act)[3]["fallen"])
     since += 1

@@ -15,7 +15,7 @@ import numpy as np
 from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.interface import ENC_FRAMES
 from anyskill_cli.envs.mujoco_env import make_mujoco_env
-from anyskill_cli.llc import teacher
+from anyskill_cli.llc import balance
 from anyskill_cli.motion.library import MotionLibrary
 
 
@@ -24,13 +24,13 @@ def main() -> None:
     stride = int(sys.argv[2]) if len(sys.argv) > 2 else 10
     env = make_mujoco_env(EnvConfig(num_envs=64, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
                                     recovery_episode_prob=0.0), lib)
-    gains = teacher.BalanceGains(kh=5.0)  # llc_cpu.toml's teacher_kh; kp, kd the defaults
+    gains = balance.BalanceGains(kh=5.0)  # llc_cpu.toml's teacher_kh; kp, kd the defaults
     dt = float(env.control_dt)
     grids = [np.arange(0, max(int(lib.num_frames[k]) - ENC_FRAMES, 0) + 1, stride) for k in range(lib.num_clips)]
     pairs = np.array([(k, f) for k, g in enumerate(grids) for f in g], dtype=np.int64)
     env.reset()
-    ref = ~teacher.teacher_falls(env, lib, dt, gains, pairs)
-    stand = ~teacher.teacher_falls(env, lib, dt, gains, pairs, from_standing=True)
+    ref = ~balance.teacher_falls(env, lib, dt, gains, pairs)
+    stand = ~balance.teacher_falls(env, lib, dt, gains, pairs, from_standing=True)
     env.close()
     print(f"{'clip':24s} windows balanced from-standing both")
     for k, name in enumerate(lib.names):

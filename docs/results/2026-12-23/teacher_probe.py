@@ -25,7 +25,7 @@ from anyskill_cli.envs.observations import qpos_qvel_from_state
 from anyskill_cli.envs.resets import standing_states
 from anyskill_cli.geometry.rotations import axis_rotation, quat_to_matrix
 from anyskill_cli.humanoid import spec
-from anyskill_cli.llc import mpc, teacher
+from anyskill_cli.llc import balance, mpc
 from anyskill_cli.motion.library import MotionLibrary
 
 a = sys.argv[1:]
@@ -59,7 +59,7 @@ q0, v0 = qpos_qvel_from_state(ref(start))
 if standing:  # the env's standing start, as validation, play and a high-level policy start
     q0, v0 = standing_states(n, np.random.default_rng(0), random_heading=False)
 real.set_state(ids, q0, v0)
-gains = teacher.BalanceGains(cfg["teacher_kp"], cfg["teacher_kd"], cfg["teacher_kh"], cfg.get("teacher_sole_band", 0.0))
+gains = balance.BalanceGains(cfg["teacher_kp"], cfg["teacher_kd"], cfg["teacher_kh"], cfg.get("teacher_sole_band", 0.0))
 sampler = None
 if use_sampler:
     g = mpc.SamplingGains(cfg["teacher_samples"], cfg["teacher_horizon"], cfg["teacher_sigma"], cfg["teacher_iterations"],
@@ -71,7 +71,7 @@ if use_sampler:
 
 
 def law(env_ids, st, ref_dof, ref_pos):
-    return teacher.teacher_targets(ref_dof, st, ref_pos[:, 0, 2], gains)
+    return balance.teacher_targets(ref_dof, st, ref_pos[:, 0, 2], gains)
 
 
 def local(pos):
@@ -85,7 +85,7 @@ jump, prev, noise = np.zeros(n), None, np.zeros(n)
 for t in range(int(round(seconds / dt))):
     nxt = ref(frame + 1)
     st = real.body_state()
-    tgt = teacher.teacher_targets(nxt.dof_pos, st, nxt.root_pos[:, 2], gains)
+    tgt = balance.teacher_targets(nxt.dof_pos, st, nxt.root_pos[:, 2], gains)
     if sampler is not None:
         qp, qv = real.qpos_qvel()
 

@@ -12,7 +12,7 @@ import sys
 
 from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.mujoco_env import make_mujoco_env
-from anyskill_cli.llc import teacher
+from anyskill_cli.llc import balance
 from anyskill_cli.motion.library import MotionLibrary
 
 
@@ -24,7 +24,7 @@ def main() -> None:
     dt = float(env.control_dt)
     env.reset()
     per = 8
-    falls = [teacher.clip_falls(env, lib, dt, teacher.BalanceGains(kh=5.0, band=b), per, round(seconds / dt))
+    falls = [balance.clip_falls(env, lib, dt, balance.BalanceGains(kh=5.0, band=b), per, round(seconds / dt))
              for b in bands]
     env.close()
     print(f"falls of {per} starts following each clip for {seconds:g} s, per band (m)")
