@@ -8,8 +8,11 @@ to regenerate them; the output is deterministic.
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
+
+import numpy as np
 
 FPS = 30
 OUT = Path(__file__).resolve().parent / "default"
@@ -113,24 +116,93 @@ def _walk_height(t: float) -> float:
     return _walk_bob(t / WALK_PERIOD) + _WALK_BOB_OFFSET + ANKLE_H
 
 
+WALK_STAND = 0.6  # s standing still at the start and at the end of the walk
+WALK_DURATION = 6.6  # s: standing, a stride speeding up, steady walking, a stride slowing down, standing
+
+
+def walk_speed(t: float, duration: float = WALK_DURATION) -> float:
+    """Share of the full walking speed at time t: 0 while standing, rising smoothly to 1 over one
+    stride after WALK_STAND, and falling back to 0 over the last stride before the final stand."""
+    return smooth((t - WALK_STAND) / WALK_PERIOD) - smooth((t - (duration - WALK_STAND - WALK_PERIOD)) / WALK_PERIOD)
+
+
+@functools.cache
+def walk_frames(duration: float = WALK_DURATION) -> tuple[dict, ...]:
+    """The walk's poses at FPS: it starts and stops, standing, with the steady gait (cadence, stance
+    share, lift, arm swing) in between.
+
+    Feet are placed in the world: a planted foot stays where it landed, at the hips' position halfway
+    through its stance (which is where the steady gait puts it), so steps lengthen from nothing as the
+    body speeds up and shorten to nothing as it stops. The swinging foot moves between footholds on a
+    cubic with zero speed at both ends and lifts in proportion to its step (fully from half a
+    stride on). The hips are as high as the steady gait's bob, blended with standing by the speed,
+    wherever both legs can reach their feet."""
+    grid = np.arange(0.0, duration + 2 * WALK_PERIOD, 1 / 600)
+    speed = np.array([walk_speed(g, duration) for g in grid])
+    travelled = np.concatenate([[0.0], np.cumsum((speed[1:] + speed[:-1]) / 2 * np.diff(grid))]) * WALK_SPEED
+
+    def hip_x(t: float) -> float:
+        return float(np.interp(t, grid, travelled))
+
+    def phase(t: float) -> float:  # stride phase of the left foot: 0.1 at the start, both feet planted
+        return (t - WALK_STAND) / WALK_PERIOD + 0.1
+
+    def foot(t: float, shift: float) -> tuple[float, float, float | None]:
+        """World forward position (cm), lift (cm) and swing progress (None when planted) of a foot."""
+        u = phase(t) + shift
+        k = math.floor(u)
+
+        def hold(j: int) -> float:  # foothold of the stance that starts at phase j
+            a = (j - 0.1 - shift) * WALK_PERIOD + WALK_STAND
+            b = (j + WALK_STANCE - 0.1 - shift) * WALK_PERIOD + WALK_STAND
+            return 0.0 if a <= WALK_STAND + 1e-9 else hip_x((a + b) / 2)
+
+        if u - k < WALK_STANCE:
+            return hold(k), 0.0, None
+        s = (u - k - WALK_STANCE) / (1 - WALK_STANCE)
+        f0, f1 = hold(k), hold(k + 1)
+        lift = WALK_LIFT * min(1.0, 2 * abs(f1 - f0) / (WALK_SPEED * WALK_PERIOD)) * math.sin(math.pi * s)
+        return f0 + (f1 - f0) * (3 * s * s - 2 * s**3), lift, s
+
+    def reach(t: float) -> float:  # the highest the hips can be with every leg reaching its foot
+        heights = []
+        for shift in (0.0, 0.5):
+            x, lift, _ = foot(t, shift)
+            x -= hip_x(t)
+            heights.append(math.sqrt(max(WALK_LEG**2 - x * x, 0.0)) + lift)
+        return min(heights) + ANKLE_H
+
+    times = np.arange(round(duration * FPS)) / FPS
+    s_t = np.array([walk_speed(t, duration) for t in times])
+    want = np.array([(1 - s) * HIPS_Y + s * _walk_height(t - WALK_STAND + 0.1 * WALK_PERIOD) for t, s in zip(times, s_t)])
+    cap = np.array([reach(t) for t in times])
+    h = np.minimum(want, cap)
+    box = np.ones(7) / 7  # smooth the reach limit's corners over 0.2 s, then keep every leg reaching
+    h = np.minimum(np.convolve(np.pad(h, 3, mode="edge"), box, mode="valid"), cap)
+
+    def pose(i: int) -> dict:
+        t, s = times[i], s_t[i]
+        ph = 2 * math.pi * (phase(t) - 0.1)
+        out = {"Hips": (0, 0, 4 * s * math.sin(ph)), "pos": (0, h[i], hip_x(t))}
+        for side, sign, shift in (("Left", 1, 0.0), ("Right", -1, 0.5)):
+            x, lift, swing = foot(t, shift)
+            flex, knee = _leg_ik(x - hip_x(t), -(h[i] - ANKLE_H - lift))
+            toes = 0.0 if swing is None else 10 * min(1.0, lift / WALK_LIFT * 2) * math.sin(math.pi * swing)
+            out[f"{side}UpLeg"] = (0, -flex, 0)
+            out[f"{side}Leg"] = (0, knee, 0)
+            out[f"{side}Foot"] = (0, flex - knee + toes, 0)  # flat when planted, toes up in the swing
+            arm = ph + 2 * math.pi * shift  # arms swing against the legs, as far as the speed
+            out[f"{side}Arm"] = (sign * (6 + s), -18 * s * math.cos(arm), 0)
+            out[f"{side}ForeArm"] = (0, -10 - s * (10 + 8 * max(0.0, math.cos(arm))), 0)
+        out["Spine"] = (0, 3 * s, -3 * s * math.sin(ph))
+        return out
+
+    return tuple(pose(i) for i in range(len(times)))
+
+
 def walk(t: float) -> dict:
-    """A walk at constant speed: planted feet still (they move back under the hips at the speed the
-    hips move forward), swinging feet lifted clear and set down without sliding, 10% double support."""
-    ph = 2 * math.pi * t / WALK_PERIOD
-    height = _walk_height(t)
-    out = {"Hips": (0, 0, 4 * math.sin(ph)), "pos": (0, height, WALK_SPEED * t)}
-    for side, sign, shift in (("Left", 1, 0.0), ("Right", -1, 0.5)):
-        x, lift, swing = _walk_ankle(t / WALK_PERIOD + shift)
-        flex, knee = _leg_ik(x, -(height - ANKLE_H - lift))
-        toes = 0.0 if swing is None else 10 * math.sin(math.pi * swing)
-        out[f"{side}UpLeg"] = (0, -flex, 0)
-        out[f"{side}Leg"] = (0, knee, 0)
-        out[f"{side}Foot"] = (0, flex - knee + toes, 0)  # flat when planted, toes up in the swing
-        arm = 2 * math.pi * (t / WALK_PERIOD + shift)  # arms swing against the legs
-        out[f"{side}Arm"] = (sign * 7, -18 * math.cos(arm), 0)
-        out[f"{side}ForeArm"] = (0, -20 - 8 * max(0.0, math.cos(arm)), 0)
-    out["Spine"] = (0, 3, -3 * math.sin(ph))
-    return out
+    """The walk at time t (a frame of `walk_frames`)."""
+    return walk_frames()[round(t * FPS)]
 
 
 def raise_arms(t: float) -> dict:
@@ -192,7 +264,7 @@ def jump(t: float) -> dict:
     return out
 
 
-CLIPS = {"idle": (idle, 4.0), "walk": (walk, 4.4), "raise_arms": (raise_arms, 3.6), "wave": (wave, 4.0), "squat": (squat, 3.8), "jump": (jump, 2.6)}
+CLIPS = {"idle": (idle, 4.0), "walk": (walk, WALK_DURATION), "raise_arms": (raise_arms, 3.6), "wave": (wave, 4.0), "squat": (squat, 3.8), "jump": (jump, 2.6)}
 
 
 def hierarchy() -> list[str]:

@@ -32,12 +32,19 @@ def test_planted_feet_are_flat(bundled_library):
 
 def test_the_walk_moves_like_a_walk(bundled_library):
     """Planted feet stay put and the hips move smoothly: the generator's walk once dragged its
-    swinging feet along the floor (1.1 m/s of foot sliding) and stopped the hips at every step."""
+    swinging feet along the floor (1.1 m/s of foot sliding) and stopped the hips at every step.
+    It starts and ends standing on both feet, as a controller and a high-level policy start, and
+    speeds up and slows down smoothly (measured: 0 to 0.79 m/s and back, at most 0.036 m/s a frame)."""
     from anyskill_cli.eval.metrics import clip_motion_metrics
 
     walk = clip_motion_metrics(bundled_library / "clips" / "walk.npz")
     assert walk["foot_skating_mps"] < 0.15 and walk["mean_jerk_mps3"] < 100.0, walk
     clip = load_clip(bundled_library / "clips" / "walk.npz")
     speed = np.linalg.norm(np.diff(clip.body_pos[:, 0, :2], axis=0), axis=-1) * clip.fps
-    assert 0.6 < speed.mean() < 1.2 and speed.min() > 0.5 * speed.mean()  # a steady pace, no stops
+    half = int(clip.fps) // 2
+    assert speed[:half].max() < 0.01 and speed[-half:].max() < 0.01, speed  # standing at both ends
+    assert clip.contacts[:half].all() and clip.contacts[-half:].all()
+    middle = speed[len(speed) // 3: 2 * len(speed) // 3]
+    assert 0.6 < middle.mean() < 1.2 and middle.min() > 0.9 * middle.mean(), middle  # a steady pace, no stops
+    assert np.abs(np.diff(speed)).max() < 0.1, speed  # no sudden start or stop (3 m/s^2)
     assert clip.contacts.any(axis=1).all() and clip.contacts.all(axis=1).mean() > 0.1  # never airborne; double support

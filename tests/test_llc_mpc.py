@@ -15,6 +15,7 @@ from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import balance, mpc, teacher
 
 DT = 1 / 30
+WALK_FROM = 1.7  # s: where the bundled walk's steady gait begins (it starts and ends standing)
 
 
 def test_the_anchor_puts_the_clips_root_where_the_body_stands_and_turns_it_the_way_it_faces():
@@ -73,13 +74,13 @@ def _walk(bundled_library):
 
 
 def _walk_start(bundled_library, n: int):
-    """The walk, an env config of n envs, n bodies' (qpos, qvel) at its first frame, and `ahead(ids,
-    h)`: the walk's (dof_pos, body_pos) h + 1 steps past that frame for each of `ids`."""
+    """The walk, an env config of n envs, n bodies' (qpos, qvel) at WALK_FROM, and `ahead(ids, h)`:
+    the walk's (dof_pos, body_pos) h + 1 steps past that frame for each of `ids`."""
     lib, k = _walk(bundled_library)
-    q, v = qpos_qvel_from_state(lib.state(np.full(n, k), np.zeros(n)))
+    q, v = qpos_qvel_from_state(lib.state(np.full(n, k), np.full(n, WALK_FROM)))
 
     def ahead(ids, h):
-        s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
+        s = lib.state(np.full(len(ids), k), np.full(len(ids), WALK_FROM + (1 + h) * DT))
         return s.dof_pos, s.body_pos
 
     return lib, k, EnvConfig(num_envs=n, num_threads=1), q, v, ahead
@@ -91,10 +92,10 @@ def test_with_no_spread_the_teacher_plays_the_clips_targets_and_carries_its_plan
     t = mpc.SamplingTeacher(cfg, 2, mpc.SamplingGains(samples=4, horizon=3, sigma=0.0, iterations=2),
                             np.random.default_rng(0))
     try:
-        q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.zeros(2)))
+        q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.full(2, WALK_FROM)))
 
         def ahead(ids, h):
-            s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
+            s = lib.state(np.full(len(ids), k), np.full(len(ids), WALK_FROM + (1 + h) * DT))
             return s.dof_pos, s.body_pos
 
         out = t.targets(np.arange(2), q, v, ahead)
@@ -119,10 +120,10 @@ def test_centred_on_frames_the_teacher_starts_from_its_frame_table_and_learns_it
     gains = mpc.SamplingGains(samples=4, horizon=3, sigma=0.0, iterations=1, centre="frames", rate=0.25)
     t = mpc.SamplingTeacher(cfg, 2, gains, np.random.default_rng(0), num_rows=10)
     try:
-        q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.zeros(2)))
+        q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.full(2, WALK_FROM)))
 
         def ahead(ids, h):
-            s = lib.state(np.full(len(ids), k), np.full(len(ids), (1 + h) * DT))
+            s = lib.state(np.full(len(ids), k), np.full(len(ids), WALK_FROM + (1 + h) * DT))
             return s.dof_pos, s.body_pos
 
         with pytest.raises(ValueError, match="table rows"):
@@ -143,17 +144,17 @@ def test_centred_on_frames_the_teacher_starts_from_its_frame_table_and_learns_it
 
 @pytest.mark.parametrize("cost", ["world", "pose"])
 def test_the_sampling_teacher_walks_the_bundled_walk_where_its_pd_targets_fall(bundled_library, cost):
-    """From the walk's first frame for 2 s: the clip's targets alone fall (measured: at 1.3 s); the
-    sampling teacher (16 plans of 15 steps, 2 iterations) stays up and keeps to the clip (8 of 8
-    bodies over 5 s, 11 cm mean body-position error; docs/results/2026-12-22); scored by the pose,
-    it keeps the pose as closely (measured: 6 cm from the pelvis, against 7 cm with the world cost)
-    and walks on (1.49 m in 2 s, the clip's 1.58 m), lagging where the clip is (12 cm, against 8)."""
+    """From the walk's steady gait (WALK_FROM) for 2 s: the clip's targets alone fall (measured: they
+    get 0.20 m of the clip's 1.58 m); the sampling teacher (16 plans of 15 steps, 2 iterations) stays
+    up and keeps to the clip (measured: 9 cm mean body-position error; 8 of 8 bodies over 5 s on the
+    old steady walk, docs/results/2026-12-22); scored by the pose, it keeps the pose as closely
+    (6 cm from the pelvis either way) and walks on (1.48 m), lagging where the clip is (17 cm)."""
     from anyskill_cli.envs.mujoco_env import MuJoCoBackend
 
     lib, k = _walk(bundled_library)
     cfg = EnvConfig(num_envs=1, num_threads=1)
     heights = termination_heights(cfg)
-    q, v = qpos_qvel_from_state(lib.state(np.array([k]), np.zeros(1)))
+    q, v = qpos_qvel_from_state(lib.state(np.array([k]), np.full(1, WALK_FROM)))
     steps = 60
     result = {}
     for name in ("targets", "sampling"):
@@ -163,7 +164,7 @@ def test_the_sampling_teacher_walks_the_bundled_walk_where_its_pd_targets_fall(b
         fell, err, pose = False, [], []
         for step in range(steps):
             def ahead(ids, h, step=step):
-                s = lib.state(np.array([k]), np.array([(step + 1 + h) * DT]))
+                s = lib.state(np.array([k]), np.array([WALK_FROM + (step + 1 + h) * DT]))
                 return s.dof_pos, s.body_pos
 
             if name == "targets":
@@ -340,17 +341,17 @@ def test_with_feedback_the_controller_runs_in_every_plan_and_the_label_is_its_ac
     and with a spread the winning offset's closed-loop rollout scores no worse than the controller's."""
     lib, k = _walk(bundled_library)
     cfg = EnvConfig(num_envs=2, num_threads=1)
-    q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.zeros(2)))
+    q, v = qpos_qvel_from_state(lib.state(np.full(2, k), np.full(2, WALK_FROM)))
     ids = np.array([3, 5])
 
     def ahead(env_ids, h):
-        s = lib.state(np.full(len(env_ids), k), np.full(len(env_ids), (1 + h) * DT))
+        s = lib.state(np.full(len(env_ids), k), np.full(len(env_ids), WALK_FROM + (1 + h) * DT))
         return s.dof_pos, s.body_pos
 
-    rest = lib.state(np.array([k]), np.zeros(1)).dof_pos[0]
+    rest = lib.state(np.array([k]), np.full(1, WALK_FROM)).dof_pos[0]
     asked = []
 
-    def policy(env_ids, st, ref_dof, ref_pos):  # hold the clip's first pose, pulling the pelvis up when it sinks
+    def policy(env_ids, st, ref_dof, ref_pos):  # hold the pose at WALK_FROM, pulling the pelvis up when it sinks
         asked.append(np.array(env_ids))
         return rest + 0.5 * (0.9 - st.body_pos[:, :1, 2]) * np.ones(spec.NUM_DOFS)
 

@@ -1,4 +1,4 @@
-"""Session 32: the bundled walk with a start and a stop, for probes (not bundled yet).
+"""Session 32: the bundled walk with a start and a stop, for probes (bundled as motions/default/walk.bvh from session 33).
 
 The bundled walk (motions/generate_default.py) is 4.4 s of steady walking at 0.79 m/s: it starts
 and ends in mid-stride at full speed, so nothing in the library shows a body how to start walking
