@@ -41,6 +41,7 @@ def nested_fields(cls: type) -> dict[str, tuple[type, tuple[str, ...]]]:
 
 
 DEVICES = ("auto", "cpu", "cuda")
+PRECISIONS = ("fp32", "bf16", "auto")
 
 
 def resolve_device(device: str, stage: str) -> str:
@@ -54,6 +55,29 @@ def resolve_device(device: str, stage: str) -> str:
     if device != "auto":
         return device
     return "cuda" if torch.cuda.is_available() else "cpu"
+
+
+def cpu_has_bf16() -> bool:
+    """Whether the CPU computes bf16 natively (AVX512-BF16 or AMX). Without it bf16 autocast is
+    emulated and slower than fp32 (measured on an AVX-512 CPU without it: ViT-B-32 at 1.9 img/s
+    in bf16 against 6.7 in fp32; with it, about 3x faster than fp32)."""
+    try:
+        flags = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return False
+    return "avx512_bf16" in flags or "amx_bf16" in flags
+
+
+def resolve_precision(precision: str, device: Any) -> str:
+    """A `precision` setting ('fp32', 'bf16' or 'auto') on a torch device -> 'fp32' or 'bf16': 'auto'
+    is bf16 on a GPU that computes it and on a CPU that computes it natively (`cpu_has_bf16`), else fp32."""
+    if precision != "auto":
+        return precision
+    if getattr(device, "type", str(device)) == "cuda":
+        import torch
+
+        return "bf16" if torch.cuda.is_bf16_supported() else "fp32"
+    return "bf16" if cpu_has_bf16() else "fp32"
 
 
 def _field_types(cls: type) -> dict[str, Any]:

@@ -92,6 +92,7 @@ def bench_config(name: str, motions: str, updates: int, overrides: dict) -> dict
     matmul = matmul_rate()
     return {
         "config": name, "num_envs": cfg.num_envs, "horizon": cfg.horizon, "epochs": cfg.epochs,
+        "precision": "bf16" if trainer.bf16 else "fp32",
         "minibatches_per_update": mb, "updates": updates, "setup_s": round(setup, 2),
         "wall_s": round(wall, 2), "steps_per_s": round(steps / wall, 1),
         "steps_per_s_after_first": round(cfg.horizon * cfg.num_envs * (updates - 1) / sum(walls[1:]), 1) if updates > 1 else None,
@@ -255,12 +256,12 @@ def run(args: argparse.Namespace) -> dict:
                 updates = args.paper_updates
             rows.append(bench_config(name, motions, updates, over))
     print(f"train-llc throughput on {os.cpu_count()} cpus (control steps/s; time shares of the update wall time)")
-    print(f"{'config':8s} {'envs':>5s} {'upd':>4s} {'steps/s':>8s} {'sim/s':>8s} {'s/minib':>8s}  shares")
+    print(f"{'config':8s} {'envs':>5s} {'upd':>4s} {'prec':>5s} {'steps/s':>8s} {'sim/s':>8s} {'s/minib':>8s}  shares")
     for r in rows:
         sh = " ".join(f"{k.replace('update/', '')}={v:.2f}" for k, v in r["share"].items())
-        print(f"{r['config']:8s} {r['num_envs']:5d} {r['updates']:4d} {r['steps_per_s']:8.1f} "
+        print(f"{r['config']:8s} {r['num_envs']:5d} {r['updates']:4d} {r['precision']:>5s} {r['steps_per_s']:8.1f} "
               f"{r['sim_steps_per_s']:8.1f} {r['s_per_minibatch']:8.3f}  {sh}")
-    print("the update's minibatches: GFLOP per update, GFLOP/s, and that rate against this machine's matrix products")
+    print("the update's minibatches: GFLOP per update, GFLOP/s, and that rate against this machine's fp32 matrix products")
     for r in rows:
         print(f"{r['config']:8s} {r['update_gflop']:8.1f} GFLOP {r['update_gflop_per_s']:8.1f} GFLOP/s "
               f"{r['matmul_gflop_per_s']:8.1f} GFLOP/s in products alone: {r['update_over_matmul']:.2f}")

@@ -12,7 +12,7 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
-from anyskill_cli.config import DEVICES, field, nested, resolve_device
+from anyskill_cli.config import DEVICES, PRECISIONS, field, nested, resolve_device
 from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.errors import AnyskillError
 
@@ -44,6 +44,8 @@ class TrainLLCConfig:
     threads: int = field(0, "torch CPU threads (0: leave torch's default)")
     backend: str = field("mujoco", "simulation backend passed to make_env")
     device: str = field("auto", "networks and learner: auto (CUDA when present) | cpu | cuda; the envs stay on the CPU")
+    precision: str = field("fp32", "the update's encoder, critic and discriminator forwards: fp32 | bf16 (autocast; the "
+                                   "actor, rollouts and fits stay fp32) | auto (bf16 on CUDA or where the CPU has native bf16)")
     # rollouts and the environment
     num_envs: int = field(1024, "parallel environments")
     horizon: int = field(32, "control steps per environment per update")
@@ -260,6 +262,7 @@ class TrainLLCConfig:
         need(self.track_reward_weight >= 0 and self.track_reward_scale > 0 and 0 <= self.track_velocity_share <= 1,
              "track_reward_weight >= 0, track_reward_scale > 0 and track_velocity_share in [0, 1]")
         need(self.device in DEVICES, f"device must be one of {', '.join(DEVICES)}, got {self.device!r}")
+        need(self.precision in PRECISIONS, f"precision must be one of {', '.join(PRECISIONS)}, got {self.precision!r}")
         need(self.track_terminate >= 0 and self.track_terminate_grace >= 0,
              "track_terminate and track_terminate_grace must be >= 0")
         need(self.track_terminate == 0 or self.track_mode == "timed",
@@ -289,3 +292,4 @@ class TrainLLCConfig:
     def with_env(self, **changes: Any) -> "TrainLLCConfig":
         """A copy whose environment settings have `changes`."""
         return dataclasses.replace(self, env=dataclasses.replace(self.env, **changes))
+

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from anyskill_cli.config import resolve_precision
 from anyskill_cli.envs.interface import DISC_FRAMES, ENC_FRAMES
 from anyskill_cli.envs.observations import AMP_KEY_POS, AMP_VELOCITIES
 from anyskill_cli.errors import AnyskillError
@@ -78,6 +79,10 @@ class Trainer:
         # Networks, normalisers and float data on `device`; indices, latents' sources, per-env
         # counters and the rollout storage stay on the CPU (a CPU index gathers from a GPU tensor).
         self.device = dev = torch.device(device)
+        # precision 'bf16': the update's encoder, critic and discriminator forwards run under bf16
+        # autocast (their backward follows); the actor, rollouts and fits stay fp32 (`_low`).
+        self.bf16 = resolve_precision(cfg.precision, dev) == "bf16"
+        self._in_update = False
         z = cfg.latent_dim
         self.encoder = Encoder(amp, ENC_FRAMES, cfg.enc_hidden, z, cfg.enc_frame_stride)
         self.actor = Actor(o, z, cfg.style_hidden, cfg.style_dim, cfg.actor_hidden, a, cfg.log_std)
@@ -147,7 +152,21 @@ class Trainer:
         uniq, inverse = torch.unique(key, return_inverse=True)
         first = torch.zeros(uniq.shape[0], dtype=torch.long).scatter_(0, inverse, torch.arange(key.shape[0]))
         windows = self.demo_windows(clips[first], ends[first], ENC_FRAMES, self.encoder.stride)
-        return self.encoder(windows)[inverse.to(self.device)]
+        with self._low():
+            z = self.encoder(windows).float()
+        return z[inverse.to(self.device)]
+
+    def _low(self) -> Any:
+        """bf16 autocast inside an update when precision is 'bf16', else nothing."""
+        return torch.autocast(self.device.type, dtype=torch.bfloat16, enabled=self.bf16 and self._in_update)
+
+    def _discriminate(self, windows: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        with self._low():
+            return self.disc(windows, z).float()
+
+    def _values(self, obs_n: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        with self._low():
+            return self.critic(obs_n, z).float()
 
     def demo_windows(self, clips: torch.Tensor, ends: torch.Tensor, k: int, stride: int = 1) -> torch.Tensor:
         """Normalised demo windows (B, k, A), gathered from the demo table normalised once per
@@ -344,9 +363,13 @@ class Trainer:
         t0 = time.perf_counter()
         sim0, inf0 = self.timer.totals["simulation"], self.timer.totals["inference"]
         ro, metrics = self.rollout()
-        with self.timer.section("inference"):
-            batch = self._prepare(ro, metrics)
-        metrics.update(self._optimise(batch))
+        self._in_update = True
+        try:
+            with self.timer.section("inference"):
+                batch = self._prepare(ro, metrics)
+            metrics.update(self._optimise(batch))
+        finally:
+            self._in_update = False
         metrics.update(self._pending_metrics)
         self._pending_metrics = {}
         with self.timer.section("update/replay"):
@@ -378,7 +401,7 @@ class Trainer:
         z = self.encode_sources(src_clip, src_end)
         metrics["encoder/latent_drift"] = float((z - flat(ro.latents)).norm(dim=-1).mean())
         obs_n, next_n = self.obs_norm(obs), self.obs_norm(next_obs)
-        logits = self.disc(self.amp_norm(amp10), z)
+        logits = self._discriminate(self.amp_norm(amp10), z)
         r_disc = L.disc_reward(logits, cfg.disc_reward_scale)
         rewards = r_disc + cfg.task_reward_weight * flat(ro.task_reward)
         if cfg.track_reward_weight > 0:
@@ -387,8 +410,8 @@ class Trainer:
             rewards = rewards + cfg.track_reward_weight * r_track
             metrics["reward/track"] = float(r_track.mean())
             metrics["track/distance"] = float(dist.mean())
-        values = self.value_norm.denormalize(self.critic(obs_n, z))
-        next_values = self.value_norm.denormalize(self.critic(next_n, z))
+        values = self.value_norm.denormalize(self._values(obs_n, z))
+        next_values = self.value_norm.denormalize(self._values(next_n, z))
         shape = (t_max, n)
         adv, returns = ppo.gae(rewards.view(shape), values.view(shape), next_values.view(shape),
                              ro.terminated.to(dev), ro.done.to(dev), cfg.gamma, cfg.gae_lambda)
@@ -446,13 +469,13 @@ class Trainer:
         shift = max(1, int(round(cfg.enc_align_max_dt / self.dt)))
         end_b = self.table.shift_ends(clips, end60, shift, ENC_FRAMES, self.gen)
         z_demo, z_b = self.encode_sources(torch.cat([clips, clips]), torch.cat([end60, end_b])).split(nd)
-        pos = self.disc(w10, z_demo)
+        pos = self._discriminate(w10, z_demo)
         neg_w, neg_z = self.amp_norm(agent_w), agent_z
         if perm is not None:  # the mismatched pairs go through the discriminator with the agent's
             other = (clips[perm] != clips).to(self.device)  # a latent from another clip: a mismatched pair
             neg_w = torch.cat([neg_w, w10.detach()[other]])
             neg_z = torch.cat([neg_z, z_demo[perm.to(self.device)][other]])
-        agent, mis = self.disc(neg_w, neg_z).split([agent_w.shape[0], neg_w.shape[0] - agent_w.shape[0]])
+        agent, mis = self._discriminate(neg_w, neg_z).split([agent_w.shape[0], neg_w.shape[0] - agent_w.shape[0]])
         d = L.ternary_disc_loss(pos, agent, mis) if perm is not None else L.binary_disc_loss(pos, agent)
         gp = L.gradient_penalty(pos, w10) if with_gp else pos.new_zeros(())
         logit_l2 = L.l2_sum([self.disc.logit.weight])
@@ -480,7 +503,7 @@ class Trainer:
             z = self.encode_sources(batch["src_clip"][idx], batch["src_end"][idx])
             obs_n = batch["obs_n"][idx]
             mean = self.actor(obs_n, z)
-            return ppo.PolicyOutput(mean, self.actor.log_prob(mean, batch["actions"][idx]), self.critic(obs_n, z), z)
+            return ppo.PolicyOutput(mean, self.actor.log_prob(mean, batch["actions"][idx]), self._values(obs_n, z), z)
 
         def extra(idx: torch.Tensor, out: ppo.PolicyOutput) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
             return self._disc_terms(batch, idx, out.context)

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from anyskill_cli.config import cpu_has_bf16
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.reward.base import unit_rows
 
@@ -48,17 +49,6 @@ def preprocess(images: np.ndarray, size: int, mean=CLIP_MEAN, std=CLIP_STD):
     m = torch.tensor(mean).view(1, 3, 1, 1)
     sd = torch.tensor(std).view(1, 3, 1, 1)
     return (x - m) / sd
-
-
-def cpu_has_bf16() -> bool:
-    """Whether the CPU computes bf16 natively (AVX512-BF16 or AMX). Without it bf16 autocast is
-    emulated and slower than fp32 (measured on an AVX-512 CPU without it: ViT-B-32 at 1.9 img/s
-    in bf16 against 6.7 in fp32; with it, about 3x faster than fp32)."""
-    try:
-        flags = Path("/proc/cpuinfo").read_text()
-    except OSError:
-        return False
-    return "avx512_bf16" in flags or "amx_bf16" in flags
 
 
 def _cache_dirs() -> list[Path]:

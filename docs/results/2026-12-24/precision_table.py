@@ -1,0 +1,24 @@
+"""Session 33: the means over updates 41-60 of precision_ab.sh's runs, per precision and seed.
+
+    python docs/results/2026-12-24/precision_table.py [SEEDS...]
+"""
+import json
+import sys
+
+import numpy as np
+
+KEYS = [("reward/disc", "discriminator reward"), ("loss/disc", "discriminator loss"), ("loss/critic", "critic loss"),
+        ("episode/length", "episode length"), ("disc/acc_agent", "discriminator accuracy on the agent"),
+        ("ppo/clip_fraction", "PPO clip fraction"), ("ppo/approx_kl", "PPO approx. KL"), ("loss/enc_uniformity", "encoder uniformity"),
+        ("time/steps_per_s", "control steps/s (one thread, two runs side by side)")]
+seeds = sys.argv[1:] or ["0", "1", "2"]
+cols = [(p, s) for p in ("fp32", "bf16") for s in seeds]
+rows = {}
+for p, s in cols:
+    lines = [json.loads(x) for x in open(f"runs/prec_{p}_s{s}/metrics.jsonl")]
+    late = [x for x in lines if 41 <= x.get("update", 0) <= 60]
+    rows[(p, s)] = {k: float(np.mean([x[k] for x in late if k in x])) for k, _ in KEYS}
+print("| updates 41-60 | " + " | ".join(f"{p}, seed {s}" for p, s in cols) + " |")
+print("|---|" + "---|" * len(cols))
+for k, name in KEYS:
+    print(f"| {name} | " + " | ".join(f"{rows[c][k]:.3f}" if abs(rows[c][k]) < 100 else f"{rows[c][k]:.0f}" for c in cols) + " |")
