@@ -292,4 +292,3 @@ class TrainLLCConfig:
     def with_env(self, **changes: Any) -> "TrainLLCConfig":
         """A copy whose environment settings have `changes`."""
         return dataclasses.replace(self, env=dataclasses.replace(self.env, **changes))
-

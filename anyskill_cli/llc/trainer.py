@@ -9,6 +9,8 @@ learner's own terms (`_disc_terms`)
 The discriminator's regularisers sit inside the disc_coef bracket, as in the published code
 (its `disc_loss` accumulates them before `disc_coef * disc_loss`): with disc_coef 5, the
 gradient penalty's effective weight is 25.
+With `precision` bf16 the update's encoder, critic and discriminator forwards run under bf16
+autocast; the actor stays fp32 (`Trainer._low`).
 The stage around it (run directory, resume, Ctrl-C) is `anyskill_cli.stages.train_llc`. The
 learner sees only the vectorised env interface (`anyskill_cli.envs.interface`).
 """
