@@ -37,6 +37,7 @@ def test_info_shows_torch_with_its_build_and_gpu_line(capsys):
     assert torch.__version__ in line  # with its local tag (+cpu, +cu...) when the build has one
     assert re.search(r"\((CPU-only|CUDA [\d.]+|ROCm [\d.]+) build", line), line
     assert re.search(r"^torch on GPU +\S", out, re.M), out
+    assert re.search(r"^devices +cpu \(\d+ cores, (native bf16|no native bf16: precision auto trains in fp32)\)", out, re.M), out
 
 
 def test_torch_line_names_the_pypi_cuda_build_and_its_size():

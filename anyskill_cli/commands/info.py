@@ -12,6 +12,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from anyskill_cli.config import cpu_has_bf16
+
 
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(
@@ -112,7 +114,8 @@ def main(args: argparse.Namespace) -> int:
             print(f"gl backends     probe failed: {exc}")
     # Importing torch takes seconds; the NVIDIA driver's proc entry tells whether a GPU is there.
     gpus = sorted(p.name for p in Path("/proc/driver/nvidia/gpus").glob("*")) if Path("/proc/driver/nvidia/gpus").is_dir() else []
-    print(f"devices         cpu ({os.cpu_count()} cores)" + (f", {len(gpus)} NVIDIA GPU(s)" if gpus else ", no GPU"))
+    bf16 = "native bf16" if cpu_has_bf16() else "no native bf16: precision auto trains in fp32"
+    print(f"devices         cpu ({os.cpu_count()} cores, {bf16})" + (f", {len(gpus)} NVIDIA GPU(s)" if gpus else ", no GPU"))
     if not build.get("version"):
         can = "torch is not installed"
     elif gpu_answer is not None:
