@@ -9,8 +9,9 @@ import torch
 
 from anyskill_cli import config as C
 
-TOY = dict(num_envs=4, horizon=8, enc_hidden=[32], style_hidden=[16], style_dim=8, actor_hidden=[64], critic_hidden=[16],
-           disc_hidden=[16], latent_dim=16, actor_init="zero", epochs=1, minibatch=16, disc_minibatch=8, threads=1)
+TOY = {"num_envs": 4, "horizon": 8, "enc_hidden": [32], "style_hidden": [16], "style_dim": 8, "actor_hidden": [64],
+       "critic_hidden": [16], "disc_hidden": [16], "latent_dim": 16, "actor_init": "zero", "epochs": 1, "minibatch": 16,
+       "disc_minibatch": 8, "threads": 1}
 
 
 def test_auto_is_bf16_only_where_the_cpu_computes_it(monkeypatch):

@@ -10,7 +10,8 @@ KEYS = ["reward/disc", "reward/track", "loss/disc", "loss/critic", "episode/leng
         "episode/fall_rate", "disc/acc_agent", "ppo/clip_fraction", "ppo/approx_kl", "ppo/actor_lr", "time/steps_per_s"]
 rows = {}
 for p in ("fp32", "bf16"):
-    lines = [json.loads(x) for x in open(f"runs/ppo4_{p}/metrics.jsonl")]
+    with open(f"runs/ppo4_{p}/metrics.jsonl") as fh:
+        lines = [json.loads(x) for x in fh]
     late = [x for x in lines if 101 <= x.get("update", 0) <= 150]
     rows[p] = {k: float(np.nanmean([float(x[k]) for x in late if x.get(k) is not None])) for k in KEYS}
 print("| updates 101-150 | fp32 | bf16 |\n|---|---|---|")

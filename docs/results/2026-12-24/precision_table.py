@@ -15,7 +15,8 @@ seeds = sys.argv[1:] or ["0", "1", "2"]
 cols = [(p, s) for p in ("fp32", "bf16") for s in seeds]
 rows = {}
 for p, s in cols:
-    lines = [json.loads(x) for x in open(f"runs/prec_{p}_s{s}/metrics.jsonl")]
+    with open(f"runs/prec_{p}_s{s}/metrics.jsonl") as fh:
+        lines = [json.loads(x) for x in fh]
     late = [x for x in lines if 41 <= x.get("update", 0) <= 60]
     rows[(p, s)] = {k: float(np.mean([x[k] for x in late if k in x])) for k, _ in KEYS}
 print("| updates 41-60 | " + " | ".join(f"{p}, seed {s}" for p, s in cols) + " |")
