@@ -17,6 +17,7 @@ learner sees only the vectorised env interface (`anyskill_cli.envs.interface`).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import time
 from typing import Any
@@ -159,8 +160,10 @@ class Trainer:
         return z[inverse.to(self.device)]
 
     def _low(self) -> Any:
-        """bf16 autocast inside an update when precision is 'bf16', else nothing."""
-        return torch.autocast(self.device.type, dtype=torch.bfloat16, enabled=self.bf16 and self._in_update)
+        """bf16 autocast inside an update when precision is 'bf16', else nothing (fp32 runs as before)."""
+        if not (self.bf16 and self._in_update):
+            return contextlib.nullcontext()
+        return torch.autocast(self.device.type, dtype=torch.bfloat16)
 
     def _discriminate(self, windows: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
         with self._low():
