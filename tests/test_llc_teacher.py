@@ -392,9 +392,9 @@ def test_keeping_the_best_round_restores_the_actor_and_encoder_of_the_round_that
         assert not all(torch.equal(seen[0][k], seen[2][k]) for k in now)  # the rounds' fits differ
 
 
-def _share_of_round_one_actions_that_are_labels(lib, mix: float) -> float:
-    """Two distil rounds of 10 steps on 8 envs; the share of round 1's applied actions equal to the
-    teacher's labels."""
+def _applied_and_labelled(lib, rounds: int = 2, steps: int = 10, **kw) -> tuple[np.ndarray, np.ndarray]:
+    """distil rounds of `steps` steps on 8 envs (the balance teacher; keywords to distil): the
+    actions applied and the labels, each (rounds, steps, 8, 28)."""
     from anyskill_cli.envs.config import EnvConfig
     from anyskill_cli.envs.mujoco_env import make_mujoco_env
 
@@ -407,14 +407,14 @@ def _share_of_round_one_actions_that_are_labels(lib, mix: float) -> float:
     teacher.fit_actor = lambda tr, opt, obs, clip, end, target, *a, **k: (labels.append(target.numpy()),
                                                                            fit_actor(tr, opt, obs, clip, end, target, *a, **k))[1]
     try:
-        teacher.distil(trainer, fit_env, rounds=2, steps=10, fit_steps=5, lr=3e-3, gains=balance.BalanceGains(),
-                       batch=16, mix=mix)
+        teacher.distil(trainer, fit_env, rounds=rounds, steps=steps, fit_steps=5, lr=3e-3, gains=balance.BalanceGains(),
+                       batch=16, **kw)
     finally:
         teacher.fit_actor = fit_actor
         env.close()
         fit_env.close()
-    took = np.abs(np.concatenate(applied[10:]) - labels[-1][80:]).max(-1) < 1e-5  # round 1, per env and step
-    return float(took.mean())
+    shape = (rounds, steps, 8, spec.NUM_DOFS)
+    return np.concatenate(applied).reshape(shape), labels[-1].reshape(shape)
 
 
 def test_the_mixture_lets_the_teacher_act_in_later_rounds_with_probability_mix_to_the_round(bundled_library):
@@ -424,9 +424,29 @@ def test_the_mixture_lets_the_teacher_act_in_later_rounds_with_probability_mix_t
     from anyskill_cli.motion.library import MotionLibrary
 
     lib = MotionLibrary.load(bundled_library)
-    share = {mix: _share_of_round_one_actions_that_are_labels(lib, mix) for mix in (0.0, 0.5, 0.9999)}
+    share = {}
+    for mix in (0.0, 0.5, 0.9999):
+        applied, labels = _applied_and_labelled(lib, mix=mix)
+        share[mix] = float((np.abs(applied[1] - labels[1]).max(-1) < 1e-5).mean())  # round 1, per env and step
     assert share[0.9999] == 1.0 and share[0.0] == 0.0, share
     assert 0.3 < share[0.5] < 0.7, share
+
+
+def test_dart_noise_perturbs_the_executed_teacher_actions_and_leaves_the_labels_clean(bundled_library):
+    """teacher_noise: where the teacher drives (round 0) the action applied is its label plus noise
+    of the given std, correlated over teacher_noise_steps (AR(1): exp(-1/10) = 0.90 from one step to
+    the next) or independent (0); without it the applied action is the label."""
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    applied, labels = _applied_and_labelled(lib, rounds=1, steps=40)
+    assert np.abs(applied - labels).max() < 1e-5
+    for steps, lag1 in ((10.0, np.exp(-0.1)), (0.0, 0.0)):
+        applied, labels = _applied_and_labelled(lib, rounds=1, steps=40, noise=(0.05, steps))
+        wobble = (applied - labels)[0]  # (steps, envs, 28)
+        assert abs(wobble.std() / 0.05 - 1.0) < 0.15, wobble.std()
+        corr = float((wobble[1:] * wobble[:-1]).mean() / (wobble ** 2).mean())
+        assert abs(corr - lag1) < 0.08, (steps, corr)
 
 
 def test_the_fit_validation_counts_the_falls_of_held_and_tracked_rollouts(bundled_library, monkeypatch):

@@ -80,6 +80,12 @@ class TrainLLCConfig:
     teacher_mix: float = field(0.0, "actor_init 'teacher': in round r >= 1 each env's action at each step is the "
                                    "teacher's with probability teacher_mix ** r, else the actor's (DAgger's mixture; 0: "
                                    "the actor alone)")
+    teacher_noise: float = field(0.0, "actor_init 'teacher': std (action units) of noise added to the teacher's "
+                                      "actions where they are executed (round 0, and DAgger's mixture), while the labels "
+                                      "stay the teacher's own actions (DART): the data then covers the teacher's "
+                                      "recoveries from states a little off its path; 0: off")
+    teacher_noise_steps: float = field(0.0, "teacher_noise: its correlation time in control steps (AR(1) noise, each "
+                                            "step keeping exp(-1/steps) of the last; 0: independent per step)")
     teacher_continue_prob: float = field(0.0, "actor_init 'teacher': the chance that an env whose hold ran out goes on "
                                               "along the same clip, under the latent of the window that starts at its "
                                               "current frame (as a high-level policy or `play-llc --latent track` "
@@ -229,6 +235,7 @@ class TrainLLCConfig:
              "teacher_hold_steps must be [lo, hi] with 1 <= lo < hi")
         need(0.0 <= self.teacher_continue_prob <= 1.0, "teacher_continue_prob must be in [0, 1]")
         need(0.0 <= self.teacher_mix < 1.0, "teacher_mix must be in [0, 1)")
+        need(self.teacher_noise >= 0.0 and self.teacher_noise_steps >= 0.0, "teacher_noise and teacher_noise_steps must be >= 0")
         need(self.teacher_kh >= 0.0, "teacher_kh must be >= 0")
         need(0.0 <= self.teacher_sole_band <= 0.2, "teacher_sole_band must be 0-0.2 (m; 0: off, 0.04 fades a sole out "
                                                    "between 1 and 5 cm above the floor)")

@@ -257,7 +257,8 @@ class FitState:
 
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
-           continue_prob: float = 0.0, mix: float = 0.0, align_coef: float = 0.0, progress: Any = None,
+           continue_prob: float = 0.0, mix: float = 0.0,
+           noise: tuple[float, float] = (0.0, 0.0), align_coef: float = 0.0, progress: Any = None,
            validate: Callable[[int], dict[str, float]] | None = None, keep_motion: float = 0.0, sampler: Any = None,
            sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None,
            windows: Windows | None = None, redraw: str = "jump", resume: dict | None = None,
@@ -266,6 +267,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. In round r >= 1 the actor acts, each env at each step taking the
     teacher's action instead with probability `mix` ** r (DAgger's mixture of the two).
+    `noise` (std, correlation steps): where the teacher's action is executed, AR(1) noise of that
+    std (action units) and correlation time is added to it, and the label stays the clean action
+    (DART: the labels then cover the teacher's recoveries from its own perturbed path).
     `align_coef` weighs the pull of each rollout window's encoding toward its followed clip window's
     (`FollowedWindows`). With `validate` (round -> falls of the actor as fitted so far, by kind,
     how much it moves while staying up and, optionally, its latent retrieval, recorded only:
@@ -291,6 +295,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     obs_all, clip_all, end_all, act_all = [], [], [], []
     amp_all, frame_all, run_all = [], [], []  # for align_coef only
     run = np.zeros(n, dtype=np.int64)  # steps each env has followed its clip, one frame per step
+    noise_std, noise_steps = noise
+    keep = float(np.exp(-1.0 / noise_steps)) if noise_steps > 0 else 0.0  # AR(1): the share of the last step's noise kept
+    wobble = np.zeros((n, env.num_actions))  # the noise on each env's executed teacher action
     metrics: dict[str, float] = {}
     rounds_kept: list[tuple[int, float, dict, dict]] = []  # (falls, motion, actor, encoder) with validate
     all_ids = np.arange(n)
@@ -325,6 +332,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         started(all_ids)
         run[:] = 0
         falls = 0
+        if noise_std > 0:
+            wobble = noise_std * rng.standard_normal(wobble.shape)
         with torch.no_grad():  # the encoder is fixed during a rollout: encode on each draw only
             z = trainer.encode_sources(src.clip, src.end)
         for _ in range(steps):
@@ -353,13 +362,17 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                 targets[by_sampler] = sampler.targets(by_sampler, qpos[by_sampler], qvel[by_sampler], src.ahead,
                                                       src.rows(by_sampler, sampler.gains.horizon), centred, law)
             teacher = spec.pose_action(targets)
+            executed = teacher
+            if noise_std > 0:
+                wobble = keep * wobble + np.sqrt(1.0 - keep ** 2) * noise_std * rng.standard_normal(wobble.shape)
+                executed = teacher + wobble
             if own is None:
-                act = teacher
+                act = executed
             else:
                 act = own + np.exp(trainer.cfg.log_std) * rng.standard_normal(own.shape)
                 if mix > 0:
                     by_teacher = rng.random(n) < mix ** r
-                    act[by_teacher] = teacher[by_teacher]
+                    act[by_teacher] = executed[by_teacher]
             obs_all.append(obs.copy())
             clip_all.append(src.clip.clone())
             end_all.append(src.end.clone())
@@ -383,6 +396,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             restart = drawn if redraw == "restart" else fell  # a fall restarts at the new source's reference state
             if len(restart):
                 env.set_states(restart, *src.start_states(restart))
+                if noise_std > 0:  # a fresh draw from the noise's stationary spread
+                    wobble[restart] = noise_std * rng.standard_normal((len(restart), wobble.shape[1]))
             started(drawn)
             if tick is not None:
                 tick()
