@@ -67,6 +67,11 @@ def test_bad_input_exits_2(tmp_path, capsys):
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "precision=fp16", "--out", str(tmp_path / "s")]) == 2
     err = capsys.readouterr().err
     assert "precision must be one of fp32, bf16, auto" in err and len(err.strip().splitlines()) == 1 and not (tmp_path / "s").exists()
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_blocks=[10, 0]", "--out", str(tmp_path / "s")]) == 2
+    assert "teacher_blocks must be [A, T]" in capsys.readouterr().err and not (tmp_path / "s").exists()
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_blocks=[10, 20]", "--set", "teacher_mix=0.5",
+                 "--out", str(tmp_path / "s")]) == 2
+    assert "use teacher_mix or teacher_blocks, not both" in capsys.readouterr().err
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_noise=-0.1", "--out", str(tmp_path / "s")]) == 2
     assert "teacher_noise and teacher_noise_steps must be >= 0" in capsys.readouterr().err and not (tmp_path / "s").exists()
 

@@ -432,6 +432,22 @@ def test_the_mixture_lets_the_teacher_act_in_later_rounds_with_probability_mix_t
     assert 0.3 < share[0.5] < 0.7, share
 
 
+def test_blocks_hand_control_between_actor_and_teacher_in_stretches_of_about_their_lengths(bundled_library):
+    """teacher_blocks [A, T]: in round 1 each env is driven by the actor for about A steps, then by
+    the teacher (its labelled action applied) for about T, in turn: about T / (A + T) of the steps,
+    in stretches of about T steps (DAgger's per-step mixture at that share would switch every
+    step or two)."""
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    applied, labels = _applied_and_labelled(lib, rounds=2, steps=60, blocks=(4, 8))
+    took = np.abs(applied[1] - labels[1]).max(-1) < 1e-5  # (steps, envs)
+    assert not took[0].any()  # each round starts with the actor
+    assert 0.5 < took.mean() < 0.8, took.mean()
+    runs = [len(r) for e in range(took.shape[1]) for r in "".join("t" if x else "a" for x in took[:, e]).split("a") if r]
+    assert 5.0 < np.mean(runs) < 11.0 and max(runs) <= 12, runs
+
+
 def test_dart_noise_perturbs_the_executed_teacher_actions_and_leaves_the_labels_clean(bundled_library):
     """teacher_noise: where the teacher drives (round 0) the action applied is its label plus noise
     of the given std, correlated over teacher_noise_steps (AR(1): exp(-1/10) = 0.90 from one step to

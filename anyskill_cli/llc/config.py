@@ -80,6 +80,11 @@ class TrainLLCConfig:
     teacher_mix: float = field(0.0, "actor_init 'teacher': in round r >= 1 each env's action at each step is the "
                                    "teacher's with probability teacher_mix ** r, else the actor's (DAgger's mixture; 0: "
                                    "the actor alone)")
+    teacher_blocks: list[int] = field([0, 0], "actor_init 'teacher': [A, T]: in rounds r >= 1 control alternates in "
+                                              "each env between the actor for about A steps and the teacher for about T "
+                                              "(each block's length drawn from [L/2, 3L/2]), every step labelled by the "
+                                              "teacher, so the data shows the teacher bringing the body back from where "
+                                              "the actor took it; [0, 0]: the actor drives throughout (or teacher_mix)")
     teacher_noise: float = field(0.0, "actor_init 'teacher': std (action units) of noise added to the teacher's "
                                       "actions where they are executed (round 0, and DAgger's mixture), while the labels "
                                       "stay the teacher's own actions (DART): the data then covers the teacher's "
@@ -235,6 +240,10 @@ class TrainLLCConfig:
              "teacher_hold_steps must be [lo, hi] with 1 <= lo < hi")
         need(0.0 <= self.teacher_continue_prob <= 1.0, "teacher_continue_prob must be in [0, 1]")
         need(0.0 <= self.teacher_mix < 1.0, "teacher_mix must be in [0, 1)")
+        need(len(self.teacher_blocks) == 2 and min(self.teacher_blocks) >= 0
+             and (self.teacher_blocks[0] > 0) == (self.teacher_blocks[1] > 0),
+             "teacher_blocks must be [A, T] with A, T >= 1 (steps of actor and teacher), or [0, 0] (off)")
+        need(self.teacher_mix == 0.0 or self.teacher_blocks[0] == 0, "use teacher_mix or teacher_blocks, not both")
         need(self.teacher_noise >= 0.0 and self.teacher_noise_steps >= 0.0, "teacher_noise and teacher_noise_steps must be >= 0")
         need(self.teacher_kh >= 0.0, "teacher_kh must be >= 0")
         need(0.0 <= self.teacher_sole_band <= 0.2, "teacher_sole_band must be 0-0.2 (m; 0: off, 0.04 fades a sole out "

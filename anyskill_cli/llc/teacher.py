@@ -258,7 +258,7 @@ class FitState:
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
            continue_prob: float = 0.0, mix: float = 0.0,
-           noise: tuple[float, float] = (0.0, 0.0), align_coef: float = 0.0, progress: Any = None,
+           blocks: tuple[int, int] = (0, 0), noise: tuple[float, float] = (0.0, 0.0), align_coef: float = 0.0, progress: Any = None,
            validate: Callable[[int], dict[str, float]] | None = None, keep_motion: float = 0.0, sampler: Any = None,
            sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None,
            windows: Windows | None = None, redraw: str = "jump", resume: dict | None = None,
@@ -267,7 +267,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. In round r >= 1 the actor acts, each env at each step taking the
     teacher's action instead with probability `mix` ** r (DAgger's mixture of the two).
-    `noise` (std, correlation steps): where the teacher's action is executed, AR(1) noise of that
+    With `blocks` (A, T) instead, control alternates in each env in rounds r >= 1: the actor for
+    about A steps, then the teacher for about T (block lengths from [L/2, 3L/2]); a fall or restart
+    hands it back to the actor. `noise` (std, correlation steps): where the teacher's action is executed, AR(1) noise of that
     std (action units) and correlation time is added to it, and the label stays the clean action
     (DART: the labels then cover the teacher's recoveries from its own perturbed path).
     `align_coef` weighs the pull of each rollout window's encoding toward its followed clip window's
@@ -298,6 +300,13 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     noise_std, noise_steps = noise
     keep = float(np.exp(-1.0 / noise_steps)) if noise_steps > 0 else 0.0  # AR(1): the share of the last step's noise kept
     wobble = np.zeros((n, env.num_actions))  # the noise on each env's executed teacher action
+    by_block = np.zeros(n, dtype=bool)  # blocks: the envs the teacher drives now
+    block_left = np.zeros(n, dtype=np.int64)
+
+    def new_blocks(ids: np.ndarray, teacher_drives: bool) -> None:
+        length = blocks[1] if teacher_drives else blocks[0]
+        by_block[ids] = teacher_drives
+        block_left[ids] = rng.integers(max(1, length // 2), length + length // 2 + 1, len(ids))
     metrics: dict[str, float] = {}
     rounds_kept: list[tuple[int, float, dict, dict]] = []  # (falls, motion, actor, encoder) with validate
     all_ids = np.arange(n)
@@ -334,6 +343,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         falls = 0
         if noise_std > 0:
             wobble = noise_std * rng.standard_normal(wobble.shape)
+        if r > 0 and blocks[0] > 0:
+            new_blocks(all_ids, False)
         with torch.no_grad():  # the encoder is fixed during a rollout: encode on each draw only
             z = trainer.encode_sources(src.clip, src.end)
         for _ in range(steps):
@@ -373,6 +384,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                 if mix > 0:
                     by_teacher = rng.random(n) < mix ** r
                     act[by_teacher] = executed[by_teacher]
+                elif blocks[0] > 0:
+                    act[by_block] = executed[by_block]
             obs_all.append(obs.copy())
             clip_all.append(src.clip.clone())
             end_all.append(src.end.clone())
@@ -394,6 +407,13 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                     t = torch.from_numpy(changed)
                     z[t.to(z.device)] = trainer.encode_sources(src.clip[t], src.end[t])
             restart = drawn if redraw == "restart" else fell  # a fall restarts at the new source's reference state
+            if r > 0 and blocks[0] > 0:
+                block_left -= 1
+                ended = np.flatnonzero(block_left <= 0)
+                was = by_block[ended]  # a block that ended hands control to the other
+                new_blocks(ended[was], False)
+                new_blocks(ended[~was], True)
+                new_blocks(restart, False)
             if len(restart):
                 env.set_states(restart, *src.start_states(restart))
                 if noise_std > 0:  # a fresh draw from the noise's stationary spread

@@ -262,6 +262,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any, run_dir: Pa
         fit = teacher.distil(trainer, fit_env, cfg.teacher_rounds, cfg.teacher_steps, cfg.teacher_fit_steps, cfg.imitate_lr,
                              gains, hold=(cfg.teacher_hold_steps[0], cfg.teacher_hold_steps[1]),
                              continue_prob=cfg.teacher_continue_prob, mix=cfg.teacher_mix,
+                             blocks=(cfg.teacher_blocks[0], cfg.teacher_blocks[1]),
                              noise=(cfg.teacher_noise, cfg.teacher_noise_steps), align_coef=cfg.teacher_align_coef, progress=report,
                              validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None,
                              keep_motion=cfg.teacher_keep_motion,
