@@ -86,7 +86,7 @@ class TrainLLCConfig:
                                               "teacher, so the data shows the teacher bringing the body back from where "
                                               "the actor took it; [0, 0]: the actor drives throughout (or teacher_mix)")
     teacher_noise: float = field(0.0, "actor_init 'teacher': std (action units) of noise added to the teacher's "
-                                      "actions where they are executed (round 0, and DAgger's mixture), while the labels "
+                                      "actions where they are executed (round 0, teacher_mix, teacher_blocks), while the labels "
                                       "stay the teacher's own actions (DART): the data then covers the teacher's "
                                       "recoveries from states a little off its path; 0: off")
     teacher_noise_steps: float = field(0.0, "teacher_noise: its correlation time in control steps (AR(1) noise, each "
