@@ -257,8 +257,8 @@ class FitState:
 
 def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: float,
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
-           continue_prob: float = 0.0, mix: float = 0.0,
-           blocks: tuple[int, int] = (0, 0), noise: tuple[float, float] = (0.0, 0.0), align_coef: float = 0.0, progress: Any = None,
+           continue_prob: float = 0.0, mix: float = 0.0, blocks: tuple[int, int] = (0, 0),
+           noise: tuple[float, float] = (0.0, 0.0), align_coef: float = 0.0, progress: Any = None,
            validate: Callable[[int], dict[str, float]] | None = None, keep_motion: float = 0.0, sampler: Any = None,
            sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None,
            windows: Windows | None = None, redraw: str = "jump", resume: dict | None = None,
@@ -269,9 +269,10 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     teacher's action instead with probability `mix` ** r (DAgger's mixture of the two).
     With `blocks` (A, T) instead, control alternates in each env in rounds r >= 1: the actor for
     about A steps, then the teacher for about T (block lengths from [L/2, 3L/2]); a fall or restart
-    hands it back to the actor. `noise` (std, correlation steps): where the teacher's action is executed, AR(1) noise of that
-    std (action units) and correlation time is added to it, and the label stays the clean action
-    (DART: the labels then cover the teacher's recoveries from its own perturbed path).
+    hands it back to the actor. `noise` (std, correlation steps): wherever the teacher's action is
+    executed, AR(1) noise of that std (action units) and correlation time is added to it, and the
+    label stays the clean action (DART: the labels then cover the teacher's recoveries from its
+    own perturbed path).
     `align_coef` weighs the pull of each rollout window's encoding toward its followed clip window's
     (`FollowedWindows`). With `validate` (round -> falls of the actor as fitted so far, by kind,
     how much it moves while staying up and, optionally, its latent retrieval, recorded only:
