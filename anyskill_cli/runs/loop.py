@@ -124,7 +124,10 @@ def train_loop(stage: str, trainer: Trainable, run_dir: Path, s: LoopSettings,
         with Progress(max(s.max_updates - start_update, 0) * trainer.steps_per_update, stage, "steps",
                       enabled=None if s.progress else False, time_limit=60.0 * s.max_minutes or None) as bar:
             while trainer.counters["update"] < s.max_updates and not stop["requested"]:
-                if s.max_minutes and time.perf_counter() - t0 >= 60.0 * s.max_minutes:
+                # the budget is checked after each update, so that at least one runs (a run resumed
+                # with little time left still moves and saves), whatever the set-up cost
+                if (s.max_minutes and trainer.counters["update"] > start_update
+                        and time.perf_counter() - t0 >= 60.0 * s.max_minutes):
                     timed_out = True
                     break
                 last = trainer.update()
