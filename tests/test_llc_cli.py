@@ -56,6 +56,8 @@ def test_bad_input_exits_2(tmp_path, capsys):
     assert "teacher_sampling_joints must be one of all, lower, legs" in capsys.readouterr().err
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_sampling_pick=worst", "--out", str(tmp_path / "s")]) == 2
     assert "teacher_sampling_pick must be one of best, mean" in capsys.readouterr().err
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_sampling_knots=0", "--out", str(tmp_path / "s")]) == 2
+    assert "teacher_sampling_knots must be >= 1" in capsys.readouterr().err
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_keep_motion=1.5", "--out", str(tmp_path / "s")]) == 2
     assert "teacher_keep_motion must be in [0, 1]" in capsys.readouterr().err
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_sole_band=-0.01", "--out", str(tmp_path / "s")]) == 2

@@ -489,3 +489,32 @@ def test_the_fit_hands_the_sampling_teacher_the_actors_targets_where_the_actor_a
             assert o.shape == (len(ids), spec.NUM_DOFS) and np.all(o >= lo - 1e-9) and np.all(o <= hi + 1e-9)
         assert np.ptp(np.concatenate(later), axis=0).max() > 0  # states differ: so do the actor's targets
         assert max(sampler.mismatch) < (1e-9 if centre == "balance" else 1e-4)
+
+
+def test_knots_interpolate_a_plans_offset_over_the_horizon(monkeypatch, bundled_library):
+    """knots: weights that hit each knot at its step, sum to 1 and move linearly between knots; with 3
+    knots a plan's offset goes from its first draw at step 0 to its last at the horizon's end (the
+    carried plan is the best one's), and one knot holds one draw throughout."""
+    w = mpc.knot_weights(5, 3)
+    np.testing.assert_allclose(w.sum(1), 1.0)
+    np.testing.assert_allclose(w[[0, 2, 4]], np.eye(3))
+    np.testing.assert_allclose(w[1], [0.5, 0.5, 0.0])
+    np.testing.assert_array_equal(mpc.knot_weights(4, 1), np.ones((4, 1)))
+    with pytest.raises(ValueError, match="knots must be >= 1"):
+        mpc.knot_weights(4, 0)
+    lib, k, cfg, q, v, ahead = _walk_start(bundled_library, 1)
+
+    draws = np.zeros((1, 4, 3, spec.NUM_DOFS))
+    draws[0, 2] = np.array([1.0, -1.0, 2.0])[:, None]  # plan 2: offsets 0.1, -0.1, 0.2 at the knots
+    cost = np.array([3.0, 2.0, 1.0, 4.0])
+    t = mpc.SamplingTeacher(cfg, 1, mpc.SamplingGains(samples=4, horizon=5, sigma=0.1, iterations=1, knots=3),
+                            _FixedDraws(draws))
+    monkeypatch.setattr(t, "_rollouts", lambda *a, **kw: cost.copy())
+    try:
+        label = t.targets(np.arange(1), q, v, ahead)
+        clip = ahead(np.arange(1), 0)[0]
+        np.testing.assert_allclose(label, np.clip(clip + 0.1, spec.DOF_LOWER, spec.DOF_UPPER), atol=1e-12)
+        # carried: the best plan shifted by a step, its last step repeated
+        np.testing.assert_allclose(t.plans[0, :, 0], [0.0, -0.1, 0.05, 0.2, 0.2], atol=1e-12)
+    finally:
+        t.close()

@@ -123,6 +123,10 @@ class TrainLLCConfig:
     teacher_sampling_pick: str = field("best", "teacher_sampling: the plan each step applies and labels: 'best', "
                                                "the lowest-cost plan simulated; 'mean', the mean of the last "
                                                "round's best quarter (a label less at the mercy of one lucky draw)")
+    teacher_sampling_knots: int = field(1, "teacher_sampling: a plan's PD-target offset is drawn at this many times "
+                                           "spread over the horizon and interpolated linearly between them (1: one "
+                                           "offset held for the whole plan; more let a plan change what it does, "
+                                           "as a recovering step must)")
     teacher_sampling_rate: float = field(0.3, "teacher_sampling_centre 'frames': how far each best plan moves the "
                                               "offsets of the frames it covers toward it")
     teacher_keep_best: bool = field(False, "actor_init 'teacher': after each round's fit, roll the actor out from standing "
@@ -266,6 +270,7 @@ class TrainLLCConfig:
         need(self.teacher_sampling_pick in SAMPLING_PICKS,
              f"teacher_sampling_pick must be one of {', '.join(SAMPLING_PICKS)}")
         need(0 < self.teacher_sampling_rate <= 1, "teacher_sampling_rate must be in (0, 1]")
+        need(self.teacher_sampling_knots >= 1, "teacher_sampling_knots must be >= 1")
         need(self.teacher_samples >= 2 and self.teacher_horizon >= 1 and self.teacher_iterations >= 1 and self.teacher_sigma >= 0,
              "teacher_samples >= 2, teacher_horizon >= 1, teacher_iterations >= 1 and teacher_sigma >= 0")
         need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")

@@ -85,6 +85,7 @@ class SamplingGains:
     cost: str = "world"  # how a plan is scored: "world" (tracking_cost) or "pose" (pose_cost)
     joints: str = "all"  # the joints a plan's offsets move: see offset_mask
     pick: str = "best"  # the plan applied and labelled: "best" simulated, or "mean" of the last round's best quarter
+    knots: int = 1  # a plan's offset is drawn at this many times spread over the horizon, linear between (1: held)
 
 
 @dataclass
@@ -118,6 +119,21 @@ def offset_mask(joints: str) -> np.ndarray:
         raise ValueError(f"joints must be one of {', '.join(SAMPLING_JOINTS)}")
     parts = {"all": ("",), "legs": ("hip", "knee", "ankle"), "lower": ("hip", "knee", "ankle", "abdomen")}[joints]
     return np.array([any(p in name for p in parts) for name in spec.DOF_NAMES], dtype=np.float64)
+
+
+def knot_weights(horizon: int, knots: int) -> np.ndarray:
+    """(horizon, knots) weights that interpolate values at `knots` times spread evenly from a plan's
+    first step to its last linearly onto every step (one knot: the value held throughout)."""
+    if knots < 1:
+        raise ValueError("knots must be >= 1")
+    if knots == 1:
+        return np.ones((horizon, 1))
+    u = np.linspace(0.0, knots - 1, horizon)
+    lo = np.minimum(np.floor(u).astype(int), knots - 2)
+    w = np.zeros((horizon, knots))
+    w[np.arange(horizon), lo] = 1.0 - (u - lo)
+    w[np.arange(horizon), lo + 1] = u - lo
+    return w
 
 
 def tracking_cost(body_pos: np.ndarray, ref_pos: np.ndarray) -> np.ndarray:
@@ -180,6 +196,7 @@ class SamplingTeacher:
         self.table = np.zeros((num_rows, spec.NUM_DOFS))  # "frames": offsets per clip frame
         self.anchor = Anchor.identity(num_envs)
         self.mask = offset_mask(gains.joints)
+        self.blend = knot_weights(gains.horizon, gains.knots)
 
     def state_dict(self) -> dict[str, Any]:
         """What a resumed fit needs to go on as before (a round's start forgets every env's plan and
@@ -243,8 +260,10 @@ class SamplingTeacher:
         sigma = g.sigma
         best, best_cost = centre, np.full(k, np.inf)
         for _ in range(g.iterations):
-            offsets = self.rng.standard_normal((k, s, 1, spec.NUM_DOFS)) * (sigma * self.mask)
+            offsets = self.rng.standard_normal((k, s, g.knots, spec.NUM_DOFS)) * (sigma * self.mask)
             offsets[:, 0] = 0.0
+            if g.knots > 1:  # (k, s, K, 28) -> (k, s, H, 28)
+                offsets = np.einsum("hj,nsjd->nshd", self.blend, offsets)
             plans = centre[:, None] + offsets  # (k, s, H, 28)
             cost = self._rollouts(k, qpos, qvel, plans, refs, (policy, np.repeat(ids, s)) if closed else None).reshape(k, s)
             order = np.argsort(cost, 1)

@@ -168,7 +168,7 @@ def _sampling_teacher(cfg: TrainLLCConfig, trainer: Trainer, fit_env: Any, lib: 
               f"{f' ({why})' if names else ' (the balance teacher stood on every clip)'}", file=sys.stderr)
     gain = mpc.SamplingGains(cfg.teacher_samples, cfg.teacher_horizon, cfg.teacher_sigma, cfg.teacher_iterations,
                              cfg.teacher_sampling_centre, cfg.teacher_sampling_rate, cfg.teacher_sampling_cost,
-                             cfg.teacher_sampling_joints, cfg.teacher_sampling_pick)
+                             cfg.teacher_sampling_joints, cfg.teacher_sampling_pick, cfg.teacher_sampling_knots)
     rng = np.random.default_rng(cfg.seed + 3)
     rows = int(trainer.table.data.shape[0])  # one table row per frame of the demo table
     return mpc.SamplingTeacher(fit_env.cfg, fit_env.num_envs, gain, rng, num_rows=rows), sampled

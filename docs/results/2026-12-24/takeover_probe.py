@@ -6,7 +6,15 @@ where each body stands, and drives for HOLD more steps. Prints, per SWITCH, how 
 fallen before the switch and how many fell after it, against the controller carrying on.
 
     python docs/results/2026-12-24/takeover_probe.py CKPT RUN CLIP N HOLD SWITCH [SWITCH ...]
+
+Session 35: VELOCITY_WEIGHT=W in the environment sets the teacher's pose-cost weight on the pelvis
+velocity error (llc/mpc.py's VELOCITY_WEIGHT, 0.1), HEIGHT_WEIGHT=W its pelvis-height weight (4),
+KNOTS=K, SIGMA=S, SAMPLES=N override the run's teacher_sampling_knots, teacher_sigma, teacher_samples;
+RESYNC=W lets the teacher start at the clip frame within W frames of the timed one whose pose (by
+the sampling teacher's pose cost, the pelvis velocity included) is nearest the body's; with
+RESYNC_EVERY=1 it does so at every step it drives (within W of its own frame).
 """
+import os
 import sys
 import time
 
@@ -24,7 +32,25 @@ from anyskill_cli.motion.library import MotionLibrary
 from anyskill_cli.stages.train_llc import build_config
 
 
+def nearest_frames(lib, k, frame, frames, st, w, dt, say=True):
+    """Per body, the clip frame within w of `frame` whose pose and pelvis velocity are nearest its own."""
+    best, best_cost = frame.copy(), np.full(len(frame), np.inf)
+    for c in range(-w, w + 1):
+        f = np.clip(frame + c, 1, frames - 2)
+        ref = lib.state(np.full(len(f), k), f * dt)
+        vel = (lib.state(np.full(len(f), k), (f + 1) * dt).root_pos - lib.state(np.full(len(f), k), (f - 1) * dt).root_pos) / (2 * dt)
+        cost = mpc.pose_cost(st.body_pos, st.body_lin_vel[:, 0], ref.body_pos, vel)
+        better = cost < best_cost
+        best[better], best_cost[better] = f[better], cost[better]
+    if say:
+        print("resync shifts (frames):", (best - frame).tolist(), flush=True)
+    return best
+
+
 def main() -> None:
+    for name in ("VELOCITY_WEIGHT", "HEIGHT_WEIGHT"):
+        if name in os.environ:
+            setattr(mpc, name, float(os.environ[name]))
     ckpt, run, clip = sys.argv[1:4]
     n, hold, switches = int(sys.argv[4]), int(sys.argv[5]), [int(s) for s in sys.argv[6:]]
     torch.set_num_threads(2)
@@ -35,9 +61,12 @@ def main() -> None:
     k = list(lib.names).index(clip)
     frames = int(table.lengths[k])
     gains = balance.BalanceGains(cfg.teacher_kp, cfg.teacher_kd, cfg.teacher_kh, cfg.teacher_sole_band)
-    sgains = mpc.SamplingGains(cfg.teacher_samples, cfg.teacher_horizon, cfg.teacher_sigma, cfg.teacher_iterations,
+    sgains = mpc.SamplingGains(int(os.environ.get("SAMPLES", cfg.teacher_samples)), cfg.teacher_horizon,
+                               float(os.environ.get("SIGMA", cfg.teacher_sigma)), cfg.teacher_iterations,
                                cfg.teacher_sampling_centre, cfg.teacher_sampling_rate, cfg.teacher_sampling_cost,
-                               cfg.teacher_sampling_joints, cfg.teacher_sampling_pick)
+                               cfg.teacher_sampling_joints, cfg.teacher_sampling_pick,
+                               int(os.environ.get("KNOTS", getattr(cfg, "teacher_sampling_knots", 1))))
+    resync, every = int(os.environ.get("RESYNC", 0)), os.environ.get("RESYNC_EVERY") == "1"
     f0 = np.linspace(0, frames // 2, n).astype(int)
     ids = np.arange(n)
 
@@ -65,10 +94,12 @@ def main() -> None:
                 act = policy.act(obs["obs"], z)
             else:
                 if t == switch:  # the teacher follows the clip from each body's frame, where it stands
-                    src.frame[:] = frame
                     st = env.body_states
+                    src.frame[:] = nearest_frames(lib, k, frame, frames, st, resync, dt) if resync else frame
                     sampler.forget(ids)
                     sampler.anchor.set(ids, st.body_pos[:, 0], st.body_rot[:, 0], *src.roots(ids))
+                elif resync and every:
+                    src.frame[:] = nearest_frames(lib, k, src.frame, frames, env.body_states, resync, dt, False)
                 pose, pelvis = src.targets()
                 targets = balance.teacher_targets(pose, env.body_states, pelvis, gains)
                 qpos, qvel = env.backend.qpos_qvel()
