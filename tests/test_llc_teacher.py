@@ -8,7 +8,8 @@ import pytest
 import torch
 
 from anyskill_cli.envs.observations import body_state, qpos_qvel_from_state
-from anyskill_cli.humanoid import spec
+from anyskill_cli.errors import AnyskillError
+from anyskill_cli.humanoid import ankle, spec
 from anyskill_cli.llc import balance, teacher
 from anyskill_cli.llc.fit import fit_actor
 
@@ -32,7 +33,7 @@ def test_ankle_feedback_pushes_the_centre_of_mass_back_over_the_soles():
     still = balance.balance_targets(base, _standing(), g)
     ahead = balance.balance_targets(base, _standing(shift_x=0.05), g)
     moving = balance.balance_targets(base, _standing(vx=0.2), g)
-    p = balance.ANKLE_PITCH
+    p = ankle.ANKLE_PITCH
     # the rest pose's centre of mass is 4.5 cm behind the soles' middle: toes up a little
     assert (still[0, p] < 0).all()
     # 5 cm further forward (all but the feet: the centre of mass moves by that share of the mass):
@@ -40,8 +41,8 @@ def test_ankle_feedback_pushes_the_centre_of_mass_back_over_the_soles():
     share = 1.0 - spec.MASSES[list(spec.FOOT_IDS)].sum() / spec.TOTAL_MASS
     np.testing.assert_allclose(ahead[0, p] - still[0, p], 6.0 * 0.05 * share, atol=1e-6)
     np.testing.assert_allclose(moving[0, p] - still[0, p], 0.2, atol=1e-6)
-    np.testing.assert_allclose(still[0, balance.ANKLE_ROLL], 0.0, atol=1e-6)  # centred sideways
-    others = [i for i in range(spec.NUM_DOFS) if i not in p + balance.ANKLE_ROLL]
+    np.testing.assert_allclose(still[0, ankle.ANKLE_ROLL], 0.0, atol=1e-6)  # centred sideways
+    others = [i for i in range(spec.NUM_DOFS) if i not in p + ankle.ANKLE_ROLL]
     assert (ahead[0, others] == 0).all()
     flight = balance.balance_targets(base, _standing(lift=0.2, shift_x=0.05), g)
     assert (flight == 0).all()  # no foot on the floor: nothing to push with
@@ -56,7 +57,7 @@ def test_a_support_band_lets_the_ankle_targets_follow_a_lifting_foot_without_a_j
     base = np.zeros((1, spec.NUM_DOFS))
     foot = spec.FOOT_IDS[1]
     lifts = np.arange(0.0, 0.1, 0.001)
-    ankles = balance.ANKLE_PITCH + balance.ANKLE_ROLL
+    ankles = ankle.ANKLE_PITCH + ankle.ANKLE_ROLL
     paths = {}
     for band in (0.0, 0.04):
         g = balance.BalanceGains(kp=6.0, kd=1.0, band=band)
@@ -70,9 +71,9 @@ def test_a_support_band_lets_the_ankle_targets_follow_a_lifting_foot_without_a_j
     assert hard > 0.3  # half the feet's spacing at 6 rad/m, in one millimetre
     assert soft < hard / 10  # at most twice the jump spread evenly over the band's 40 mm
     np.testing.assert_allclose(paths[0.04][[0, -1]], paths[0.0][[0, -1]], atol=1e-9)  # flat, and clear of the floor
-    w = balance.support_weights(np.array([0.0, balance.SOLE_CONTACT_M, 0.06]), 0.04)
+    w = ankle.support_weights(np.array([0.0, ankle.SOLE_CONTACT_M, 0.06]), 0.04)
     np.testing.assert_allclose(w, [1.0, 0.5, 0.0])
-    assert (balance.support_weights(np.array([0.029, 0.031]), 0.0) == [1.0, 0.0]).all()
+    assert (ankle.support_weights(np.array([0.029, 0.031]), 0.0) == [1.0, 0.0]).all()
 
 
 def test_the_teacher_holds_squat_frames_that_the_servos_alone_drop(bundled_library):
@@ -102,6 +103,50 @@ def test_the_teacher_holds_squat_frames_that_the_servos_alone_drop(bundled_libra
     finally:
         env.close()
     assert up["teacher"] == 8 and up["servos"] <= 6, up
+
+
+def test_an_env_with_feedback_adds_the_ankle_law_and_the_teacher_in_its_terms_moves_the_same(bundled_library):
+    """`feedback_kp`/`feedback_kd`: the env adds the ankle strategy to every action's PD targets,
+    so a controller's actions are the targets before it. The balance teacher's targets converted
+    to such actions (`action_for`) move the body exactly as they do in a plain env, over 2 s of the
+    squat; the same actions in a plain env (the law left out) go elsewhere."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    k = list(lib.names).index("squat")
+    frames = np.linspace(0, int(lib.durations[k] * 30) - 1, 4).astype(int)
+    gains = balance.BalanceGains(kp=6.0, kd=1.0, band=0.04)
+    base = dict(num_envs=4, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0, recovery_episode_prob=0.0)
+    plain = make_mujoco_env(EnvConfig(**base), lib)
+    fed = make_mujoco_env(EnvConfig(**base, feedback_kp=6.0, feedback_kd=1.0, feedback_band=0.04), lib)
+    unfed = make_mujoco_env(EnvConfig(**base), lib)
+    qpos, qvel = qpos_qvel_from_state(lib.state(np.full(4, k), frames / 30.0))
+    ids = np.arange(4)
+    try:
+        for env in (plain, fed, unfed):
+            env.reset()
+            env.set_states(ids, qpos, qvel)
+        st = fed.body_states
+        law = ankle.ankle_feedback(st, 6.0, 1.0, 0.04)
+        assert np.abs(law[:, ankle.ANKLES]).max() > 0.05  # the law is at work in these states
+        a = np.zeros((4, spec.NUM_DOFS))
+        np.testing.assert_allclose(fed.targets_of(a) - plain.targets_of(a), np.clip(
+            spec.action_pose(a) + law, spec.DOF_LOWER, spec.DOF_UPPER) - spec.action_pose(a), atol=1e-12)
+        for t in range(60):
+            ref = lib.state(np.full(4, k), (frames + t + 1) / 30.0)
+            plain.step(spec.pose_action(balance.teacher_targets(ref.dof_pos, plain.body_states, ref.root_pos[:, 2], gains)))
+            act = fed.action_for(balance.teacher_targets(ref.dof_pos, fed.body_states, ref.root_pos[:, 2], gains))
+            fed.step(act)
+            unfed.step(act)
+        np.testing.assert_allclose(fed.qpos(), plain.qpos(), atol=1e-6)
+        assert np.abs(unfed.qpos()[:, 7:] - plain.qpos()[:, 7:]).max() > 0.05
+    finally:
+        for env in (plain, fed, unfed):
+            env.close()
+    with pytest.raises(AnyskillError, match="feedback_band"):
+        EnvConfig(feedback_band=-0.1).validate()
 
 
 TOY = dict(num_envs=4, horizon=8, enc_hidden=[32], style_hidden=[16], style_dim=8, actor_hidden=[64], critic_hidden=[16],

@@ -25,7 +25,7 @@ from anyskill_cli.envs import observations as O
 from anyskill_cli.envs import resets
 from anyskill_cli.envs.config import EnvConfig
 from anyskill_cli.envs.interface import AMP_DIM, DISC_FRAMES, ENC_FRAMES, NUM_ACTIONS, OBS_DIM
-from anyskill_cli.humanoid import spec
+from anyskill_cli.humanoid import ankle, spec
 
 FINAL_OBS_KEYS = ("obs", "amp", "amp_hist10")  # info["final_obs"]: what learners bootstrap and score from
 
@@ -125,8 +125,7 @@ class HumanoidVecEnv:
     def step(self, actions: np.ndarray) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, dict[str, Any]]:
         if self._needs_reset:
             self.reset()
-        a = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
-        self.backend.step(self.action_offset + self.action_scale * a, self.cfg.substeps)
+        self.backend.step(self.targets_of(actions), self.cfg.substeps)
         st = self.backend.body_state()
         self.progress += 1
 
@@ -172,6 +171,30 @@ class HumanoidVecEnv:
             info["final_obs"]["amp_hist10"] = self._view["amp_hist10"].copy()  # a view of what changes next
             self._write_starts(ids, obs[n:], amp[n:], starts, hist_is_new=True)
         return self.observe(), np.zeros(self.num_envs, np.float32), done, info
+
+    def targets_of(self, actions: np.ndarray, st: O.BodyState | None = None) -> np.ndarray:
+        """The PD targets (n, 28) a step applies for actions (n, 28), clipped to [-1, 1]: with
+        `feedback_kp` or `feedback_kd`, the ankle strategy at body states `st` (default: now) added at
+        the ankles, clipped to their range."""
+        t = self.action_offset + self.action_scale * np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
+        if self.cfg.has_feedback:
+            j = ankle.ANKLES
+            t[:, j] = np.clip(t[:, j] + self._feedback(st), spec.DOF_LOWER[j], spec.DOF_UPPER[j])
+        return t
+
+    def action_for(self, targets: np.ndarray, st: O.BodyState | None = None) -> np.ndarray:
+        """The actions (n, 28) for which a step applies PD targets `targets` (n, 28) at body states
+        `st` (default: now): `targets_of`'s inverse where the targets before the feedback are in
+        the action range (a teacher's targets in the controller's terms)."""
+        t = np.array(targets, dtype=np.float64)
+        if self.cfg.has_feedback:
+            t[:, ankle.ANKLES] -= self._feedback(st)
+        return spec.pose_action(t)
+
+    def _feedback(self, st: O.BodyState | None) -> np.ndarray:
+        st = self.backend.body_state() if st is None else st
+        c = self.cfg
+        return ankle.ankle_feedback(st, c.feedback_kp, c.feedback_kd, c.feedback_band)[:, ankle.ANKLES]
 
     def reset_idx(self, ids: np.ndarray) -> None:
         ids = np.asarray(ids, dtype=np.int64)

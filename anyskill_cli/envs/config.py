@@ -34,6 +34,11 @@ class EnvConfig:
                                   "info['fallen'] and keep going")
     recovery_steps: int = field(60, "length of a recovery window: a fallen env is not reset and must get up")
     recovery_episode_prob: float = field(0.2, "probability that a fall starts a recovery window instead of ending the episode")
+    # Balance feedback in the action (humanoid/ankle.py); off (both gains 0) by default, as in the paper.
+    feedback_kp: float = field(0.0, "ankle feedback the env adds to every action's PD targets: rad per m of "
+                                    "centre-of-mass offset from the feet (0, with feedback_kd 0: off)")
+    feedback_kd: float = field(0.0, "ankle feedback: rad per m/s of centre-of-mass velocity")
+    feedback_band: float = field(0.0, "ankle feedback: m over which a foot's support fades as it lifts (0: on or off)")
     # Solver settings (chosen with `anyskill crosscheck`; see envs/mujoco_env.py and pybullet_env.py).
     mj_solver: str = field("newton", "MuJoCo constraint solver: newton | cg | pgs")
     mj_iterations: int = field(10, "MuJoCo solver iterations")
@@ -48,8 +53,14 @@ class EnvConfig:
             raise AnyskillError("num_envs, substeps and episode_length must be at least 1")
         if not (0.0 <= self.init_ref_prob and 0.0 <= self.init_fall_prob and self.init_ref_prob + self.init_fall_prob <= 1.0):
             raise AnyskillError("init_ref_prob and init_fall_prob must be >= 0 and sum to at most 1")
+        if self.feedback_band < 0:
+            raise AnyskillError(f"feedback_band must be >= 0, not {self.feedback_band}")
         if self.mj_solver not in ("newton", "cg", "pgs"):
             raise AnyskillError(f"mj_solver {self.mj_solver!r} is not newton, cg or pgs")
+
+    @property
+    def has_feedback(self) -> bool:
+        return bool(self.feedback_kp or self.feedback_kd)
 
     @property
     def control_dt(self) -> float:

@@ -6,11 +6,12 @@ and nothing moves the centre of mass back over the feet (measured on the bundled
 raise_arms: 3 of 8 and 5 of 8 frames stood for 10 s; a replay of the clip's targets, 2 and 1 of
 8). The teacher adds the simplest balance feedback people use, the ankle strategy: the ankles'
 pitch and roll targets move in proportion to how far the centre of mass is from the middle of
-the soles that touch the floor, and to how fast it moves, in the heading frame. With gains of
+the soles that touch the floor, and to how fast it moves, in the heading frame (humanoid/ankle.py,
+which an env can also apply itself: `feedback_kp`). With gains of
 6 rad/m and 1 rad/(m/s) every one of those frames stood for 10 s, held or replayed.
 `height_targets` (`teacher_kh`) adds a height strategy to the ankle strategy: held joints sag
 under the body's weight, so a squat otherwise goes deeper than the clip's.
-`support_weights` (`teacher_sole_band`) lets a foot's share of the support fade in and out as it
+`ankle.support_weights` (`teacher_sole_band`) lets a foot's share of the support fade in and out as it
 lifts and lands, instead of switching, so a walk's labels change smoothly.
 
 Which clips it performs: `teacher_falls` follows clips from given frames; `clip_falls` counts its
@@ -30,11 +31,9 @@ import torch
 
 from anyskill_cli.envs.interface import ENC_FRAMES
 from anyskill_cli.envs.observations import BodyState, qpos_qvel_from_state
-from anyskill_cli.humanoid import kinematics, spec
+from anyskill_cli.humanoid import spec
+from anyskill_cli.humanoid.ankle import ankle_feedback
 
-ANKLE_PITCH = [spec.DOF_NAMES.index(f"{s}_ankle_y") for s in ("right", "left")]
-ANKLE_ROLL = [spec.DOF_NAMES.index(f"{s}_ankle_x") for s in ("right", "left")]
-SOLE_CONTACT_M = 0.03  # a foot whose lowest point is below this supports the body
 LEG_PITCH = [spec.DOF_NAMES.index(f"{s}_{j}") for s in ("right", "left") for j in ("hip_y", "knee_y", "ankle_y")]
 
 
@@ -43,21 +42,7 @@ class BalanceGains:
     kp: float = 6.0  # rad of ankle target per m of centre-of-mass offset
     kd: float = 1.0  # rad per m/s of centre-of-mass velocity
     kh: float = 0.0  # per m of pelvis height below the clip's: the legs' pitch targets scaled toward straight
-    band: float = 0.0  # m over which a foot's support weight fades around SOLE_CONTACT_M (0: on or off)
-
-
-def support_weights(low: np.ndarray, band: float) -> np.ndarray:
-    """How much each foot supports the body (..., 2) in [0, 1], from its lowest point's height (m).
-
-    With `band` 0 a foot supports fully below SOLE_CONTACT_M and not at all above it. In a walk
-    the support centre then jumps by half a stride whenever a foot lifts or lands, and the law's
-    ankle targets with it (over a radian at the default gains): a target no smooth function of the
-    state can follow. A band makes the weight fall linearly from 1 to 0 over `band` metres
-    centred on SOLE_CONTACT_M, so centre and targets move continuously; a foot flat on the floor
-    still weighs 1, which leaves standing clips' labels as they were."""
-    if band <= 0:
-        return (low < SOLE_CONTACT_M).astype(np.float64)
-    return np.clip(0.5 + (SOLE_CONTACT_M - low) / band, 0.0, 1.0)
+    band: float = 0.0  # m over which a foot's support weight fades around ankle.SOLE_CONTACT_M (0: on or off)
 
 
 def height_targets(dof: np.ndarray, pelvis: np.ndarray, ref_pelvis: np.ndarray, kh: float) -> np.ndarray:
@@ -74,29 +59,9 @@ def height_targets(dof: np.ndarray, pelvis: np.ndarray, ref_pelvis: np.ndarray, 
 
 
 def balance_targets(dof: np.ndarray, st: BodyState, gains: BalanceGains) -> np.ndarray:
-    """PD targets (n, 28): `dof` with the ankle strategy added (see the module doc), in range.
-
-    A positive ankle pitch points the toes down, which pushes the centre of pressure forward and
-    the body back; roll does the same sideways with the opposite sign. With no foot on the floor
-    (flight) the targets are unchanged."""
-    com = kinematics.centre_of_mass(st.body_pos, st.body_rot)
-    vel = kinematics.centre_of_mass_velocity(st.body_rot, st.body_lin_vel, st.body_ang_vel)
-    feet = list(spec.FOOT_IDS)
-    sole = st.body_pos[:, feet] + np.einsum("nfij,j->nfi", st.body_rot[:, feet], spec.FOOT_BOX_CENTER)
-    weight = support_weights(kinematics.lowest_points(st.body_pos, st.body_rot)[:, feet], gains.band)
-    n_touch = weight.sum(1)
-    centre = np.einsum("nf,nfi->ni", weight, sole) / np.maximum(n_touch, 1e-9)[:, None]
-    fwd = st.body_rot[:, 0, :2, 0]
-    fwd = fwd / np.maximum(np.linalg.norm(fwd, axis=-1, keepdims=True), 1e-9)
-    left = np.stack([-fwd[:, 1], fwd[:, 0]], axis=-1)
-    err, v = com[:, :2] - centre[:, :2], vel[:, :2]
-    pitch = gains.kp * np.sum(err * fwd, -1) + gains.kd * np.sum(v * fwd, -1)
-    roll = -(gains.kp * np.sum(err * left, -1) + gains.kd * np.sum(v * left, -1))
-    on = np.minimum(n_touch, 1.0)  # 1 with a foot down; fades to 0 as the last one lifts
-    out = dof.copy()
-    out[:, ANKLE_PITCH] += (on * pitch)[:, None]
-    out[:, ANKLE_ROLL] += (on * roll)[:, None]
-    return np.clip(out, spec.DOF_LOWER, spec.DOF_UPPER)
+    """PD targets (n, 28): `dof` with the ankle strategy (humanoid/ankle.py) at the teacher's gains
+    added, in range."""
+    return np.clip(dof + ankle_feedback(st, gains.kp, gains.kd, gains.band), spec.DOF_LOWER, spec.DOF_UPPER)
 
 
 def teacher_targets(dof: np.ndarray, st: BodyState, ref_pelvis: np.ndarray, gains: BalanceGains) -> np.ndarray:
@@ -128,7 +93,7 @@ def teacher_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, pairs: np.
         fell = np.zeros(n, dtype=bool)
         for _ in range(steps):
             ref = lib.state(clip, np.minimum((frame + 1) * dt, lib.durations[clip]))
-            fell |= env.step(spec.pose_action(teacher_targets(ref.dof_pos, env.body_states, ref.root_pos[:, 2], gains)))[3]["fallen"]
+            fell |= env.step(env.action_for(teacher_targets(ref.dof_pos, env.body_states, ref.root_pos[:, 2], gains)))[3]["fallen"]
             frame += 1
         out[lo:lo + m] = fell[:m]
     return out

@@ -58,7 +58,6 @@ import torch
 from anyskill_cli.envs.interface import ENC_FRAMES
 from anyskill_cli.envs.observations import BodyState, policy_obs, qpos_qvel_from_state
 from anyskill_cli.geometry.rotations import quat_to_matrix
-from anyskill_cli.humanoid import spec
 from anyskill_cli.llc.balance import BalanceGains, Windows, teacher_targets
 from anyskill_cli.llc.fit import fit_actor
 from anyskill_cli.llc.networks import window_offsets
@@ -324,7 +323,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         obs = torch.as_tensor(policy_obs(st.body_pos, st.body_rot, st.body_lin_vel, st.body_ang_vel), device=trainer.device)
         with torch.no_grad():
             a = trainer.actor(trainer.obs_norm(obs), z[torch.from_numpy(env_ids).to(z.device)])
-        return spec.action_pose(a.cpu().numpy())
+        return env.targets_of(a.cpu().numpy(), st)
 
     def balance_law(env_ids: np.ndarray, st: BodyState, ref_dof: np.ndarray, ref_pos: np.ndarray) -> np.ndarray:
         """The balance teacher's PD targets at simulator states (the sampler's centre "balance")."""
@@ -370,10 +369,10 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                     centred, law = targets[by_sampler].copy(), balance_law
                 else:
                     law = controller
-                    centred = None if own is None or centre not in ("policy", "feedback") else spec.action_pose(own[by_sampler])
+                    centred = None if own is None or centre not in ("policy", "feedback") else env.targets_of(own[by_sampler], env.backend.body_state(by_sampler))
                 targets[by_sampler] = sampler.targets(by_sampler, qpos[by_sampler], qvel[by_sampler], src.ahead,
                                                       src.rows(by_sampler, sampler.gains.horizon), centred, law)
-            teacher = spec.pose_action(targets)
+            teacher = env.action_for(targets)  # the teacher's PD targets as the actor's actions
             executed = teacher
             if noise_std > 0:
                 wobble = keep * wobble + np.sqrt(1.0 - keep ** 2) * noise_std * rng.standard_normal(wobble.shape)
