@@ -2,6 +2,11 @@
 resets, terminations, timeouts and recovery windows. A backend (MuJoCo, PyBullet) only moves
 physics: it sets states, steps N characters with PD targets, and reports their body states.
 
+An action is PD targets in [-1, 1] (humanoid/spec.py). With `feedback_kp` or `feedback_kd` the env
+adds the ankle strategy (humanoid/ankle.py) at the state before the step, so that a controller
+needs to produce only the targets before it (off by default, as in the paper); `action_for` turns
+PD targets meant for the servos into the actions that give them.
+
 Termination (docs/method.md section 4): a non-foot body whose geometry touches the floor (lowest point
 within `contact_tolerance`) while its origin is below `termination_height` (`head_termination_height`
 for the head), after `termination_grace_steps` control steps. It is computed from the kinematic
