@@ -51,6 +51,9 @@ five CMU clips for 10 s (8 starts each): a 15-step horizon fell from 28 of 40 st
 (2-s) one from 4, with the pose 0.049 m from the clip's against 0.073 m. Twice the plans or a third
 iteration alone changed nothing; plans stepped at half the physics rate fell sooner
 (docs/results/2026-12-24).
+Taking over a fitted walker after 1.3 s of its drift (16 bodies, 2 s), that teacher let 10 fall;
+offsets drawn at 3 knots (`knots`) with twice the spread (0.3 rad) let 5 fall (twice), four times
+the plans alone 8 (docs/results/2026-12-24, session 35).
 """
 
 from __future__ import annotations
