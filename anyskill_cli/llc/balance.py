@@ -93,7 +93,8 @@ def teacher_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, pairs: np.
         fell = np.zeros(n, dtype=bool)
         for _ in range(steps):
             ref = lib.state(clip, np.minimum((frame + 1) * dt, lib.durations[clip]))
-            fell |= env.step(env.action_for(teacher_targets(ref.dof_pos, env.body_states, ref.root_pos[:, 2], gains)))[3]["fallen"]
+            now = env.body_states
+            fell |= env.step(env.action_for(teacher_targets(ref.dof_pos, now, ref.root_pos[:, 2], gains), now))[3]["fallen"]
             frame += 1
         out[lo:lo + m] = fell[:m]
     return out

@@ -355,7 +355,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                 frame_all.append(src.frame.copy())
                 run_all.append(run.copy())
             pose, ref_pelvis = src.targets()
-            targets = teacher_targets(pose, env.body_states, ref_pelvis, gains)
+            now = env.body_states
+            targets = teacher_targets(pose, now, ref_pelvis, gains)
             own = None  # the actor's mean action (rounds after the first)
             if r > 0:
                 with torch.no_grad():
@@ -372,7 +373,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
                     centred = None if own is None or centre not in ("policy", "feedback") else env.targets_of(own[by_sampler], env.backend.body_state(by_sampler))
                 targets[by_sampler] = sampler.targets(by_sampler, qpos[by_sampler], qvel[by_sampler], src.ahead,
                                                       src.rows(by_sampler, sampler.gains.horizon), centred, law)
-            teacher = env.action_for(targets)  # the teacher's PD targets as the actor's actions
+            teacher = env.action_for(targets, now)  # the teacher's PD targets as the actor's actions
             executed = teacher
             if noise_std > 0:
                 wobble = keep * wobble + np.sqrt(1.0 - keep ** 2) * noise_std * rng.standard_normal(wobble.shape)
