@@ -81,3 +81,50 @@ def test_bf16_changes_the_first_updates_losses_by_rounding_only(bundled_library)
     a, b = out["fp32"], out["bf16"]
     for k in ("loss/disc", "loss/grad_penalty", "loss/critic", "reward/disc", "value/return_mean", "loss/enc_uniformity"):
         assert abs(a[k] - b[k]) <= 0.01 * abs(a[k]) + 1e-3, (k, a[k], b[k])
+
+
+def _weight_casts(trainer, run) -> dict[int, int]:
+    """How many times `run()` casts each encoder, critic and discriminator weight to bf16."""
+    from torch.utils._python_dispatch import TorchDispatchMode
+
+    weights = {p.data_ptr() for name, net in trainer.networks().items() if name != "actor" for p in net.parameters()}
+    counts: dict[int, int] = {}
+
+    class Casts(TorchDispatchMode):
+        def __torch_dispatch__(self, func, types, args=(), kwargs=None):
+            kwargs = kwargs or {}
+            if func is torch.ops.aten._to_copy.default and kwargs.get("dtype") == torch.bfloat16:
+                ptr = args[0].data_ptr()
+                if ptr in weights:
+                    counts[ptr] = counts.get(ptr, 0) + 1
+            return func(*args, **kwargs)
+
+    with Casts():
+        run()
+    return counts
+
+
+def test_bf16_casts_each_weight_once_per_minibatch(bundled_library, monkeypatch):
+    """The encoder runs two or three times in a minibatch and the discriminator twice; autocast's
+    cache, kept for the whole minibatch (Trainer._one_cast), casts each weight once there, and once
+    for the rewards and values before the minibatches. Without it, each pass casts again."""
+    import contextlib
+
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    minibatches = TOY["epochs"] * (TOY["num_envs"] * TOY["horizon"] // TOY["minibatch"])
+    out, casts = {}, {}
+    for cached in (True, False):
+        trainer, env = _trainer(lib, "bf16")
+        if not cached:
+            monkeypatch.setattr(trainer, "_one_cast", contextlib.nullcontext)
+        try:
+            casts[cached] = _weight_casts(trainer, lambda: out.__setitem__(cached, trainer.update()))
+        finally:
+            env.close()
+    assert casts[True] and max(casts[True].values()) == 1 + minibatches, casts[True]
+    assert max(casts[False].values()) > 1 + minibatches, casts[False]
+    for k in ("loss/disc", "loss/grad_penalty", "loss/critic", "reward/disc", "loss/enc_uniformity"):
+        a, b = out[True][k], out[False][k]
+        assert abs(a - b) <= 1e-3 * abs(b) + 1e-5, (k, a, b)

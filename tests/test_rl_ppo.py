@@ -98,3 +98,21 @@ def test_adaptive_lr_and_fixed_std_gaussian_kl():
     std = torch.full((3,), 0.1)
     # KL of N(0, s) to N(d, s) per dim is d^2 / (2 s^2): rows 0.5 and 2.0, mean 1.25.
     assert float(L.gaussian_kl_fixed_std(old, new, std)) == pytest.approx(1.25)
+
+
+def test_rollout_threads_gives_torch_one_thread_on_the_cpu_and_restores_the_count():
+    from anyskill_cli.rl.threads import rollout_threads
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(2)
+    try:
+        with rollout_threads(torch.device("cpu")):
+            assert torch.get_num_threads() == 1
+        assert torch.get_num_threads() == 2
+        with pytest.raises(RuntimeError), rollout_threads(torch.device("cpu")):
+            raise RuntimeError("a rollout that fails")
+        assert torch.get_num_threads() == 2
+        with rollout_threads(torch.device("meta")):  # another device: the CPU's threads are left alone
+            assert torch.get_num_threads() == 2
+    finally:
+        torch.set_num_threads(before)

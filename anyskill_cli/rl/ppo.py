@@ -7,11 +7,14 @@ random minibatches. For each minibatch, `forward(idx)` gives the learner's actio
 and normalised values (and any context its extra terms need); PPO's loss is
     actor + critic_coef * critic + bound_coef * bound (+ extra(idx, ctx), the learner's own terms)
 and one optimiser step follows, with gradient-norm clipping and, when `desired_kl > 0`, the
-KL-adaptive learning rate of the parameter group `adapt_group`.
+KL-adaptive learning rate of the parameter group `adapt_group`. `scope()`, when given, is entered
+around each minibatch's forward passes and left before its backward and optimiser step (the LLC
+trainer keeps one bf16 cast of each weight for all of a minibatch's passes with it).
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections import defaultdict
 from dataclasses import dataclass
@@ -168,7 +171,8 @@ Extra = Callable[[torch.Tensor, PolicyOutput], tuple[torch.Tensor, dict[str, tor
 
 def ppo_update(opt: torch.optim.Optimizer, batch: dict[str, torch.Tensor], settings: PPOSettings,
                gen: torch.Generator, forward: Forward, std: torch.Tensor, extra: Extra | None = None,
-               timer: Timer | None = None, extra_section: str = "update/extra_forward") -> dict[str, float]:
+               timer: Timer | None = None, extra_section: str = "update/extra_forward",
+               scope: Callable[[], Any] = contextlib.nullcontext) -> dict[str, float]:
     """Epochs of PPO minibatch steps; returns the mean of every logged term over the minibatches.
 
     `batch` holds (B, ...) tensors: old_logp, old_mean, adv (normalised), old_values and targets
@@ -187,19 +191,20 @@ def ppo_update(opt: torch.optim.Optimizer, batch: dict[str, torch.Tensor], setti
         perm = torch.randperm(size, generator=gen)
         for k in range(max(1, size // mb)):
             idx = perm[k * mb:(k + 1) * mb]
-            with timer.section("update/ppo_forward"):
-                out = forward(idx)
-                a_loss, clip_frac = ppo_actor_loss(out.logp, batch["old_logp"][idx], batch["adv"][idx], s.clip,
-                                                   mask[idx] if mask is not None else None)
-                c_loss = value_loss(out.values, batch["old_values"][idx], batch["targets"][idx],
-                                    s.clip if s.value_clip else None)
-                b_loss = bound_loss(out.mean)
-            loss = a_loss + s.critic_coef * c_loss + s.bound_coef * b_loss
-            terms: dict[str, torch.Tensor] = {}
-            if extra is not None:
-                with timer.section(extra_section):
-                    e_loss, terms = extra(idx, out)
-                loss = loss + e_loss
+            with scope():
+                with timer.section("update/ppo_forward"):
+                    out = forward(idx)
+                    a_loss, clip_frac = ppo_actor_loss(out.logp, batch["old_logp"][idx], batch["adv"][idx], s.clip,
+                                                       mask[idx] if mask is not None else None)
+                    c_loss = value_loss(out.values, batch["old_values"][idx], batch["targets"][idx],
+                                        s.clip if s.value_clip else None)
+                    b_loss = bound_loss(out.mean)
+                loss = a_loss + s.critic_coef * c_loss + s.bound_coef * b_loss
+                terms: dict[str, torch.Tensor] = {}
+                if extra is not None:
+                    with timer.section(extra_section):
+                        e_loss, terms = extra(idx, out)
+                    loss = loss + e_loss
             with timer.section("update/backward_step"):
                 opt.zero_grad(set_to_none=True)
                 # Only the parameters' gradients: none for inputs that require one for another
