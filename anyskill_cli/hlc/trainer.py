@@ -29,6 +29,7 @@ from anyskill_cli.humanoid import spec
 from anyskill_cli.rl import ppo
 from anyskill_cli.rl.normalizer import RunningNorm
 from anyskill_cli.rl.storage import PPO_FIELDS, Rollout
+from anyskill_cli.rl.threads import rollout_threads
 from anyskill_cli.rl.timer import Timer
 
 ENV_STATE = ("ep_steps", "text_id", "text_left", "prev_sim", "dec_count", "fresh", "hist", "hist_n")  # per env, saved
@@ -213,8 +214,12 @@ class HLCTrainer:
 
     # ------------------------------------------------------------ rollout
 
-    @torch.no_grad()
     def rollout(self) -> tuple[Rollout, dict[str, float]]:
+        with rollout_threads(self.device):  # the cores to the simulator's threads (rl/threads.py)
+            return self._rollout()
+
+    @torch.no_grad()
+    def _rollout(self) -> tuple[Rollout, dict[str, float]]:
         cfg, env = self.cfg, self.env
         t_max, n = cfg.horizon, env.num_envs
         z_dim = self.policy.arch["latent_dim"]
