@@ -288,11 +288,11 @@ class Trainer:
 
     # ------------------------------------------------------------ rollout
 
-    @torch.no_grad()
     def rollout(self) -> tuple[Rollout, dict[str, float]]:
         with rollout_threads(self.device):  # the cores to the simulator's threads (rl/threads.py)
             return self._rollout()
 
+    @torch.no_grad()
     def _rollout(self) -> tuple[Rollout, dict[str, float]]:
         cfg, env = self.cfg, self.env
         t_max, n = cfg.horizon, env.num_envs
