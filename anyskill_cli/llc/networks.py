@@ -15,6 +15,7 @@ from typing import Any
 
 import torch
 from torch import nn
+from torch.autograd.function import once_differentiable
 
 from anyskill_cli.rl.ppo import gaussian_log_prob
 
@@ -29,6 +30,47 @@ def mlp(in_dim: int, hidden: list[int], out_dim: int | None) -> nn.Sequential:
     if out_dim is not None:
         layers.append(nn.Linear(d, out_dim))
     return nn.Sequential(*layers)
+
+
+class _CatLinear(torch.autograd.Function):
+    """cat(parts, -1) @ W^T + b, whose backward computes the input gradient of only the parts that
+    need one (autograd's own would compute it for the whole concatenated input: in the actor, all
+    223 observation columns for the 32 of the style vector). The weight gradient is one product
+    with the concatenated input, as in the plain layer. Not twice differentiable."""
+
+    @staticmethod
+    def forward(ctx, weight: torch.Tensor, bias: torch.Tensor, *parts: torch.Tensor) -> torch.Tensor:
+        x = torch.cat(parts, dim=-1)
+        ctx.save_for_backward(weight, x)
+        ctx.widths = [p.shape[-1] for p in parts]
+        return torch.addmm(bias, x, weight.t())
+
+    @staticmethod
+    @once_differentiable
+    def backward(ctx, grad: torch.Tensor) -> tuple[torch.Tensor | None, ...]:
+        weight, x = ctx.saved_tensors
+        need = ctx.needs_input_grad
+        grads: list[torch.Tensor | None] = [grad.t().mm(x) if need[0] else None, grad.sum(0) if need[1] else None]
+        start = 0
+        for i, width in enumerate(ctx.widths):
+            grads.append(grad.mm(weight[:, start:start + width]) if need[2 + i] else None)
+            start += width
+        return tuple(grads)
+
+
+def mlp_on_parts(net: nn.Sequential, parts: list[torch.Tensor]) -> torch.Tensor:
+    """net(cat(parts, -1)) for inputs (B, ...) of which some need a gradient and some do not (the
+    observations beside the latent's style vector): the first layer's backward then skips the
+    input gradient of the parts that need none (`_CatLinear`; measured on one layer: 1.1-1.4x
+    forward and backward). The plain path when every part or none needs a gradient (the
+    discriminator's gradient penalty differentiates its demo windows twice), without autograd,
+    and under autocast (which casts inside the plain layer)."""
+    needs = [p.requires_grad for p in parts]
+    first = net[0] if len(net) else None
+    if (not torch.is_grad_enabled() or all(needs) or not any(needs) or not isinstance(first, nn.Linear)
+            or first.bias is None or torch.is_autocast_enabled(parts[0].device.type)):
+        return net(torch.cat(parts, dim=-1))
+    return net[1:](_CatLinear.apply(first.weight, first.bias, *parts))
 
 
 def read_frames(frames: int, stride: int) -> slice:
@@ -115,7 +157,7 @@ class Actor(nn.Module):
         nn.init.zeros_(self.net[-1].bias)
 
     def forward(self, obs: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
-        return self.net(torch.cat([obs, self.style(z)], dim=-1))
+        return mlp_on_parts(self.net, [obs, self.style(z)])
 
     def log_prob(self, mean: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
         """Diagonal Gaussian log-density summed over action dimensions: (B,)."""
@@ -132,7 +174,7 @@ class Critic(nn.Module):
         init_for_unit_latents(self.net[0], slice(obs_dim, None))
 
     def forward(self, obs: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
-        return self.net(torch.cat([obs, z], dim=-1)).squeeze(-1)
+        return mlp_on_parts(self.net, [obs, z]).squeeze(-1)
 
 
 class Discriminator(nn.Module):
@@ -149,7 +191,7 @@ class Discriminator(nn.Module):
         nn.init.zeros_(self.logit.bias)
 
     def forward(self, windows: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
-        h = self.trunk(torch.cat([windows.flatten(1), self.style(z)], dim=-1))
+        h = mlp_on_parts(self.trunk, [windows.flatten(1), self.style(z)])
         return self.logit(h).squeeze(-1)
 
     def weight_params(self) -> list[torch.Tensor]:

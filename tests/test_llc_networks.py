@@ -1,0 +1,87 @@
+"""The controller's networks: the first layer on concatenated inputs (`networks.mlp_on_parts`)
+gives the plain layer's outputs and gradients, without the input gradient of the parts that
+need none."""
+
+import pytest
+import torch
+from torch.utils._python_dispatch import TorchDispatchMode
+
+from anyskill_cli.llc import networks as N
+
+
+class ProductShapes(TorchDispatchMode):
+    """The shape of every matrix product's result."""
+
+    def __init__(self):
+        super().__init__()
+        self.shapes: list[tuple[int, ...]] = []
+
+    def __torch_dispatch__(self, func, types, args=(), kwargs=None):
+        out = func(*args, **(kwargs or {}))
+        if func.__name__.startswith(("mm", "addmm")):
+            self.shapes.append(tuple(out.shape))
+        return out
+
+
+def build(seed: int):
+    torch.manual_seed(seed)
+    return {"actor": N.Actor(40, 8, [16], 6, [32, 24], 5, -2.0), "critic": N.Critic(40, 8, [32, 24]),
+            "discriminator": N.Discriminator(7, 3, 8, [16], 6, [32, 24])}
+
+
+def inputs(kind: str, seed: int):
+    g = torch.Generator().manual_seed(seed)
+    z = torch.nn.functional.normalize(torch.randn(12, 8, generator=g), dim=-1).requires_grad_(True)
+    x = torch.randn(12, 3, 7, generator=g) if kind == "discriminator" else torch.randn(12, 40, generator=g)
+    return x, z
+
+
+@pytest.mark.parametrize("kind", ["actor", "critic", "discriminator"])
+def test_outputs_and_gradients_equal_the_plain_layers(kind, monkeypatch):
+    runs = []
+    for split in (True, False):
+        net = build(0)[kind]
+        x, z = inputs(kind, 1)
+        if not split:  # the plain layer: autograd's own backward through cat
+            monkeypatch.setattr(N, "mlp_on_parts", lambda seq, parts: seq(torch.cat(parts, dim=-1)))
+        out = net(x, z)
+        loss = out.square().sum()
+        params = [p for p in net.parameters()]
+        grads = torch.autograd.grad(loss, params + [z])
+        runs.append((out.detach(), grads))
+        monkeypatch.undo()
+    (out_a, g_a), (out_b, g_b) = runs
+    assert torch.equal(out_a, out_b)  # the same addmm forward
+    for a, b in zip(g_a, g_b):
+        torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-6)
+
+
+def test_the_first_layer_skips_the_input_gradient_of_the_observations():
+    actor = build(0)["actor"]
+    x, z = inputs("actor", 1)
+    with ProductShapes() as mode:
+        actor(x, z).sum().backward()
+    # 40 observation + 6 style columns: the plain backward would form a (12, 46) input gradient
+    assert (12, 46) not in mode.shapes and (12, 6) in mode.shapes
+    assert (32, 46) in mode.shapes  # the weight gradient: one product with the concatenated input
+    assert actor.net[0].weight.grad is not None and z.grad is not None
+
+
+def test_plain_path_when_every_input_needs_a_gradient_so_the_gradient_penalty_still_works():
+    disc = build(0)["discriminator"]
+    x, z = inputs("discriminator", 1)
+    x.requires_grad_(True)
+    (gx,) = torch.autograd.grad(disc(x, z).sum(), x, create_graph=True)
+    gx.pow(2).sum().backward()  # twice differentiable: the penalty's gradient reaches the weights
+    assert disc.trunk[0].weight.grad.abs().sum() > 0
+
+
+def test_plain_path_without_autograd_and_under_autocast():
+    actor = build(0)["actor"]
+    x, z = inputs("actor", 1)
+    with torch.no_grad():
+        plain = actor.net(torch.cat([x, actor.style(z)], dim=-1))
+        assert torch.equal(actor(x, z), plain)
+    with torch.autocast("cpu", dtype=torch.bfloat16):
+        out = actor(x, z)
+    assert out.dtype == torch.bfloat16  # autocast's own cast inside the plain layer
