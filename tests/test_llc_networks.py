@@ -15,11 +15,13 @@ class ProductShapes(TorchDispatchMode):
     def __init__(self):
         super().__init__()
         self.shapes: list[tuple[int, ...]] = []
+        self.inputs: list[tuple[tuple[int, ...], ...]] = []  # the two matrices' shapes
 
     def __torch_dispatch__(self, func, types, args=(), kwargs=None):
         out = func(*args, **(kwargs or {}))
         if func.__name__.startswith(("mm", "addmm")):
             self.shapes.append(tuple(out.shape))
+            self.inputs.append(tuple(tuple(a.shape) for a in args if isinstance(a, torch.Tensor) and a.dim() == 2))
         return out
 
 
@@ -85,3 +87,36 @@ def test_plain_path_without_autograd_and_under_autocast():
     with torch.autocast("cpu", dtype=torch.bfloat16):
         out = actor(x, z)
     assert out.dtype == torch.bfloat16  # autocast's own cast inside the plain layer
+
+
+def test_mismatched_pairs_share_the_windows_first_layer_and_match_two_plain_passes():
+    disc = build(0)["discriminator"]
+    x, z = inputs("discriminator", 1)
+    x.requires_grad_(True)
+    rows = torch.tensor([0, 3, 4, 4, 9])
+    z_rows = torch.nn.functional.normalize(torch.randn(5, 8, generator=torch.Generator().manual_seed(2)), dim=-1)
+    params = list(disc.parameters())
+    results = []
+    for shared in (True, False):
+        if shared:
+            pos, mis = disc.with_pairs(x, z, rows, z_rows)
+        else:
+            pos, mis = disc(x, z), disc(x.detach()[rows], z_rows)
+        (gx,) = torch.autograd.grad(pos.sum(), x, create_graph=True)  # the gradient penalty's input gradient
+        loss = pos.square().mean() + mis.sigmoid().mean() + gx.pow(2).sum()
+        results.append((pos.detach(), mis.detach(), gx.detach(), torch.autograd.grad(loss, params + [z])))
+    for a, b in zip(results[0][:3], results[1][:3]):
+        torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-6)
+    for a, b in zip(results[0][3], results[1][3]):
+        torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-6)
+    with ProductShapes() as mode:
+        disc.with_pairs(x.detach(), z, rows, z_rows)
+    width = 3 * 7 + 6  # window columns and style
+    assert [m for m in mode.inputs if m[0][1] == width] == [((12, width), (width, 32))]  # the windows once
+
+
+def test_no_mismatched_pairs():
+    disc = build(0)["discriminator"]
+    x, z = inputs("discriminator", 1)
+    pos, mis = disc.with_pairs(x, z, torch.zeros(0, dtype=torch.long), z[:0])
+    assert mis.shape == (0,) and torch.allclose(pos, disc(x, z))

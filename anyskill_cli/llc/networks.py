@@ -194,6 +194,22 @@ class Discriminator(nn.Module):
         h = mlp_on_parts(self.trunk, [windows.flatten(1), self.style(z)])
         return self.logit(h).squeeze(-1)
 
+    def with_pairs(self, windows: torch.Tensor, z: torch.Tensor, rows: torch.Tensor,
+                   z_rows: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """(forward(windows, z), forward(windows[rows], z_rows)): the same windows again under
+        other latents (the mismatched pairs), with their first layer taken from the windows' own,
+        W [x, s'] + b = (W [x, s] + b) + W_s (s' - s), so that the window columns are multiplied
+        once (their weight gradient too). The layers after the first see the two sets apart (a
+        gradient penalty on the first set's windows does not pass through the second's)."""
+        if not len(self.trunk) or rows.numel() == 0:
+            return self(windows, z), self(windows[rows], z_rows)
+        b, x = windows.shape[0], windows.flatten(1)
+        first, rest = self.trunk[0], self.trunk[1:]
+        s, s_rows = self.style(torch.cat([z, z_rows])).split([b, rows.numel()])
+        pre = first(torch.cat([x, s], dim=-1))
+        pre_rows = pre[rows] + (s_rows - s[rows]) @ first.weight[:, x.shape[1]:].t()
+        return self.logit(rest(pre)).squeeze(-1), self.logit(rest(pre_rows)).squeeze(-1)
+
     def weight_params(self) -> list[torch.Tensor]:
         """Weight matrices (not biases) for the weight-decay term."""
         return [m.weight for m in self.modules() if isinstance(m, nn.Linear)]

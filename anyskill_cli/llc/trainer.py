@@ -492,13 +492,15 @@ class Trainer:
         shift = max(1, int(round(cfg.enc_align_max_dt / self.dt)))
         end_b = self.table.shift_ends(clips, end60, shift, ENC_FRAMES, self.gen)
         z_demo, z_b = self.encode_sources(torch.cat([clips, clips]), torch.cat([end60, end_b])).split(nd)
-        pos = self._discriminate(w10, z_demo)
-        neg_w, neg_z = self.amp_norm(agent_w), agent_z
-        if perm is not None:  # the mismatched pairs go through the discriminator with the agent's
-            other = (clips[perm] != clips).to(self.device)  # a latent from another clip: a mismatched pair
-            neg_w = torch.cat([neg_w, w10.detach()[other]])
-            neg_z = torch.cat([neg_z, z_demo[perm.to(self.device)][other]])
-        agent, mis = self._discriminate(neg_w, neg_z).split([agent_w.shape[0], neg_w.shape[0] - agent_w.shape[0]])
+        if perm is not None:  # the demo windows again under a latent from another clip: mismatched pairs
+            rows = (clips[perm] != clips).nonzero().squeeze(1).to(self.device)
+            with self._low():
+                pos, mis = self.disc.with_pairs(w10, z_demo, rows, z_demo[perm.to(self.device)][rows])
+            pos, mis = pos.float(), mis.float()
+        else:
+            pos = self._discriminate(w10, z_demo)
+            mis = pos.new_zeros(0)
+        agent = self._discriminate(self.amp_norm(agent_w), agent_z)
         d = L.ternary_disc_loss(pos, agent, mis) if perm is not None else L.binary_disc_loss(pos, agent)
         gp = L.gradient_penalty(pos, w10) if with_gp else pos.new_zeros(())
         logit_l2 = L.l2_sum([self.disc.logit.weight])
