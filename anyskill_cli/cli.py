@@ -15,6 +15,7 @@ import threading
 
 from anyskill_cli import __version__
 from anyskill_cli.errors import AnyskillError
+from anyskill_cli.memory import keep_freed_memory
 
 # (module under anyskill_cli.commands) in the order shown by --help.
 COMMANDS = [
@@ -60,6 +61,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 0
     previous = _stop_on_sigterm()
+    keep_freed_memory()
     try:
         return int(args.func(args) or 0)
     except AnyskillError as exc:

@@ -61,8 +61,10 @@ def bench_config(name: str, motions: str, updates: int, overrides: dict) -> dict
     from anyskill_cli.llc.config import TrainLLCConfig
     from anyskill_cli.llc.setup import build_demo_table, make_llc_env
     from anyskill_cli.llc.trainer import Trainer
+    from anyskill_cli.memory import keep_freed_memory
     from anyskill_cli.motion.library import MotionLibrary
 
+    keep_freed_memory()  # as the CLI does (for --compare, in the new code's process only)
     cfg = load_config(TrainLLCConfig, ROOT / "pipelines" / f"llc_{name}.toml", dict(overrides, motions=motions))
     if cfg.threads > 0:
         torch.set_num_threads(cfg.threads)
