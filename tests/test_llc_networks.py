@@ -120,3 +120,17 @@ def test_no_mismatched_pairs():
     x, z = inputs("discriminator", 1)
     pos, mis = disc.with_pairs(x, z, torch.zeros(0, dtype=torch.long), z[:0])
     assert mis.shape == (0,) and torch.allclose(pos, disc(x, z))
+
+
+def test_the_weight_and_style_gradients_leave_out_the_windows_input_gradient():
+    """Beside a gradient penalty (windows that require a gradient), the loss's own backward to the
+    parameters forms no input gradient of the wide [windows, style] input."""
+    disc = build(0)["discriminator"]
+    x, z = inputs("discriminator", 1)
+    x.requires_grad_(True)
+    rows = torch.tensor([1, 2])
+    pos, mis = disc.with_pairs(x, z, rows, z[[5, 6]].detach())
+    with ProductShapes() as mode:
+        (pos.sum() + mis.sum()).backward(inputs=list(disc.parameters()) + [z])
+    assert (12, 27) not in mode.shapes and (14, 6) in mode.shapes  # the style gradient of 12 + 2 rows, not the windows'
+    assert disc.style.net[0].weight.grad.abs().sum() > 0 and z.grad.abs().sum() > 0

@@ -196,18 +196,25 @@ class Discriminator(nn.Module):
 
     def with_pairs(self, windows: torch.Tensor, z: torch.Tensor, rows: torch.Tensor,
                    z_rows: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(forward(windows, z), forward(windows[rows], z_rows)): the same windows again under
-        other latents (the mismatched pairs), with their first layer taken from the windows' own,
-        W [x, s'] + b = (W [x, s] + b) + W_s (s' - s), so that the window columns are multiplied
-        once (their weight gradient too). The layers after the first see the two sets apart (a
-        gradient penalty on the first set's windows does not pass through the second's)."""
-        if not len(self.trunk) or rows.numel() == 0:
+        """(forward(windows, z), forward(windows[rows], z_rows)): the demo windows, then the same
+        windows again under other latents (the mismatched pairs; `rows` may be empty).
+
+        The first layer multiplies the window columns once, for both sets: with s = style(z),
+        base = W [x, sg(s)] + b (sg: no gradient), the windows' own is base + W_s (s - sg(s)) and
+        a pair's base[row] + W_s (s' - sg(s[row])), the same values (s - sg(s) is exactly 0) and
+        the same gradients. The style vectors' gradient then comes from the narrow W_s product,
+        and the backward leaves out the input gradient of the wide [x, s] (needed only for the
+        gradient penalty on x, which autograd.grad takes through `base`). The layers after the
+        first see the two sets apart, so the penalty does not pass through the pairs."""
+        if not len(self.trunk):
             return self(windows, z), self(windows[rows], z_rows)
         b, x = windows.shape[0], windows.flatten(1)
         first, rest = self.trunk[0], self.trunk[1:]
         s, s_rows = self.style(torch.cat([z, z_rows])).split([b, rows.numel()])
-        pre = first(torch.cat([x, s], dim=-1))
-        pre_rows = pre[rows] + (s_rows - s[rows]) @ first.weight[:, x.shape[1]:].t()
+        fixed = s.detach()
+        base = first(torch.cat([x, fixed], dim=-1))
+        change = torch.cat([s - fixed, s_rows - fixed[rows]]) @ first.weight[:, x.shape[1]:].t()
+        pre, pre_rows = base + change[:b], base[rows] + change[b:]
         return self.logit(rest(pre)).squeeze(-1), self.logit(rest(pre_rows)).squeeze(-1)
 
     def weight_params(self) -> list[torch.Tensor]:
