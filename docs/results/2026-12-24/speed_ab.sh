@@ -2,6 +2,7 @@
 # speed_ab.sh OLD_REV: train-llc llc_cpu.toml from scratch (actor_init zero), 60 updates at two threads,
 # the code of OLD_REV and of this checkout one after the other, seeds 0-2 (session 37: what is learned
 # with rollouts on one torch thread and one bf16 cast per minibatch; precision_table.py's keys).
+# SEEDS="0 1 2" and SIDES="old new" by default; NEW=name names the new code's runs (speed_NAME_sS).
 set -e
 cd /work/main; export MUJOCO_GL=egl
 OLD=${1:?usage: speed_ab.sh OLD_REV}
@@ -13,5 +14,9 @@ run() {  # run TREE NAME SEED
     --set actor_warmup_updates=10 --set max_updates=60 --set threads=2 --set env.num_threads=2 \
     --set progress=false --set seed=$3 > /work/main/runs/speed_$2_s$3.log 2>&1)
 }
-for s in ${SEEDS:-0 1 2}; do run /tmp/speed_ab_old old $s; run /work/main new $s; done
+for s in ${SEEDS:-0 1 2}; do
+  for side in ${SIDES:-old new}; do
+    if [ "$side" = old ]; then run /tmp/speed_ab_old old $s; else run /work/main "${NEW:-new}" $s; fi
+  done
+done
 git worktree remove --force /tmp/speed_ab_old
