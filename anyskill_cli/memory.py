@@ -33,7 +33,7 @@ def keep_freed_memory(limit: int = 1 << 30) -> bool:
         libc = ctypes.CDLL("libc.so.6")
     except OSError:
         return False
-    # glibc refuses a mapping threshold above its own maximum (32 MiB on 64-bit builds before 2.35)
+    # some glibc builds refuse a mapping threshold above their own maximum (32 MiB on 64-bit): then that
     mmap_ok = libc.mallopt(M_MMAP_THRESHOLD, limit) == 1 or libc.mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1
     _applied = bool(mmap_ok and libc.mallopt(M_TRIM_THRESHOLD, limit) == 1)
     return _applied

@@ -493,11 +493,10 @@ class Trainer:
         end_b = self.table.shift_ends(clips, end60, shift, ENC_FRAMES, self.gen)
         z_demo, z_b = self.encode_sources(torch.cat([clips, clips]), torch.cat([end60, end_b])).split(nd)
         # the demo windows, and (ternary) again under a latent from another clip: mismatched pairs
-        rows = (clips[perm] != clips).nonzero().squeeze(1) if perm is not None else torch.zeros(0, dtype=torch.long)
-        rows = rows.to(self.device)
-        z_rows = z_demo[perm.to(self.device)][rows] if perm is not None else z_demo[:0]
+        mate = perm if perm is not None else torch.arange(nd)  # binary: every window its own latent, no pairs
+        rows = (clips[mate] != clips).nonzero().squeeze(1)
         with self._low():
-            pos, mis = self.disc.with_pairs(w10, z_demo, rows, z_rows)
+            pos, mis = self.disc.with_pairs(w10, z_demo, rows.to(self.device), z_demo[mate[rows].to(self.device)])
         pos, mis = pos.float(), mis.float()
         agent = self._discriminate(self.amp_norm(agent_w), agent_z)
         d = L.ternary_disc_loss(pos, agent, mis) if perm is not None else L.binary_disc_loss(pos, agent)
