@@ -55,6 +55,16 @@ def test_train_writes_a_run_and_resumes_to_the_same_weights(tmp_path, toy_data):
     assert s.name == f"humanoid-clip:{tmp_path / 'a'}" and len(s.version) == 16
 
 
+def test_an_exported_model_names_its_data_folder_without_this_machines_path(tmp_path, toy_data):
+    from anyskill_cli.reward.humanoid_clip.scorer import export
+
+    cfg = dict(data=str(toy_data), batch_size=8, log_every=1, eval_every=2, progress=False, warmup=1)
+    train(TrainConfig(out=str(tmp_path / "run"), steps=1, **cfg))
+    export(tmp_path / "run", tmp_path / "model")
+    assert json.loads((tmp_path / "model" / "model.json").read_text())["data"]["path"] == toy_data.name
+    assert load(str(tmp_path / "model")).name.startswith("humanoid-clip:")
+
+
 def test_text_head_fine_tune_keeps_the_image_tower_and_moves_the_text_projection(tmp_path, toy_data):
     run = train(TrainConfig(data=str(toy_data), out=str(tmp_path / "ft"), steps=6, batch_size=8, warmup=1, lr=1e-2,
                             init="default", freeze_image=True, progress=False))

@@ -110,6 +110,9 @@ def export(run: str | Path, out: str | Path) -> Path:
     tmp = out / "latest.pt.tmp"
     torch.save(keep, tmp)
     tmp.replace(out / "latest.pt")
+    data = meta.get("data")
+    if isinstance(data, dict) and data.get("paths"):  # the data folders by name: no path of this machine in the model
+        meta = dict(meta, data=dict(data, paths=[Path(p).name for p in data["paths"]]))
     (out / "latest.json").write_text(json.dumps(meta, indent=1) + "\n")
     cmd = checkpoint.resolve(run, "projection").parent.parent / "command.txt"
     (out / "README.md").write_text(model_card(meta, cmd.read_text().strip() if cmd.is_file() else ""))

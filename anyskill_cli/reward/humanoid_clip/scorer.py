@@ -130,8 +130,11 @@ def export(run: str | Path, out: str | Path, notes: dict | None = None) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     # fp16 halves the shipped size; the cosine similarities move by about 1e-3.
     torch.save({k: (v.half() if v.is_floating_point() else v) for k, v in state.items()}, out / "model.pt")
+    data = meta.get("data")
+    if isinstance(data, dict) and data.get("path"):  # the data folder by name: no path of this machine in the model
+        data = dict(data, path=Path(data["path"]).name)
     desc = {"schema": MODEL_SCHEMA, "arch": meta["arch"], "captioner_version": meta.get("captioner_version"),
-            "text_encoder": meta.get("text_encoder"), "step": meta.get("step"), "data": meta.get("data"),
+            "text_encoder": meta.get("text_encoder"), "step": meta.get("step"), "data": data,
             "train_config": meta.get("config"), **(notes or {})}
     (out / "model.json").write_text(json.dumps(desc, indent=1) + "\n")
     return out / "model.pt"
