@@ -1,7 +1,7 @@
 #!/bin/bash
 # Encoder frame stride A/B on the shipped controller's recipe (lib4), one thread, sequential.
 export MUJOCO_GL=egl
-cd /work/main
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)"
 IFS=,; for R in ${PAIRS:-3 1,3 2,1 2,1 1}; do IFS=" "
   set -- $R; S=$1; SEED=$2; RUN=runs/stride${S}_s${SEED}
   [ -f $RUN/library_eval.txt ] && continue

@@ -1,7 +1,9 @@
 """Session 37: train-hlc control steps/s on hlc_quick.toml (40 updates, the first not counted), with
 the rollout on one torch thread ("new") or the code as it was before it ("old", the wrapper undone).
 
-    cd /work/main && for i in 1 2 3; do python docs/results/2026-12-24/hlc_ab.py old; python docs/results/2026-12-24/hlc_ab.py new; done
+From the repository root:
+
+    for i in 1 2 3; do python docs/results/2026-12-24/hlc_ab.py old; python docs/results/2026-12-24/hlc_ab.py new; done
 """
 import json
 import sys

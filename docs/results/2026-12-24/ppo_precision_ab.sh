@@ -5,7 +5,7 @@
 #   anyskill train-llc --motions runs/lib4 --config pipelines/llc_cpu.toml --set seed=1 --set max_updates=1 \
 #       --set threads=1 --set env.num_threads=1 --set precision=fp32 --out runs/fit4_s1
 # then both precisions go on from it side by side (one thread each) to UPDATES updates and are played.
-cd /work/main; export MUJOCO_GL=egl
+cd "$(git -C "$(dirname "$0")" rev-parse --show-toplevel)"; export MUJOCO_GL=egl
 run() { anyskill train-llc --resume runs/fit4_s1 --out runs/ppo4_$1 --overwrite --set precision=$1 \
   --set max_updates=${UPDATES:-150} --set progress=false > runs/ppo4_$1.log 2>&1; }
 run fp32 & run bf16 & wait

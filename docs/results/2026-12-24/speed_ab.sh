@@ -4,19 +4,19 @@
 # with rollouts on one torch thread and one bf16 cast per minibatch; precision_table.py's keys).
 # SEEDS="0 1 2" and SIDES="old new" by default; NEW=name names the new code's runs (speed_NAME_sS).
 set -e
-cd /work/main; export MUJOCO_GL=egl
+ROOT=$(git -C "$(dirname "$0")" rev-parse --show-toplevel); cd "$ROOT"; export MUJOCO_GL=egl
 OLD=${1:?usage: speed_ab.sh OLD_REV}
 [ -d runs/lib_default ] || anyskill retarget motions/default --out runs/lib_default > /dev/null
-rm -rf /tmp/speed_ab_old && git worktree add --detach /tmp/speed_ab_old "$OLD" > /dev/null
+rm -rf ${TMPDIR:-/tmp}/speed_ab_old && git worktree add --detach ${TMPDIR:-/tmp}/speed_ab_old "$OLD" > /dev/null
 run() {  # run TREE NAME SEED
-  (cd "$1" && PYTHONPATH="$1" python -m anyskill_cli train-llc --motions /work/main/runs/lib_default \
-    --config pipelines/llc_cpu.toml --out /work/main/runs/speed_$2_s$3 --overwrite --set actor_init=zero \
+  (cd "$1" && PYTHONPATH="$1" python -m anyskill_cli train-llc --motions $ROOT/runs/lib_default \
+    --config pipelines/llc_cpu.toml --out $ROOT/runs/speed_$2_s$3 --overwrite --set actor_init=zero \
     --set actor_warmup_updates=10 --set max_updates=60 --set threads=2 --set env.num_threads=2 \
-    --set progress=false --set seed=$3 > /work/main/runs/speed_$2_s$3.log 2>&1)
+    --set progress=false --set seed=$3 > $ROOT/runs/speed_$2_s$3.log 2>&1)
 }
 for s in ${SEEDS:-0 1 2}; do
   for side in ${SIDES:-old new}; do
-    if [ "$side" = old ]; then run /tmp/speed_ab_old old $s; else run /work/main "${NEW:-new}" $s; fi
+    if [ "$side" = old ]; then run ${TMPDIR:-/tmp}/speed_ab_old old $s; else run "$ROOT" "${NEW:-new}" $s; fi
   done
 done
-git worktree remove --force /tmp/speed_ab_old
+git worktree remove --force ${TMPDIR:-/tmp}/speed_ab_old
