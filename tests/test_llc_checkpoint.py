@@ -6,6 +6,7 @@ seconds; the real env is exercised by test_llc_cli.py.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -487,3 +488,35 @@ def test_the_bench_counts_an_updates_flops_in_proportion_to_its_minibatches():
              for e in (1, 2)]
     assert flops[0] > 0 and flops[1] / flops[0] == pytest.approx(2.0, rel=0.05)
     assert matmul_rate(0.05) > 0
+
+
+def test_gradient_penalty_on_k_rows_is_the_mean_over_the_first_k_demo_windows(monkeypatch):
+    from anyskill_cli.llc import losses
+    from anyskill_cli.llc.trainer import Trainer
+
+    cfg = load_config(TrainLLCConfig, None, SMALL)
+    trainer = Trainer(cfg, FakeEnv(4), _table())
+    batch = trainer._prepare(*trainer.rollout())
+    idx = torch.arange(batch["obs_n"].shape[0])
+    z = trainer.encode_sources(batch["src_clip"], batch["src_end"])
+    per_row = []
+    plain_gp = losses.gradient_penalty
+
+    def recording(logits, inputs):  # the plain penalty, with each window's squared gradient norm kept
+        (g,) = torch.autograd.grad(logits.sum(), inputs, retain_graph=True)
+        per_row.append(g.flatten(1).pow(2).sum(-1))
+        return plain_gp(logits, inputs)
+
+    monkeypatch.setattr(losses, "gradient_penalty", recording)
+    values = {}
+    for rows in (0, 3, cfg.disc_minibatch):
+        trainer.cfg = dataclasses.replace(cfg, disc_grad_penalty_rows=rows)
+        trainer._disc_steps, trainer.gen = 0, torch.Generator().manual_seed(7)
+        values[rows] = float(trainer._disc_terms(batch, idx, z)[1]["loss/grad_penalty"])
+    everyone, three, full = per_row
+    assert everyone.shape == (cfg.disc_minibatch,) and three.shape == (3,)
+    torch.testing.assert_close(three, everyone[:3], rtol=1e-5, atol=1e-7)  # the same windows, the same values
+    assert values[3] == pytest.approx(float(everyone[:3].mean()), rel=1e-5)
+    assert values[0] == values[cfg.disc_minibatch] == pytest.approx(float(everyone.mean()), rel=1e-5)
+    with pytest.raises(AnyskillError, match="disc_grad_penalty_rows"):
+        load_config(TrainLLCConfig, None, dict(SMALL, disc_grad_penalty_rows=cfg.disc_minibatch + 1))

@@ -134,3 +134,35 @@ def test_the_weight_and_style_gradients_leave_out_the_windows_input_gradient():
         (pos.sum() + mis.sum()).backward(inputs=list(disc.parameters()) + [z])
     assert (12, 27) not in mode.shapes and (14, 6) in mode.shapes  # the style gradient of 12 + 2 rows, not the windows'
     assert disc.style.net[0].weight.grad.abs().sum() > 0 and z.grad.abs().sum() > 0
+
+
+def test_a_penalty_on_the_first_k_windows_computes_on_k_rows_and_equals_the_plain_one():
+    """`with_pairs(..., split=k)`: the same logits; a gradient penalty on the first k windows has
+    the value and parameter gradients of the plain penalty on those k, and its products are on k
+    rows (disc_grad_penalty_rows)."""
+    disc = build(0)["discriminator"]
+    x, z = inputs("discriminator", 1)
+    rows = torch.tensor([0, 3, 4, 9])
+    z_rows = torch.nn.functional.normalize(torch.randn(4, 8, generator=torch.Generator().manual_seed(2)), dim=-1)
+    params = list(disc.parameters())
+    k = 5
+    results = []
+    for split in (True, False):
+        x_gp = x[:k].clone().requires_grad_(True)
+        if split:
+            pos, mis = disc.with_pairs(torch.cat([x_gp, x[k:]]), z, rows, z_rows, split=k)
+        else:  # the plain passes, the penalty on the first k windows alone
+            pos, mis = torch.cat([disc(x_gp, z[:k]), disc(x[k:], z[k:])]), disc(x[rows], z_rows)
+        mode = ProductShapes()
+        with mode:
+            (gx,) = torch.autograd.grad(pos[:k].sum(), x_gp, create_graph=True)
+        gp = gx.flatten(1).pow(2).sum(-1).mean()
+        loss = pos.square().mean() + mis.sigmoid().mean() + gp
+        results.append((pos.detach(), mis.detach(), gp.detach(), torch.autograd.grad(loss, params + [z])))
+        if split:
+            assert mode.shapes and all(s[0] in (k, 32, 24) for s in mode.shapes)  # k rows (or a weight's shape)
+            assert not any(12 in s for s in mode.shapes)
+    for a, b in zip(results[0][:3], results[1][:3]):
+        torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-6)
+    for a, b in zip(results[0][3], results[1][3]):
+        torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-6)

@@ -195,7 +195,7 @@ class Discriminator(nn.Module):
         return self.logit(h).squeeze(-1)
 
     def with_pairs(self, windows: torch.Tensor, z: torch.Tensor, rows: torch.Tensor,
-                   z_rows: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+                   z_rows: torch.Tensor, split: int = 0) -> tuple[torch.Tensor, torch.Tensor]:
         """(forward(windows, z), forward(windows[rows], z_rows)): the demo windows, then the same
         windows again under other latents (the mismatched pairs; `rows` may be empty).
 
@@ -205,17 +205,25 @@ class Discriminator(nn.Module):
         the same gradients. The style vectors' gradient then comes from the narrow W_s product,
         and the backward leaves out the input gradient of the wide [x, s] (needed only for the
         gradient penalty on x, which autograd.grad takes through `base`). The layers after the
-        first see the two sets apart, so the penalty does not pass through the pairs."""
+        first see the two sets apart, so the penalty does not pass through the pairs.
+
+        `split` = k > 0 runs the first k windows through the trunk apart from the others, whose
+        windows then get no input gradient: a gradient penalty on those k alone (autograd.grad of
+        their logits) computes its products on k rows, not on every window."""
         if not len(self.trunk):
             return self(windows, z), self(windows[rows], z_rows)
         b, x = windows.shape[0], windows.flatten(1)
         first, rest = self.trunk[0], self.trunk[1:]
         s, s_rows = self.style(torch.cat([z, z_rows])).split([b, rows.numel()])
         fixed = s.detach()
-        base = first(torch.cat([x, fixed], dim=-1))
+        sizes = [split, b - split] if 0 < split < b else [b]
+        xs = [x[:split], x[split:].detach()] if len(sizes) == 2 else [x]
+        bases = [first(torch.cat([xi, fi], dim=-1)) for xi, fi in zip(xs, fixed.split(sizes))]
+        base = torch.cat(bases) if len(bases) == 2 else bases[0]
         change = torch.cat([s - fixed, s_rows - fixed[rows]]) @ first.weight[:, x.shape[1]:].t()
-        pre, pre_rows = base + change[:b], base[rows] + change[b:]
-        return self.logit(rest(pre)).squeeze(-1), self.logit(rest(pre_rows)).squeeze(-1)
+        own = [self.logit(rest(bi + ci)).squeeze(-1) for bi, ci in zip(bases, change[:b].split(sizes))]
+        pos = torch.cat(own) if len(own) == 2 else own[0]
+        return pos, self.logit(rest(base[rows] + change[b:])).squeeze(-1)
 
     def weight_params(self) -> list[torch.Tensor]:
         """Weight matrices (not biases) for the weight-decay term."""

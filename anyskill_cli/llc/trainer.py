@@ -484,7 +484,12 @@ class Trainer:
         k_gp = cfg.disc_grad_penalty_every
         with_gp = self._disc_steps % k_gp == 0
         self._disc_steps += 1
-        w10 = self.demo_windows(clips, end10, DISC_FRAMES).requires_grad_(with_gp)
+        w10 = self.demo_windows(clips, end10, DISC_FRAMES)
+        # the penalty on the first k demo windows (disc_grad_penalty_rows; a random sample already)
+        k = min(cfg.disc_grad_penalty_rows or nd, nd) if with_gp else 0
+        w_gp = w10.requires_grad_() if k == nd else w10[:k].clone().requires_grad_() if k else None
+        if 0 < k < nd:
+            w10 = torch.cat([w_gp, w10[k:]])
         agent_w, agent_z = self._agent_negatives(batch, idx, z_idx, nd)
         perm = torch.randperm(nd, generator=self.gen) if cfg.disc_loss == "ternary" else None
         # Encoder regularisers on the same demo windows: alignment with a window up to 0.5 s away,
@@ -496,11 +501,11 @@ class Trainer:
         mate = perm if perm is not None else torch.arange(nd)  # binary: every window its own latent, no pairs
         rows = (clips[mate] != clips).nonzero().squeeze(1)
         with self._low():
-            pos, mis = self.disc.with_pairs(w10, z_demo, rows.to(self.device), z_demo[mate[rows].to(self.device)])
+            pos, mis = self.disc.with_pairs(w10, z_demo, rows.to(self.device), z_demo[mate[rows].to(self.device)], split=k)
         pos, mis = pos.float(), mis.float()
         agent = self._discriminate(self.amp_norm(agent_w), agent_z)
         d = L.ternary_disc_loss(pos, agent, mis) if perm is not None else L.binary_disc_loss(pos, agent)
-        gp = L.gradient_penalty(pos, w10) if with_gp else pos.new_zeros(())
+        gp = L.gradient_penalty(pos[:k], w_gp) if k else pos.new_zeros(())
         logit_l2 = L.l2_sum([self.disc.logit.weight])
         wd = L.l2_sum(self.disc.weight_params())
         align = L.alignment_loss(z_demo, z_b)
