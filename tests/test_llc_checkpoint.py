@@ -342,7 +342,7 @@ def test_tracking_distance_is_zero_inside_the_latents_source_window_and_rewards_
     for sl in AMP_VELOCITIES:
         held[:, sl] = 0.0
     other = table.windows(torch.tensor([1]), torch.tensor([30]), 10)[0]
-    d = trainer.track_distances(torch.stack([inside, held, other, other]), clips, ends)
+    d = trainer.tracking.distances(torch.stack([inside, held, other, other]), clips, ends)
     assert d[0] == pytest.approx(0.0, abs=1e-5) and d[3] == pytest.approx(0.0, abs=1e-5)
     assert d[1] > 0.3 and d[2] > 0.3
     row = trainer.update()
@@ -363,10 +363,10 @@ def test_timed_tracking_follows_the_clip_from_the_aligned_phase():
     trainer.amp_norm.update(table.data)
     clips, ends = torch.tensor([0, 0]), torch.tensor([70, 70])
     agent = table.windows(torch.tensor([0, 0]), torch.tensor([45, 60]), 10)
-    assert trainer._align_phase(agent, clips, ends).tolist() == [45, 60]
-    now = trainer.track_distances(agent, clips, ends, torch.tensor([45, 60]))
-    later = trainer.track_distances(agent, clips, ends, torch.tensor([46, 61]))
-    moved = trainer.track_distances(table.windows(clips, torch.tensor([46, 61]), 10), clips, ends, torch.tensor([46, 61]))
+    assert trainer.tracking.align_phase(agent, clips, ends).tolist() == [45, 60]
+    now = trainer.tracking.distances(agent, clips, ends, torch.tensor([45, 60]))
+    later = trainer.tracking.distances(agent, clips, ends, torch.tensor([46, 61]))
+    moved = trainer.tracking.distances(table.windows(clips, torch.tensor([46, 61]), 10), clips, ends, torch.tensor([46, 61]))
     assert now.abs().max() < 1e-5 and moved.abs().max() < 1e-5 and later.min() > 0.05
     ro, _ = trainer.rollout()
     # Each step's phase is one frame on from the step before while the latent and episode last.
@@ -391,8 +391,8 @@ def test_tracking_termination_ends_episodes_that_leave_the_clip_after_the_grace_
     trainer.src_clip[:] = torch.tensor([0, 0, 1, 1])
     trainer.track_end[:] = torch.tensor([5, 80, 0, 39])
     on_clip = table.data[table.starts[trainer.src_clip] + trainer.track_end]
-    assert trainer.key_errors(on_clip).abs().max() < 1e-6
-    assert (trainer.key_errors(on_clip + 0.1) > 0.1).all()
+    assert trainer.tracking.key_errors(on_clip, trainer.src_clip, trainer.track_end).abs().max() < 1e-6
+    assert (trainer.tracking.key_errors(on_clip + 0.1, trainer.src_clip, trainer.track_end) > 0.1).all()
     ro, stats = trainer.rollout()
     assert ro.terminated.any() and stats["episode/off_track_per_1k_steps"] > 0
     assert (ro.done[ro.terminated]).all() and not (ro.timeout & ro.terminated).any()

@@ -29,13 +29,13 @@ import torch
 
 from anyskill_cli.config import resolve_precision
 from anyskill_cli.envs.interface import DISC_FRAMES, ENC_FRAMES
-from anyskill_cli.envs.observations import AMP_KEY_POS, AMP_VELOCITIES
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import losses as L
 from anyskill_cli.llc.buffers import DemoBuffer, DemoTable, ReplayBuffer
 from anyskill_cli.llc.config import TrainLLCConfig
 from anyskill_cli.llc.networks import Actor, Critic, Discriminator, Encoder
+from anyskill_cli.llc.tracking import ClipTracking
 from anyskill_cli.rl import ppo
 from anyskill_cli.rl.normalizer import RunningNorm
 from anyskill_cli.rl.storage import PPO_FIELDS, Rollout
@@ -139,10 +139,7 @@ class Trainer:
         self._pending_metrics: dict[str, float] = {}
         self.steps_per_update = cfg.horizon * n
         self.ppo = ppo.PPOSettings.from_config(cfg)
-        velocity = torch.zeros(amp, dtype=torch.bool)
-        for sl in AMP_VELOCITIES:
-            velocity[sl] = True
-        self.track_sqrt_w = L.feature_weights(velocity, cfg.track_velocity_share).sqrt().to(dev)
+        self.tracking = ClipTracking(table, self.demo_windows, self.amp_norm, cfg.track_mode, cfg.track_velocity_share, dev)
 
     def networks(self) -> dict[str, torch.nn.Module]:
         return {"encoder": self.encoder, "actor": self.actor, "critic": self.critic, "discriminator": self.disc}
@@ -209,7 +206,7 @@ class Trainer:
         self.z[ids] = self.encode_sources(clips, ends).cpu()
         if self.cfg.track_mode == "timed":
             amp10 = torch.from_numpy(np.asarray(self.obs["amp_hist10"], dtype=np.float32)[ids.numpy()]).to(self.device)
-            self.track_end[ids] = self._align_phase(amp10, clips, ends)
+            self.track_end[ids] = self.tracking.align_phase(amp10, clips, ends)
         self.latent_left[ids] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
                                               (ids.numel(),), generator=self.gen)
         self.latent_age[ids] = 0
@@ -234,48 +231,6 @@ class Trainer:
         self.latent_left[t] = torch.randint(self.cfg.latent_steps_min, self.cfg.latent_steps_max,
                                             (len(ids),), generator=self.gen)
         self.latent_age[t] = self.cfg.track_terminate_grace  # on its motion from the first step: nothing to reach
-
-    def _source_stretches(self, clips: torch.Tensor, ends: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Every 10-frame stretch inside each distinct (clip, end) 2-s source window: candidates
-        (U, C, 10, A) normalised and weighted, their end frames (U, C) and each input's source (B,)."""
-        span = int(self.table.lengths.max()) + 1
-        uniq, inverse = torch.unique(clips * span + ends, return_inverse=True)
-        u_clips, u_ends = uniq // span, uniq % span
-        offsets = torch.arange(0, ENC_FRAMES - DISC_FRAMES + 1)
-        lo = torch.clamp(torch.full_like(u_clips, DISC_FRAMES - 1), max=self.table.lengths[u_clips] - 1)
-        cand_ends = torch.maximum(u_ends[:, None] - offsets[None, :], lo[:, None])
-        cands = self.demo_windows(u_clips.repeat_interleave(offsets.numel()), cand_ends.reshape(-1), DISC_FRAMES)
-        cands = (cands * self.track_sqrt_w).view(uniq.numel(), offsets.numel(), DISC_FRAMES, -1)
-        return cands, cand_ends, inverse
-
-    @torch.no_grad()
-    def track_distances(self, amp10: torch.Tensor, clips: torch.Tensor, ends: torch.Tensor,
-                        track_end: torch.Tensor | None = None) -> torch.Tensor:
-        """Tracking distance (B,) of agent windows amp10 (B, 10, A) (raw) to the demo: with
-        track_mode 'nearest' the nearest 10-frame stretch inside each (clip, end) 2-s source
-        window; with 'timed' the stretch of the clip ending at the agent's phase `track_end`."""
-        agent = self.amp_norm(amp10) * self.track_sqrt_w
-        if self.cfg.track_mode == "timed":
-            target = self.demo_windows(clips, track_end, DISC_FRAMES) * self.track_sqrt_w
-            return L.timed_distance(agent, target)
-        cands, _, inverse = self._source_stretches(clips, ends)
-        return L.window_match_distance(agent, cands, inverse)
-
-    @torch.no_grad()
-    def _align_phase(self, amp10: torch.Tensor, clips: torch.Tensor, ends: torch.Tensor) -> torch.Tensor:
-        """The phase (B,) a newly drawn latent starts at: the end frame of the stretch of its source
-        window closest to the agent's last 10 motion frames amp10 (B, 10, A) (raw)."""
-        cands, cand_ends, inverse = self._source_stretches(clips, ends)
-        _, best = L.window_match_distance(self.amp_norm(amp10) * self.track_sqrt_w, cands, inverse, return_index=True)
-        return cand_ends[inverse, best]
-
-    @torch.no_grad()
-    def key_errors(self, amp: torch.Tensor) -> torch.Tensor:
-        """Mean distance (m) of the hands and feet, relative to the root in the heading frame, from
-        motion frames amp (N, A) (raw) to each env's tracked clip frame (src_clip at track_end): (N,)."""
-        ref = self.table.data[(self.table.starts[self.src_clip] + self.track_end).to(self.device), AMP_KEY_POS]
-        diff = amp[:, AMP_KEY_POS].to(self.device) - ref
-        return diff.view(diff.shape[0], -1, 3).norm(dim=-1).mean(dim=-1).cpu()
 
     # ------------------------------------------------------------ fits before the first update (llc/fit.py)
 
@@ -332,7 +287,7 @@ class Trainer:
             ro.track_end[t] = self.track_end
             terminated = torch.from_numpy(np.asarray(info["terminated"], dtype=bool)) & done_t
             if cfg.track_mode == "timed":
-                err = self.key_errors(torch.from_numpy(amp10[:, -1]))
+                err = self.tracking.key_errors(torch.from_numpy(amp10[:, -1]), self.src_clip, self.track_end)
                 key_error += float(err.mean()) / t_max
                 if cfg.track_terminate > 0:  # ends like a fall: the state after the step is final, no bootstrap
                     off = ((err > cfg.track_terminate) & (self.latent_age + 1 >= cfg.track_terminate_grace) & ~done_t
@@ -428,7 +383,7 @@ class Trainer:
         r_disc = L.disc_reward(logits, cfg.disc_reward_scale)
         rewards = r_disc + cfg.task_reward_weight * flat(ro.task_reward)
         if cfg.track_reward_weight > 0:
-            dist = self.track_distances(amp10, src_clip, src_end, ro.track_end.reshape(-1))
+            dist = self.tracking.distances(amp10, src_clip, src_end, ro.track_end.reshape(-1))
             r_track = L.tracking_reward(dist, cfg.track_reward_scale)
             rewards = rewards + cfg.track_reward_weight * r_track
             metrics["reward/track"] = float(r_track.mean())
