@@ -509,7 +509,7 @@ def test_gradient_penalty_on_k_rows_is_the_mean_over_the_first_k_demo_windows(mo
 
     monkeypatch.setattr(losses, "gradient_penalty", recording)
     values = {}
-    for rows in (0, 3, cfg.disc_minibatch):
+    for rows in (0, 3, cfg.disc_minibatch + 5):  # more rows than the minibatch has: all of them
         trainer.cfg = dataclasses.replace(cfg, disc_grad_penalty_rows=rows)
         trainer._disc_steps, trainer.gen = 0, torch.Generator().manual_seed(7)
         values[rows] = float(trainer._disc_terms(batch, idx, z)[1]["loss/grad_penalty"])
@@ -517,6 +517,6 @@ def test_gradient_penalty_on_k_rows_is_the_mean_over_the_first_k_demo_windows(mo
     assert everyone.shape == (cfg.disc_minibatch,) and three.shape == (3,)
     torch.testing.assert_close(three, everyone[:3], rtol=1e-5, atol=1e-7)  # the same windows, the same values
     assert values[3] == pytest.approx(float(everyone[:3].mean()), rel=1e-5)
-    assert values[0] == values[cfg.disc_minibatch] == pytest.approx(float(everyone.mean()), rel=1e-5)
+    assert values[0] == values[cfg.disc_minibatch + 5] == pytest.approx(float(everyone.mean()), rel=1e-5)
     with pytest.raises(AnyskillError, match="disc_grad_penalty_rows"):
-        load_config(TrainLLCConfig, None, dict(SMALL, disc_grad_penalty_rows=cfg.disc_minibatch + 1))
+        load_config(TrainLLCConfig, None, dict(SMALL, disc_grad_penalty_rows=-1))

@@ -205,7 +205,7 @@ class TrainLLCConfig:
                                             "second backward pass on the other minibatches); 1: every minibatch")
     disc_grad_penalty_rows: int = field(0, "compute the gradient penalty on this many of each minibatch's demo windows "
                                            "(their mean: the same penalty in expectation, its second backward pass on "
-                                           "fewer rows); 0: all disc_minibatch of them")
+                                           "fewer rows); 0, or disc_minibatch and more: all of them")
     disc_weight_decay: float = field(1e-4, "L2 on all discriminator weight matrices (inside disc_coef)")
     disc_reward_scale: float = field(2.0, "r = -log(max(1 - sigmoid(D), 1e-4)) * scale")
     disc_minibatch: int = field(4096, "demo (and agent) samples per discriminator minibatch")
@@ -279,8 +279,7 @@ class TrainLLCConfig:
         need(self.max_minutes >= 0, "max_minutes must be >= 0 (0: no limit)")
         need(self.minibatch >= 1 and self.disc_minibatch >= 2, "minibatch >= 1 and disc_minibatch >= 2")
         need(self.disc_grad_penalty_every >= 1, "disc_grad_penalty_every must be at least 1 (every minibatch)")
-        need(0 <= self.disc_grad_penalty_rows <= self.disc_minibatch,
-             f"disc_grad_penalty_rows must be in [0, disc_minibatch = {self.disc_minibatch}] (0: every demo window)")
+        need(self.disc_grad_penalty_rows >= 0, "disc_grad_penalty_rows must be >= 0 (0: every demo window)")
         need(1 <= self.latent_steps_min < self.latent_steps_max, "need 1 <= latent_steps_min < latent_steps_max")
         need(0.0 <= self.replay_fraction <= 1.0, "replay_fraction must be in [0, 1]")
         need(self.lr > 0 and self.epochs >= 1, "lr > 0 and epochs >= 1")

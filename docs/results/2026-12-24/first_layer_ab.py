@@ -27,7 +27,8 @@ from anyskill_cli.motion.library import MotionLibrary
 
 rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 8
 motions = _library(argparse.Namespace(motions=None), tempfile.mkdtemp())
-cfg = load_config(TrainLLCConfig, ROOT / "pipelines" / "llc_cpu.toml", dict(motions=motions))
+cfg = load_config(TrainLLCConfig, ROOT / "pipelines" / "llc_cpu.toml",  # the penalty on every window, as in session 38
+                  dict(motions=motions, disc_grad_penalty_rows=0))
 torch.set_num_threads(2)
 lib = MotionLibrary.load(motions)
 env = make_llc_env(cfg, lib)
@@ -36,7 +37,7 @@ print("precision", "bf16" if tr.bf16 else "fp32")
 own_parts, own_pairs = N.mlp_on_parts, N.Discriminator.with_pairs
 
 
-def two_passes(self, windows, z, rows, z_rows):
+def two_passes(self, windows, z, rows, z_rows, split=0):
     return self(windows, z), self(windows.detach()[rows], z_rows)
 
 
