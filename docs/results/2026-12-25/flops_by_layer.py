@@ -1,6 +1,7 @@
 """Session 39: the floating-point work of one train-llc update's minibatches (llc_cpu.toml, the bench
-library), by matrix-product shape and by the layer it belongs to (the discriminator's first layer
-reads 1,282 columns, the encoder's 7,500, the actor's 287 and the critic's 255).
+library), by matrix-product shape and by the layer it belongs to (a first layer is told by its width:
+the discriminator's reads 1,282 columns, the encoder's 7,500 (2,500 at stride 3), the critic's 287
+and the actor's 255).
 
     python docs/results/2026-12-25/flops_by_layer.py [KEY=VALUE ...]   (settings as with --set)
 """
@@ -47,11 +48,12 @@ with Count():
     trainer._optimise(batch)
 env.close()
 total = sum(by_shape.values())
+widths = {name: net.in_features for name, net in (("encoder", trainer.encoder.net[0]), ("discriminator", trainer.disc.trunk[0]),
+                                                  ("actor", trainer.actor.net[0]), ("critic", trainer.critic.net[0]))}
 layers: collections.Counter = collections.Counter()
 for (op, shapes), flop in by_shape.items():
     dims = {d for s in shapes for d in s}
-    name = next((n for w, n in ((7500, "encoder, first layer"), (1282, "discriminator, first layer"),
-                                (287, "actor, first layer"), (255, "critic, first layer")) if w in dims), "other layers")
+    name = next((f"{n}, first layer" for n, w in widths.items() if w in dims), "other layers")
     layers[name] += flop
 print(f"GFLOP per update: {total / 1e9:.1f}")
 for name, flop in layers.most_common():
