@@ -13,6 +13,7 @@ With `precision` bf16 the update's encoder, critic and discriminator forwards ru
 autocast; the actor stays fp32 (`Trainer._low`), and each weight is cast once per minibatch
 (`Trainer._one_cast`). Rollouts run torch on one thread and leave the cores to the simulator
 (`anyskill_cli.rl.threads`).
+The optional tracking term's distances, phase and hand/foot error are `llc.tracking.ClipTracking`.
 The stage around it (run directory, resume, Ctrl-C) is `anyskill_cli.stages.train_llc`. The
 learner sees only the vectorised env interface (`anyskill_cli.envs.interface`).
 """
