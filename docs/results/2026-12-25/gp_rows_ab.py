@@ -8,12 +8,12 @@ alternating), which leaves out the simulator's share of the noise.
 """
 import argparse
 import dataclasses
-import statistics
 import sys
 import tempfile
-import time
 
 import torch
+
+from alternate import alternate
 
 from anyskill_cli.bench.llc import ROOT, _library
 from anyskill_cli.config import load_config
@@ -32,26 +32,6 @@ lib = MotionLibrary.load(motions)
 env = make_llc_env(cfg, lib)
 tr = Trainer(cfg, env, build_demo_table(lib, float(env.control_dt)))
 print("precision", "bf16" if tr.bf16 else "fp32")
-MODES = {"all 256": dataclasses.replace(cfg, disc_grad_penalty_rows=0), "64 rows": dataclasses.replace(cfg, disc_grad_penalty_rows=64)}
-tr.update()  # warm-up
-whole: dict[str, list[float]] = {m: [] for m in MODES}
-for _ in range(rounds):
-    for mode, c in MODES.items():
-        tr.cfg = c
-        whole[mode].append(tr.update()["time/update_s"])
-ro, metrics = tr.rollout()
-with tr._one_cast():
-    batch = tr._prepare(ro, metrics)
-mini: dict[str, list[float]] = {m: [] for m in MODES}
-for _ in range(rounds):
-    for mode, c in MODES.items():
-        tr.cfg = c
-        t0 = time.perf_counter()
-        tr._optimise(batch)
-        mini[mode].append(time.perf_counter() - t0)
+alternate({"all 256": (tr, dataclasses.replace(cfg, disc_grad_penalty_rows=0)),
+           "64 rows": (tr, dataclasses.replace(cfg, disc_grad_penalty_rows=64))}, rounds)
 env.close()
-a, b = "all 256", "64 rows"
-for name, times in (("whole update", whole), ("minibatches", mini)):
-    ratios = [x / y for x, y in zip(times[a], times[b])]
-    print(f"{name}: median {statistics.median(times[a]):.3f} s -> {statistics.median(times[b]):.3f} s, "
-          f"{statistics.median(times[a]) / statistics.median(times[b]):.2f}x; pairs {min(ratios):.2f}-{max(ratios):.2f}")
