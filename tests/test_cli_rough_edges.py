@@ -83,6 +83,29 @@ def test_bench_llc_compare_with_an_unknown_revision_says_so(bundled_library, cap
     assert code != 0 and "--compare no-such-revision-xyz" in err and "commit of this repository" in err
 
 
+def test_bench_llc_new_set_reaches_only_the_new_side(bundled_library, capsys, monkeypatch, tmp_path):
+    """--new-set: a setting against the same code without it, both sides alternating."""
+    from anyskill_cli.bench import llc
+
+    seen = []
+
+    def fake(tree, name, motions, updates, overrides):
+        seen.append((tree, dict(overrides)))
+        return {"steps_per_s": 100.0 * (1 + int(overrides.get("enc_frame_stride", 1))), "steps_per_s_after_first": None,
+                "env_only_steps_per_s": 1000.0}
+
+    monkeypatch.setattr(llc, "_bench_in", fake)
+    monkeypatch.setattr(llc, "_worktree", lambda rev, tmp: str(tmp_path / "old"))
+    assert cli.main(["bench", "llc", "--motions", str(bundled_library), "--configs", "cpu", "--compare", "HEAD",
+                     "--rounds", "2", "--set", "num_envs=8", "--new-set", "enc_frame_stride=3"]) == 0
+    out = capsys.readouterr().out
+    assert [o for t, o in seen if t == str(tmp_path / "old")] == [{"num_envs": "8"}] * 2
+    assert [o for t, o in seen if t != str(tmp_path / "old")] == [{"num_envs": "8", "enc_frame_stride": "3"}] * 2
+    assert "this code with enc_frame_stride=3" in out and " 2.00 " in out  # 400 / 200
+    assert cli.main(["bench", "llc", "--motions", str(bundled_library), "--new-set", "enc_frame_stride=3"]) == 2
+    assert "--new-set applies to this code's side of --compare REV" in capsys.readouterr().err
+
+
 def test_progress_into_a_log_writes_a_line_per_interval_and_stays_quiet_for_short_jobs(monkeypatch):
     """A job under nohup writes its progress as plain lines, not carriage-return redraws."""
     import io

@@ -36,6 +36,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--compare", metavar="REV", help="also run the code of git revision REV (its own pipelines/"
                    "llc_<name>.toml) side by side, alternating, and print new / old throughput ratios")
     p.add_argument("--rounds", type=int, default=2, help="with --compare: old/new alternations (the median counts)")
+    p.add_argument("--new-set", action="append", default=[], metavar="KEY=VALUE",
+                   help="with --compare: overrides for this code's side only (a setting against the same code "
+                        "without it: --compare HEAD --new-set KEY=VALUE)")
 
 
 def _library(args: argparse.Namespace, tmp: str) -> str:
@@ -200,19 +203,23 @@ def _bench_in(tree: str, name: str, motions: str, updates: int, overrides: dict)
 
 
 def compare(args: argparse.Namespace, motions: str, tmp: str, names: list[str], common: dict) -> list[dict]:
-    """Old (REV) and new code alternately, `rounds` times per config; median steps/s of each."""
+    """Old (REV) and new code alternately, `rounds` times per config; median steps/s of each. The
+    new side also takes `--new-set`."""
     import statistics
+
+    from anyskill_cli.config import parse_set
 
     old_tree = _worktree(args.compare, tmp)
     out = []
     try:
         for name in names:
             over = dict(common, **(parse_paper(args) if name == "paper" else {}))
+            new_over = dict(over, **parse_set(args.new_set))
             updates = args.paper_updates if name == "paper" else args.updates
             runs: dict[str, list[dict]] = {"old": [], "new": []}
             for _ in range(max(1, args.rounds)):
                 runs["old"].append(_bench_in(old_tree, name, motions, updates, over))
-                runs["new"].append(_bench_in(str(ROOT), name, motions, updates, over))
+                runs["new"].append(_bench_in(str(ROOT), name, motions, updates, new_over))
             med = {k: statistics.median(r["steps_per_s_after_first"] or r["steps_per_s"] for r in v) for k, v in runs.items()}
             env_only = statistics.median(r.get("env_only_steps_per_s") or float("nan") for r in runs["new"])
             out.append({"config": name, "rev": args.compare, "old_steps_per_s": med["old"], "new_steps_per_s": med["new"],
@@ -237,14 +244,20 @@ def run(args: argparse.Namespace) -> dict:
     from anyskill_cli.config import parse_set
 
     common = parse_set(args.set)
+    if args.new_set and not args.compare:
+        from anyskill_cli.errors import AnyskillError
+
+        raise AnyskillError("--new-set applies to this code's side of --compare REV; add --compare (HEAD: the same "
+                            "code without the setting) or use --set")
     rows = []
     names = [c.strip() for c in args.configs.split(",") if c.strip()]
     with tempfile.TemporaryDirectory() as tmp:
         motions = _library(args, tmp)
         if args.compare:
             result = compare(args, str(Path(motions).resolve()), tmp, names, common)
+            extra = f", this code with {' '.join(args.new_set)}" if args.new_set else ""
             print(f"train-llc throughput, this code against {args.compare}, {args.rounds} alternations each "
-                  f"(median control steps/s after the first update; {os.cpu_count()} cpus)")
+                  f"(median control steps/s after the first update; {os.cpu_count()} cpus{extra})")
             print(f"{'config':8s} {'old':>8s} {'new':>8s} {'new/old':>8s} {'env-only':>9s} {'new/env':>8s}")
             for r in result:
                 print(f"{r['config']:8s} {r['old_steps_per_s']:8.1f} {r['new_steps_per_s']:8.1f} {r['ratio']:8.2f} "
