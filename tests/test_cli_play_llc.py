@@ -230,3 +230,28 @@ def test_a_run_stopped_during_the_teacher_fit_resumes_after_its_last_round(bundl
             assert torch.equal(v, b["networks"][name][k]), (name, k)
     assert meta_b["counters"]["fit_steps"] == meta["counters"]["fit_steps"]
     assert len((split / "command.txt").read_text().splitlines()) == 2
+
+
+def test_the_model_card_names_the_rules_that_chose_the_kept_round():
+    """An exported fit's card says which round was kept and by which of teacher_keep_best's rules."""
+    from types import SimpleNamespace
+
+    from anyskill_cli.stages.play_llc import model_card
+
+    lib = SimpleNamespace(names=["idle"], entries=[{"primary": "idle"}], durations=[4.0], weights=[1.0])
+    result = SimpleNamespace(info={"config": {"track_every": 5}}, summary=lambda: "play-llc: ...")
+
+    def card(**cfg):
+        policy = SimpleNamespace(meta={"counters": {"update": 0, "fit_kept_round": 3, "fit_steps": 96000,
+                                                    "fit_seconds": 720.0}},
+                                 config={"actor_init": "teacher", "teacher_rounds": 5, "teacher_steps": 300, **cfg},
+                                 path=None)
+        return model_card(policy, lib, result)
+
+    both = card(teacher_keep_retrieval=0.9, teacher_keep_motion=0.5)
+    assert ("those of round 4, whose actor fell least in the validation after each round (`teacher_keep_best`) "
+            "among the rounds whose latent retrieval was at least 90% of the best round's (`teacher_keep_retrieval`) "
+            "and that moved at least 50% as much as the most-moving one (`teacher_keep_motion`).") in " ".join(both.split())
+    assert "teacher_keep_retrieval = 0.9" in both and "0.20 h" in both
+    plain = " ".join(card().split())
+    assert "(`teacher_keep_best`)." in plain and "among the rounds" not in plain

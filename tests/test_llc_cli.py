@@ -60,6 +60,8 @@ def test_bad_input_exits_2(tmp_path, capsys):
     assert "teacher_sampling_knots must be >= 1" in capsys.readouterr().err
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_keep_motion=1.5", "--out", str(tmp_path / "s")]) == 2
     assert "teacher_keep_motion must be in [0, 1]" in capsys.readouterr().err
+    assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_keep_retrieval=-0.1", "--out", str(tmp_path / "s")]) == 2
+    assert "teacher_keep_retrieval must be in [0, 1]" in capsys.readouterr().err
     assert main(["train-llc", "--motions", str(tmp_path), "--set", "teacher_sole_band=-0.01", "--out", str(tmp_path / "s")]) == 2
     err = capsys.readouterr().err
     assert "teacher_sole_band must be 0-0.2" in err and len(err.strip().splitlines()) == 1 and not (tmp_path / "s").exists()

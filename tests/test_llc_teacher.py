@@ -184,12 +184,30 @@ def weights(trainer) -> dict[str, torch.Tensor]:
 def test_the_kept_round_falls_least_among_the_rounds_that_move_enough():
     """keep_round: fewest falls (a tie: the later round); with keep_motion, only among rounds whose
     motion reaches that share of the largest; NaN motions count as enough."""
-    rounds = [(0, 0.05), (3, 0.40), (2, 0.30), (2, 0.10)]
+    nan = float("nan")
+    rounds = [(0, 0.05, nan), (3, 0.40, nan), (2, 0.30, nan), (2, 0.10, nan)]
     assert teacher.keep_round(rounds, 0.0) == 0  # falls alone: the still actor that never fell
     assert teacher.keep_round(rounds, 0.5) == 2  # 0.30 >= 0.2 and fewer falls than round 1
     assert teacher.keep_round(rounds, 0.9) == 1  # only the most-moving round
-    assert teacher.keep_round([(1, float("nan")), (1, float("nan"))], 0.5) == 1
-    assert teacher.keep_round([(0, float("nan")), (2, 0.3)], 0.5) == 0
+    assert teacher.keep_round([(1, nan, nan), (1, nan, nan)], 0.5) == 1
+    assert teacher.keep_round([(0, nan, nan), (2, 0.3, nan)], 0.5) == 0
+
+
+def test_the_kept_round_is_one_whose_latents_the_encoder_tells_apart():
+    """keep_retrieval: only the rounds whose retrieval reaches that share of the best compete, and
+    keep_motion then compares motions among those. These are the validations of a stride-3 fit of
+    the shipped recipe (session 39's seed 5, rounds 1-5: held + tracked falls, motion, retrieval),
+    which kept round 2 (index 1, retrieval 0.79) on falls alone."""
+    rounds = [(4, 0.637, 0.537), (1, 0.770, 0.787), (5, 0.569, 0.950), (3, 0.651, 0.950), (3, 0.631, 0.940)]
+    assert teacher.keep_round(rounds, 0.0) == 1
+    assert teacher.keep_round(rounds, 0.0, 0.9) == 4  # indices 2-4 reach 0.855; 3 and 4 tie on falls: the later
+    assert teacher.keep_round(rounds, 0.0, 0.8) == 1  # 0.787 >= 0.76
+    # keep_motion among the rounds retrieval left (the largest motion there is 0.651, not 0.770)
+    assert teacher.keep_round(rounds, 0.99, 0.9) == 3
+    assert teacher.keep_round(rounds, 0.0, 1.0) == 3  # only the best retrieval (0.950): indices 2 and 3, 3 fell less
+    nan = float("nan")
+    assert teacher.keep_round([(0, 0.5, nan), (2, 0.5, 0.9)], 0.0, 0.9) == 0  # NaN: too short to tell, counts as enough
+    assert teacher.keep_round([(0, 0.5, nan), (2, 0.5, nan)], 0.0, 0.9) == 0
 
 
 def test_keeping_the_best_round_restores_the_actor_and_encoder_of_the_round_that_fell_least(bundled_library):

@@ -137,6 +137,11 @@ class TrainLLCConfig:
                                             "(each clip's joint-speed ratio capped at 1, 0 for a rollout that fell) is "
                                             "at least this share of the best round's (0: falls alone decide, and an "
                                             "actor that stands still never falls)")
+    teacher_keep_retrieval: float = field(0.0, "teacher_keep_best: keep only among the rounds whose validation "
+                                               "latent retrieval (the held rollouts' windows nearest a window of "
+                                               "their own clip) is at least this share of the best round's, before "
+                                               "teacher_keep_motion and the falls decide (0: off; the first round's "
+                                               "actor can fall least while its encoder barely tells the latents apart)")
     teacher_windows: str = field("all", "actor_init 'teacher': the source windows the fit draws: 'all', or 'balanced' "
                                         "(only the 2-s windows the balance teacher performs from their reference "
                                         "states, probed every teacher_window_stride frames before the fit; for "
@@ -260,6 +265,7 @@ class TrainLLCConfig:
         need(self.teacher_redraw in TEACHER_REDRAWS, f"teacher_redraw must be one of {', '.join(TEACHER_REDRAWS)}")
         need(self.teacher_window_stride >= 1, "teacher_window_stride must be >= 1")
         need(0.0 <= self.teacher_keep_motion <= 1.0, "teacher_keep_motion must be in [0, 1]")
+        need(0.0 <= self.teacher_keep_retrieval <= 1.0, "teacher_keep_retrieval must be in [0, 1]")
         need(self.teacher_windows == "all" or self.teacher_sampling == "off",
              "teacher_windows=balanced keeps the fit to what the balance teacher performs: use teacher_sampling=off")
         need(self.teacher_sampling in TEACHER_SAMPLING, f"teacher_sampling must be one of {', '.join(TEACHER_SAMPLING)}")

@@ -185,13 +185,20 @@ class FollowedWindows:
         return torch.index_select(self.frames, 0, rows.reshape(-1).to(self.frames.device)).view(len(k), offs.numel(), -1)
 
 
-def keep_round(rounds: list[tuple[int, float]], keep_motion: float) -> int:
-    """The round to keep of (falls, motion) per round: the fewest falls (a tie: the later round)
-    among the rounds whose motion is at least keep_motion times the largest (a NaN motion, as
-    with no moving clip, counts as enough)."""
-    motions = np.array([m for _, m in rounds], dtype=np.float64)
-    top = np.nanmax(motions) if np.isfinite(motions).any() else np.nan
-    ok = [i for i, m in enumerate(motions) if not np.isfinite(top) or not np.isfinite(m) or m >= keep_motion * top]
+def keep_round(rounds: list[tuple[int, float, float]], keep_motion: float, keep_retrieval: float = 0.0) -> int:
+    """The round to keep of (falls, motion, retrieval) per round: the fewest falls (a tie: the later
+    round) among the rounds whose retrieval is at least keep_retrieval times the best and, of
+    those, whose motion is at least keep_motion times the largest among them (a NaN score, as with
+    no moving clip or too short a validation, counts as enough)."""
+
+    def enough(ids: list[int], column: int, share: float) -> list[int]:
+        values = np.array([rounds[i][column] for i in ids], dtype=np.float64)
+        if share <= 0.0 or not np.isfinite(values).any():
+            return ids
+        top = np.nanmax(values)
+        return [i for i, v in zip(ids, values) if not np.isfinite(v) or v >= share * top]
+
+    ok = enough(enough(list(range(len(rounds))), 2, keep_retrieval), 1, keep_motion)
     return min(ok, key=lambda i: (rounds[i][0], -i))
 
 
@@ -258,7 +265,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
            gains: BalanceGains, batch: int = 512, hold: tuple[int, int] = (30, 60),
            continue_prob: float = 0.0, mix: float = 0.0, blocks: tuple[int, int] = (0, 0),
            noise: tuple[float, float] = (0.0, 0.0), align_coef: float = 0.0, progress: Any = None,
-           validate: Callable[[int], dict[str, float]] | None = None, keep_motion: float = 0.0, sampler: Any = None,
+           validate: Callable[[int], dict[str, float]] | None = None, keep_motion: float = 0.0,
+           keep_retrieval: float = 0.0, sampler: Any = None,
            sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None,
            windows: Windows | None = None, redraw: str = "jump", resume: dict | None = None,
            save: Callable[[dict], None] | None = None) -> dict[str, float]:
@@ -277,8 +285,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     how much it moves while staying up and, optionally, its latent retrieval, recorded only:
     {"held": n, "tracked": m, "motion": x, "retrieval": y}), called after each round's fit, the
     actor and encoder of the round with the fewest falls in all are kept (a tie: the later round),
-    among the rounds whose motion is at least `keep_motion` times the largest (0: every round; an
-    actor that stands still never falls). With `sampler` (llc/mpc.py's SamplingTeacher) the envs
+    among the rounds whose latent retrieval is at least `keep_retrieval` times the best and, of
+    those, whose motion is at least `keep_motion` times the largest (0: every round; an actor that
+    stands still never falls, and the first round's encoder barely tells its latents apart). With `sampler` (llc/mpc.py's SamplingTeacher) the envs
     on the clips marked in `sampled_clips` (K,) are labelled (and in round 0 driven) by it instead,
     each anchored where it stands whenever it starts a window. `tick` is called once per rollout
     step (a progress bar). With `windows` the envs draw, and go on along, only those windows
@@ -452,7 +461,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         if save is not None:
             save(FitState.capture(r + 1, trainer, opt, rng, sampler, data, rounds_kept, metrics))
     if rounds_kept:
-        kept = keep_round([(f, m) for f, m, _, _ in rounds_kept], keep_motion)
+        scores = [(f, m, metrics.get(f"teacher/round{i}_val_retrieval", float("nan")))
+                  for i, (f, m, _, _) in enumerate(rounds_kept)]
+        kept = keep_round(scores, keep_motion, keep_retrieval)
         metrics["teacher/kept_round"] = kept
         trainer.actor.load_state_dict(rounds_kept[kept][2])
         trainer.encoder.load_state_dict(rounds_kept[kept][3])

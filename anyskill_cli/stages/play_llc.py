@@ -295,7 +295,8 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
     fit_only = c.get("update", 1) == 0
     keys = (("num_envs", "log_std", "enc_frame_stride", "actor_init", "teacher_rounds", "teacher_steps",
              "teacher_fit_steps", "teacher_hold_steps", "teacher_continue_prob", "teacher_kh", "teacher_align_coef",
-             "teacher_keep_best", "teacher_keep_motion", "teacher_sampling", "teacher_horizon", "imitate_lr") if fit_only else
+             "teacher_keep_best", "teacher_keep_retrieval", "teacher_keep_motion", "teacher_sampling", "teacher_horizon",
+             "imitate_lr") if fit_only else
             ("num_envs", "horizon", "lr", "actor_lr_bounds", "track_reward_weight", "ref_start_latent", "disc_loss",
              "log_std", "enc_frame_stride", "actor_init", "update_normalizers", "actor_warmup_updates"))
     settings = ", ".join(f"{k} = {cfg[k]}" for k in keys if k in cfg)
@@ -307,9 +308,13 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
                f"ankle feedback; `anyskill_cli/llc/balance.py`): {cfg.get('teacher_rounds')} rounds of "
                f"{cfg.get('teacher_steps')} steps in every env, {took}.")
         if "fit_kept_round" in c:
-            share = float(cfg.get("teacher_keep_motion", 0.0))
-            among = (f" among the rounds that moved at least {share:.0%} as much as the most-moving one "
-                     f"(`teacher_keep_motion`)" if share > 0 else "")
+            share, known = float(cfg.get("teacher_keep_motion", 0.0)), float(cfg.get("teacher_keep_retrieval", 0.0))
+            among = " and ".join(
+                ([f"whose latent retrieval was at least {known:.0%} of the best round's (`teacher_keep_retrieval`)"]
+                 if known > 0 else [])
+                + ([f"that moved at least {share:.0%} as much as the most-moving one (`teacher_keep_motion`)"]
+                   if share > 0 else []))
+            among = f" among the rounds {among}" if among else ""
             fit += (f" The actor and encoder are those of round {int(c['fit_kept_round']) + 1}, whose actor fell least in "
                     f"the validation after each round (`teacher_keep_best`){among}.")
     if fit_only:

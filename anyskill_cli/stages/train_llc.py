@@ -265,7 +265,7 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any, run_dir: Pa
                              blocks=(cfg.teacher_blocks[0], cfg.teacher_blocks[1]),
                              noise=(cfg.teacher_noise, cfg.teacher_noise_steps), align_coef=cfg.teacher_align_coef, progress=report,
                              validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None,
-                             keep_motion=cfg.teacher_keep_motion,
+                             keep_motion=cfg.teacher_keep_motion, keep_retrieval=cfg.teacher_keep_retrieval,
                              sampler=sampler, sampled_clips=sampled, tick=None if bar is None else bar.update,
                              windows=windows, redraw=cfg.teacher_redraw, resume=resume, save=save)
     except KeyboardInterrupt:
