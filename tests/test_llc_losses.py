@@ -40,6 +40,23 @@ def test_uniformity_prefers_spread_encodings():
     assert L.uniformity_loss(square).item() == pytest.approx(expect, rel=1e-5)
 
 
+def test_uniformity_equals_its_definition_in_value_and_gradient():
+    """The one-product form against the definition written out (squared pairwise distances,
+    the off-diagonal pairs only), on random unit encodings, in float64."""
+    g = torch.Generator().manual_seed(0)
+    for b in (2, 7, 64):
+        e = torch.nn.functional.normalize(torch.randn(b, 16, generator=g, dtype=torch.float64), dim=-1)
+        e.requires_grad_()
+        sq = (e[:, None, :] - e[None, :, :]).pow(2).sum(-1)
+        ref = torch.logsumexp(-2.0 * sq[~torch.eye(b, dtype=torch.bool)], dim=0) - math.log(b * (b - 1))
+        (g_ref,) = torch.autograd.grad(ref, e)
+        out = L.uniformity_loss(e)
+        (g_out,) = torch.autograd.grad(out, e)
+        assert out.item() == pytest.approx(ref.item(), abs=1e-12)
+        assert torch.allclose(g_out, g_ref, atol=1e-12)
+    assert L.uniformity_loss(torch.ones(1, 4)).item() == 0.0
+
+
 def test_ternary_loss_weights_demo_agent_and_mismatched_pairs():
     zero = torch.zeros(6)
     out = L.ternary_disc_loss(zero, zero, zero)

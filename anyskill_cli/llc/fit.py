@@ -18,6 +18,13 @@ from anyskill_cli.envs.interface import ENC_FRAMES
 from anyskill_cli.errors import AnyskillError
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import losses as L
+from anyskill_cli.rl import ppo
+
+
+def fit_optimizer(trainer: Any, lr: float) -> torch.optim.Optimizer:
+    """Adam over the actor's and encoder's parameters, the fits' optimiser (the fused kernel where
+    torch has it: the fit's step was 6% of its time with the plain one)."""
+    return ppo.adam([{"params": [*trainer.actor.parameters(), *trainer.encoder.parameters()]}], lr)
 
 
 def fit_actor(trainer: Any, opt: torch.optim.Optimizer, obs_n: torch.Tensor, clips: torch.Tensor, ends: torch.Tensor,
@@ -89,7 +96,7 @@ def imitate(trainer: Any, steps: int, lr: float, batch: int = 256) -> dict[str, 
     trainer.obs_norm.update(obs_t)
     trainer.amp_norm.update(trainer.table.data)
     obs_n = trainer.obs_norm(obs_t)
-    opt = torch.optim.Adam([*trainer.actor.parameters(), *trainer.encoder.parameters()], lr=lr)
+    opt = fit_optimizer(trainer, lr)
     losses, _ = fit_actor(trainer, opt, obs_n, clips, ends, target_t, steps, batch, paired=False)
     head, tail = losses[:50] or [float("nan")], losses[-50:] or [float("nan")]
     fit = {"imitate/mse_first": float(np.mean(head)), "imitate/mse_last": float(np.mean(tail))}

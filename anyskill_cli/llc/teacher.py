@@ -59,7 +59,7 @@ from anyskill_cli.envs.interface import ENC_FRAMES
 from anyskill_cli.envs.observations import BodyState, policy_obs, qpos_qvel_from_state
 from anyskill_cli.geometry.rotations import quat_to_matrix
 from anyskill_cli.llc.balance import BalanceGains, Windows, teacher_targets
-from anyskill_cli.llc.fit import fit_actor
+from anyskill_cli.llc.fit import fit_actor, fit_optimizer
 from anyskill_cli.llc.networks import window_offsets
 
 
@@ -302,7 +302,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     lib, n = env.motion_lib, env.num_envs
     rng = np.random.default_rng(trainer.cfg.seed + 2)
     src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold, windows)
-    opt = torch.optim.Adam([*trainer.actor.parameters(), *trainer.encoder.parameters()], lr=lr)
+    opt = fit_optimizer(trainer, lr)
     obs_all, clip_all, end_all, act_all = [], [], [], []
     amp_all, frame_all, run_all = [], [], []  # for align_coef only
     run = np.zeros(n, dtype=np.int64)  # steps each env has followed its clip, one frame per step
