@@ -3,7 +3,8 @@ on one fit per seed (the shipped controller's recipe and clips, llc_cpu.toml, on
 
     python docs/results/2026-12-25/keep_rule_ab.py SEED [SHARE]   (SHARE: default 0.9)
 
-Side A is `anyskill train-llc ... --out runs/keep_sSEED_a` as in stride_fit_ab.sh. The fit's state
+Side A is `anyskill train-llc ... --set teacher_keep_retrieval=0 --out runs/keep_sSEED_a` as in
+stride_fit_ab.sh (llc_cpu.toml sets 0.9 since). The fit's state
 after its last round (every round's actor and encoder, `teacher_fit.pt`, which the first checkpoint
 removes) is copied aside as it is written; side B is a new run directory holding that state and
 A's config, resumed with `--set teacher_keep_retrieval=SHARE`: the same fit, the kept round chosen
@@ -40,7 +41,7 @@ extra = [x for kv in os.environ.get("KEEP_SET", "").split() for x in ("--set", k
 if not (a / "checkpoints" / "latest.pt").is_file():
     assert main(["train-llc", "--motions", lib, "--config", "pipelines/llc_cpu.toml", "--set", "max_updates=1",
                  "--set", "threads=1", "--set", "env.num_threads=1", "--set", f"seed={seed}",
-                 "--set", "teacher_keep_best=true", *common, *extra, "--out", str(a), "--overwrite"]) == 0
+                 "--set", "teacher_keep_best=true", "--set", "teacher_keep_retrieval=0", *common, *extra, "--out", str(a), "--overwrite"]) == 0
 checkpoint.atomic_write = write
 if not (b / "checkpoints" / "latest.pt").is_file():
     shutil.rmtree(b, ignore_errors=True)
