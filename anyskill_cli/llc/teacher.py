@@ -287,10 +287,10 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     actor and encoder of the round with the fewest falls in all are kept (a tie: the later round),
     among the rounds whose latent retrieval is at least `keep_retrieval` times the best and, of
     those, whose motion is at least `keep_motion` times the largest (0: every round; an actor that
-    stands still never falls, and the first round's encoder barely tells its latents apart). With `sampler` (llc/mpc.py's SamplingTeacher) the envs
-    on the clips marked in `sampled_clips` (K,) are labelled (and in round 0 driven) by it instead,
-    each anchored where it stands whenever it starts a window. `tick` is called once per rollout
-    step (a progress bar). With `windows` the envs draw, and go on along, only those windows
+    stands still never falls, and the first round's encoder barely tells its latents apart). With
+    `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
+    are labelled (and in round 0 driven) by it instead, each anchored where it stands whenever it
+    starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the envs draw, and go on along, only those windows
     (`balanced_windows`). An env that draws a new window rather than going on switches latents
     where it stands (`redraw` 'jump'), or starts at the new window's reference state, as after a
     fall ('restart'). With `save`, the fit's state
