@@ -150,6 +150,11 @@ class Sources:
 
 
 VALIDATION_SCORES = ("motion", "retrieval", "held_up_s", "tracked_up_s")  # a validation's entries that are not fall counts
+
+
+def validation_key(r: int, kind: str) -> str:
+    """The metric a round's validation entry is logged as (fall counts get a `_falls` suffix)."""
+    return f"teacher/round{r}_val_{kind}" + ("" if kind in VALIDATION_SCORES else "_falls")
 ALIGN_SETTLE = 5  # steps after a new window before a rollout's frames count as following it
 
 
@@ -454,14 +459,14 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
         if validate is not None:
             val = validate(r)
             for kind, value in val.items():
-                metrics[f"teacher/round{r}_val_{kind}" + ("" if kind in VALIDATION_SCORES else "_falls")] = float(value)
+                metrics[validation_key(r, kind)] = float(value)
             falls_in_all = int(sum(v for kind, v in val.items() if kind not in VALIDATION_SCORES))
             rounds_kept.append((falls_in_all, float(val.get("motion", np.nan)),
                                 copy.deepcopy(trainer.actor.state_dict()), copy.deepcopy(trainer.encoder.state_dict())))
         if save is not None:
             save(FitState.capture(r + 1, trainer, opt, rng, sampler, data, rounds_kept, metrics))
     if rounds_kept:
-        scores = [(f, m, metrics.get(f"teacher/round{i}_val_retrieval", float("nan")))
+        scores = [(f, m, metrics.get(validation_key(i, "retrieval"), float("nan")))
                   for i, (f, m, _, _) in enumerate(rounds_kept)]
         kept = keep_round(scores, keep_motion, keep_retrieval)
         metrics["teacher/kept_round"] = kept
