@@ -173,11 +173,48 @@ def test_a_strided_encoder_reads_every_kth_frame_back_from_the_last(tmp_path):
         _train(tmp_path / "bad", 1, enc_frame_stride=0)
 
 
+def test_a_strided_discriminator_reads_every_kth_frame_back_from_the_last(tmp_path):
+    """disc_frame_stride: the discriminator's first layer reads only those frames, its logits do
+    not change with the others, and the trainer gathers only the frames read from the demo table;
+    a resume refuses another stride (the checkpoint's shapes)."""
+    from anyskill_cli.llc.networks import build
+    from anyskill_cli.llc.trainer import Trainer
+    from anyskill_cli.stages.train_llc import build_config
+
+    _train(tmp_path / "run", 1, disc_frame_stride=2)
+    state = torch.load(tmp_path / "run" / "checkpoints" / "latest.pt", weights_only=False)
+    arch = json.loads((tmp_path / "run" / "checkpoints" / "latest.json").read_text())["arch"]["discriminator"]
+    disc = build("discriminator", arch)
+    disc.load_state_dict(state["networks"]["discriminator"])
+    assert arch["stride"] == 2 and disc.trunk[0].in_features == 5 * 125 + arch["style_dim"]
+    gen = torch.Generator().manual_seed(0)
+    w = torch.randn(2, 10, 125, generator=gen)
+    z = torch.nn.functional.normalize(torch.randn(2, arch["latent_dim"], generator=gen), dim=-1)
+    logit = disc(w, z)
+    for frame, read in ((9, True), (7, True), (1, True), (8, False), (2, False), (0, False)):
+        v = w.clone()
+        v[:, frame] += 1.0
+        assert torch.equal(disc(v, z), logit) != read, frame
+    assert torch.equal(disc(w[:, 1::2], z), logit)
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, disc_frame_stride=2))
+    trainer = Trainer(cfg, FakeEnv(4, episode_length=15), _table())
+    clips, ends = torch.tensor([0, 1, 0]), torch.tensor([70, 39, 10])
+    whole = trainer.demo_windows(clips, ends, 10)
+    assert torch.equal(trainer.demo_windows(clips, ends, 10, trainer.disc.stride), whole[:, 1::2])
+    with pytest.raises(AnyskillError, match="--set disc_frame_stride: a resumed run keeps the shapes"):
+        build_config(None, {"disc_frame_stride": 1}, resume=str(tmp_path / "run"))
+    with pytest.raises(AnyskillError, match="disc_frame_stride must be 1-10"):
+        _train(tmp_path / "bad", 1, disc_frame_stride=11)
+
+
 def test_an_encoder_saved_before_the_stride_reads_all_60_frames():
     from anyskill_cli.llc.networks import build
 
     enc = build("encoder", {"amp_dim": 125, "frames": 60, "hidden": [8], "latent_dim": 4})  # no "stride" key
     assert enc.net[0].in_features == 60 * 125 and enc.arch["stride"] == 1
+    disc = build("discriminator", {"amp_dim": 125, "frames": 10, "latent_dim": 4, "style_hidden": [8], "style_dim": 3,
+                                   "hidden": [8]})
+    assert disc.trunk[0].in_features == 10 * 125 + 3 and disc.arch["stride"] == 1
 
 
 def test_bad_checkpoints_fail_with_a_clear_message(tmp_path):
@@ -274,6 +311,32 @@ def test_disc_coef_scales_the_discriminator_regularisers_too():
         regs = cfg.disc_grad_penalty * t["loss/grad_penalty"] + cfg.disc_weight_decay * t["loss/weight_decay"]
         assert regs > 0.1 * t["loss/disc"]  # the regularisers matter in this comparison
     assert totals[3.0] == pytest.approx(3.0 * totals[1.0], rel=1e-5)
+
+
+@pytest.mark.parametrize("update_normalizers", [False, True])
+def test_the_updates_old_means_and_next_values_equal_a_full_recomputation(update_normalizers):
+    """`_prepare` takes the old action means from the rollout (normalisers frozen) and V(next) of an
+    env that went on under the same latent from the next step's value: the same numbers as running
+    the actor and the critic on every row, with episode ends and new latents inside the rollout."""
+    from anyskill_cli.llc.trainer import Trainer
+
+    cfg = load_config(TrainLLCConfig, None, dict(SMALL, update_normalizers=update_normalizers))
+    trainer = Trainer(cfg, FakeEnv(4, episode_length=5), _table())
+    trainer.update()
+    ro, metrics = trainer.rollout()
+    assert ro.done.any() and (ro.src_end[1:] != ro.src_end[:-1]).any()
+    went_on = (ro.next_obs[:-1] == ro.obs[1:]).all(-1) & ~ro.done[:-1]
+    assert went_on.float().mean() > 0.5  # most rows take the next step's value
+    batch = trainer._prepare(ro, metrics)
+    flat = lambda x: x.reshape(-1, *x.shape[2:])  # noqa: E731
+    with torch.no_grad():
+        z = trainer.encode_sources(batch["src_clip"], batch["src_end"])
+        mean = trainer.actor(trainer.obs_norm(flat(ro.obs)), z)
+        values = trainer.value_norm.denormalize(trainer._values(trainer.obs_norm(flat(ro.obs)), z))
+        plain = trainer.value_norm.denormalize(trainer._values(trainer.obs_norm(flat(ro.next_obs)), z))
+        reused = trainer._next_values(ro, flat(ro.obs), flat(ro.next_obs), z, values)
+    torch.testing.assert_close(batch["old_mean"], mean, rtol=1e-5, atol=1e-6)
+    torch.testing.assert_close(reused, plain, rtol=1e-5, atol=1e-6)
 
 
 def test_lazy_gradient_penalty_runs_on_every_kth_minibatch_weighted_k_times():

@@ -166,3 +166,25 @@ def test_a_penalty_on_the_first_k_windows_computes_on_k_rows_and_equals_the_plai
         torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-6)
     for a, b in zip(results[0][3], results[1][3]):
         torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-6)
+
+
+def test_a_strided_discriminator_pairs_and_penalty_equal_plain_passes_on_the_frames_it_reads():
+    """Stride 2 on 3-frame windows reads frames 0 and 2: `with_pairs` with a penalty split on whole
+    windows gives the logits and penalty of plain passes on those frames alone."""
+    torch.manual_seed(0)
+    disc = N.Discriminator(7, 3, 8, [16], 6, [32, 24], stride=2)
+    assert disc.trunk[0].in_features == 2 * 7 + 6
+    x, z = inputs("discriminator", 1)
+    rows, k = torch.tensor([0, 3, 4, 9]), 5
+    z_rows = torch.nn.functional.normalize(torch.randn(4, 8, generator=torch.Generator().manual_seed(2)), dim=-1)
+    x_gp = x[:k].clone().requires_grad_(True)
+    pos, mis = disc.with_pairs(torch.cat([x_gp, x[k:]]), z, rows, z_rows, split=k)
+    (gx,) = torch.autograd.grad(pos[:k].sum(), x_gp)
+    read = x[:, [0, 2]]
+    r_gp = read[:k].clone().requires_grad_(True)
+    plain = torch.cat([disc(r_gp, z[:k]), disc(read[k:], z[k:])])
+    (gr,) = torch.autograd.grad(plain[:k].sum(), r_gp)
+    torch.testing.assert_close(pos, plain, rtol=1e-5, atol=1e-6)
+    torch.testing.assert_close(mis, disc(read[rows], z_rows), rtol=1e-5, atol=1e-6)
+    torch.testing.assert_close(gx[:, [0, 2]], gr, rtol=1e-5, atol=1e-6)
+    assert torch.equal(gx[:, 1], torch.zeros_like(gx[:, 1]))  # the frame not read has no gradient

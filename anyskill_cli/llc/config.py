@@ -62,6 +62,8 @@ class TrainLLCConfig:
     actor_hidden: list[int] = field([1024, 1024, 512], "actor hidden layers")
     critic_hidden: list[int] = field([1024, 1024, 512], "critic hidden layers")
     disc_hidden: list[int] = field([1024, 1024, 512], "discriminator hidden layers")
+    disc_frame_stride: int = field(1, "the discriminator reads every k-th frame of its 10-frame window, counted "
+                                      "back from the last (1: all; 2: 5 frames at 15 Hz, half its first layer's work)")
     log_std: float = field(-2.9, "fixed action log standard deviation")
     actor_init: str = field("zero", "initial action means: 'zero' (range centres, as published), 'standing' (PD targets "
                                     "of the rest pose, which stands on its own), 'motion_mean' (the library's mean pose) "
@@ -244,6 +246,8 @@ class TrainLLCConfig:
         need(self.num_envs >= 1 and self.horizon >= 1, "num_envs and horizon must be at least 1")
         need(1 <= self.enc_frame_stride <= 60, f"enc_frame_stride must be 1-60 (frames of the encoder's window), "
                                                f"got {self.enc_frame_stride}")
+        need(1 <= self.disc_frame_stride <= 10, f"disc_frame_stride must be 1-10 (frames of the discriminator's "
+                                                f"window), got {self.disc_frame_stride}")
         need(self.max_updates >= 0, "max_updates must be >= 0")
         need(self.imitate_steps >= 0 and self.imitate_lr > 0, "imitate_steps >= 0 and imitate_lr > 0")
         need(self.teacher_rounds >= 1 and self.teacher_steps >= 1 and self.teacher_fit_steps >= 0,

@@ -178,20 +178,31 @@ class Critic(nn.Module):
 
 
 class Discriminator(nn.Module):
-    """D(window | z): a z-branch like the actor's, concatenated with the 10-frame window."""
+    """D(window | z): a z-branch like the actor's, concatenated with the 10-frame window.
+
+    `stride` > 1 reads every stride-th frame of the window, counted back from its last, as the
+    encoder's does (2: 5 frames at 15 Hz; each frame carries its own velocities). `forward` and
+    `with_pairs` take the whole window or only the frames read (`frames(windows)`)."""
 
     def __init__(self, amp_dim: int, frames: int, latent_dim: int, style_hidden: list[int], style_dim: int,
-                 hidden: list[int]):
+                 hidden: list[int], stride: int = 1):
         super().__init__()
         self.arch = {"amp_dim": amp_dim, "frames": frames, "latent_dim": latent_dim,
-                     "style_hidden": list(style_hidden), "style_dim": style_dim, "hidden": list(hidden)}
+                     "style_hidden": list(style_hidden), "style_dim": style_dim, "hidden": list(hidden), "stride": stride}
+        self.stride, self.read = stride, read_frames(frames, stride)
+        self.frames_read = len(range(frames)[self.read])
+        width = amp_dim * self.frames_read + style_dim
         self.style = StyleBranch(latent_dim, style_hidden, style_dim)
-        self.trunk = mlp(amp_dim * frames + style_dim, hidden, None)
-        self.logit = nn.Linear(hidden[-1] if hidden else amp_dim * frames + style_dim, 1)
+        self.trunk = mlp(width, hidden, None)
+        self.logit = nn.Linear(hidden[-1] if hidden else width, 1)
         nn.init.zeros_(self.logit.bias)
 
+    def frames(self, windows: torch.Tensor) -> torch.Tensor:
+        """The frames of (B, frames, A) windows this discriminator reads (as they are if already only those)."""
+        return windows if windows.shape[1] == self.frames_read else windows[:, self.read]
+
     def forward(self, windows: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
-        h = mlp_on_parts(self.trunk, [windows.flatten(1), self.style(z)])
+        h = mlp_on_parts(self.trunk, [self.frames(windows).flatten(1), self.style(z)])
         return self.logit(h).squeeze(-1)
 
     def with_pairs(self, windows: torch.Tensor, z: torch.Tensor, rows: torch.Tensor,
@@ -212,7 +223,7 @@ class Discriminator(nn.Module):
         their logits) computes its products on k rows, not on every window."""
         if not len(self.trunk):
             return self(windows, z), self(windows[rows], z_rows)
-        b, x = windows.shape[0], windows.flatten(1)
+        b, x = windows.shape[0], self.frames(windows).flatten(1)
         first, rest = self.trunk[0], self.trunk[1:]
         s, s_rows = self.style(torch.cat([z, z_rows])).split([b, rows.numel()])
         fixed = s.detach()

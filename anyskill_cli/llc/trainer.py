@@ -66,6 +66,7 @@ def rollout_fields(obs_dim: int, latent_dim: int, num_actions: int, frames: int,
         "src_clip": ((), i), "src_end": ((), i),  # the demo window the latent was encoded from
         "track_end": ((), i),  # the clip frame the agent's phase is at after the step (track_mode 'timed')
         "actions": ((num_actions,), f),
+        "means": ((num_actions,), f),  # the actor's mean action (the update's old means, normalisers frozen)
         "stochastic": ((), b),  # sampled (True) or mean action (False)
         "amp10": ((frames, amp_dim), f),  # motion window after the step (pre-reset where done)
         "next_obs": ((obs_dim,), f),  # observation after the step (final_obs where done)
@@ -94,7 +95,8 @@ class Trainer:
         self.encoder = Encoder(amp, ENC_FRAMES, cfg.enc_hidden, z, cfg.enc_frame_stride)
         self.actor = Actor(o, z, cfg.style_hidden, cfg.style_dim, cfg.actor_hidden, a, cfg.log_std)
         self.critic = Critic(o, z, cfg.critic_hidden)
-        self.disc = Discriminator(amp, DISC_FRAMES, z, cfg.style_hidden, cfg.style_dim, cfg.disc_hidden)
+        self.disc = Discriminator(amp, DISC_FRAMES, z, cfg.style_hidden, cfg.style_dim, cfg.disc_hidden,
+                                  cfg.disc_frame_stride)
         self.obs_norm = RunningNorm(o)
         self.amp_norm = RunningNorm(amp)
         self.value_norm = RunningNorm((), clip=0.0)
@@ -282,7 +284,7 @@ class Trainer:
                 d = np.asarray(done, dtype=bool)
                 amp10[d] = info["final_obs"]["amp_hist10"][d]
                 next_obs[d] = info["final_obs"]["obs"][d]
-            ro.obs[t], ro.latents[t], ro.actions[t], ro.stochastic[t] = obs, self.z, act, stoch
+            ro.obs[t], ro.latents[t], ro.actions[t], ro.means[t], ro.stochastic[t] = obs, self.z, act, mean, stoch
             ro.src_clip[t], ro.src_end[t] = self.src_clip, self.src_end
             self.track_end = torch.minimum(self.track_end + 1, self.table.lengths[self.src_clip] - 1)
             ro.track_end[t] = self.track_end
@@ -379,8 +381,8 @@ class Trainer:
         src_end = ro.src_end.reshape(-1)
         z = self.encode_sources(src_clip, src_end)
         metrics["encoder/latent_drift"] = float((z - flat(ro.latents)).norm(dim=-1).mean())
-        obs_n, next_n = self.obs_norm(obs), self.obs_norm(next_obs)
-        logits = self._discriminate(self.amp_norm(amp10), z)
+        obs_n = self.obs_norm(obs)
+        logits = self._discriminate(self.amp_norm(self.disc.frames(amp10)), z)
         r_disc = L.disc_reward(logits, cfg.disc_reward_scale)
         rewards = r_disc + cfg.task_reward_weight * flat(ro.task_reward)
         if cfg.track_reward_weight > 0:
@@ -390,13 +392,15 @@ class Trainer:
             metrics["reward/track"] = float(r_track.mean())
             metrics["track/distance"] = float(dist.mean())
         values = self.value_norm.denormalize(self._values(obs_n, z))
-        next_values = self.value_norm.denormalize(self._values(next_n, z))
+        next_values = self._next_values(ro, obs, next_obs, z, values)
         shape = (t_max, n)
         adv, returns = ppo.gae(rewards.view(shape), values.view(shape), next_values.view(shape),
                              ro.terminated.to(dev), ro.done.to(dev), cfg.gamma, cfg.gae_lambda)
         adv, returns = adv.reshape(-1), returns.reshape(-1)
         self.value_norm.update(returns)
-        old_mean = self.actor(obs_n, z)
+        # The rollout's own means while the normalisers stay put (the same actor, inputs and latents:
+        # equal up to float rounding, as the latents are); recomputed after a normaliser update.
+        old_mean = self.actor(obs_n, z) if cfg.update_normalizers else flat(ro.means)
         old_logp = self.actor.log_prob(old_mean, flat(ro.actions))
         metrics.update({
             "reward/disc": float(r_disc.mean()),
@@ -412,6 +416,25 @@ class Trainer:
             "old_logp": old_logp, "old_mean": old_mean, "old_values": self.value_norm(values),
             "targets": self.value_norm(returns), "adv": ppo.normalize_advantages(adv),
         }
+
+    @torch.no_grad()
+    def _next_values(self, ro: Rollout, obs: torch.Tensor, next_obs: torch.Tensor, z: torch.Tensor,
+                     values: torch.Tensor) -> torch.Tensor:
+        """V(state after step t, z_t), denormalised, (T * N,). Where an env went on under the same
+        latent, that state is the next step's observation bit for bit (checked here, row by row)
+        and its value is already in `values`; the critic runs only on the rest (the episodes that
+        ended, the rollout's last step, a newly drawn latent): 1/8 to 1/4 of the rows."""
+        t_max, n = ro.done.shape
+        same = torch.zeros(t_max, n, dtype=torch.bool)
+        same[:-1] = ~ro.done[:-1] & (ro.src_clip[1:] == ro.src_clip[:-1]) & (ro.src_end[1:] == ro.src_end[:-1])
+        same = same.reshape(-1).to(obs.device)
+        same[:-n] &= (next_obs[:-n] == obs[n:]).all(-1)
+        out = torch.empty_like(values)
+        out[:-n] = values[n:]
+        rest = torch.nonzero(~same).squeeze(-1)
+        if rest.numel():
+            out[rest] = self.value_norm.denormalize(self._values(self.obs_norm(next_obs[rest]), z[rest]))
+        return out
 
     def _agent_negatives(self, batch: dict[str, torch.Tensor], idx: torch.Tensor, z_idx: torch.Tensor,
                          n: int) -> tuple[torch.Tensor, torch.Tensor]:
@@ -440,7 +463,7 @@ class Trainer:
         k_gp = cfg.disc_grad_penalty_every
         with_gp = self._disc_steps % k_gp == 0
         self._disc_steps += 1
-        w10 = self.demo_windows(clips, end10, DISC_FRAMES)
+        w10 = self.demo_windows(clips, end10, DISC_FRAMES, self.disc.stride)  # the frames it reads
         # the penalty on the first k demo windows (disc_grad_penalty_rows; a random sample already)
         k = min(cfg.disc_grad_penalty_rows or nd, nd) if with_gp else 0
         w_gp = w10.requires_grad_() if k == nd else w10[:k].clone().requires_grad_() if k else None
@@ -459,7 +482,7 @@ class Trainer:
         with self._low():
             pos, mis = self.disc.with_pairs(w10, z_demo, rows.to(self.device), z_demo[mate[rows].to(self.device)], split=k)
         pos, mis = pos.float(), mis.float()
-        agent = self._discriminate(self.amp_norm(agent_w), agent_z)
+        agent = self._discriminate(self.amp_norm(self.disc.frames(agent_w)), agent_z)
         d = L.ternary_disc_loss(pos, agent, mis) if perm is not None else L.binary_disc_loss(pos, agent)
         gp = L.gradient_penalty(pos[:k], w_gp) if k else pos.new_zeros(())
         logit_l2 = L.l2_sum([self.disc.logit.weight])

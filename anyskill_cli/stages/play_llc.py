@@ -298,7 +298,8 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
              "teacher_keep_best", "teacher_keep_retrieval", "teacher_keep_motion", "teacher_sampling", "teacher_horizon",
              "imitate_lr") if fit_only else
             ("num_envs", "horizon", "lr", "actor_lr_bounds", "track_reward_weight", "ref_start_latent", "disc_loss",
-             "log_std", "enc_frame_stride", "actor_init", "update_normalizers", "actor_warmup_updates"))
+             "log_std", "enc_frame_stride", "disc_frame_stride", "actor_init", "update_normalizers",
+             "actor_warmup_updates"))
     settings = ", ".join(f"{k} = {cfg[k]}" for k in keys if k in cfg)
     fit = ""
     if cfg.get("actor_init") == "teacher":

@@ -29,8 +29,8 @@ SUMMARY_KEYS = ("reward/disc", "episode/length", "episode/fall_rate", "disc/acc_
 
 
 # Settings that fix the shapes of what a checkpoint holds; `--resume` refuses a change to them.
-FIXED_ON_RESUME = ("latent_dim", "enc_hidden", "enc_frame_stride", "style_hidden", "style_dim", "actor_hidden",
-                   "critic_hidden", "disc_hidden", "num_envs", "demo_buffer_size", "replay_buffer_size")
+FIXED_ON_RESUME = ("latent_dim", "enc_hidden", "enc_frame_stride", "disc_frame_stride", "style_hidden", "style_dim",
+                   "actor_hidden", "critic_hidden", "disc_hidden", "num_envs", "demo_buffer_size", "replay_buffer_size")
 
 
 def fit_in_progress(run: str | Path) -> bool:
