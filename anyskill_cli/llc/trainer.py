@@ -423,7 +423,7 @@ class Trainer:
         """V(state after step t, z_t), denormalised, (T * N,). Where an env went on under the same
         latent, that state is the next step's observation bit for bit (checked here, row by row)
         and its value is already in `values`; the critic runs only on the rest (the episodes that
-        ended, the rollout's last step, a newly drawn latent): 1/8 to 1/4 of the rows."""
+        ended, the rollout's last step, a newly drawn latent): about 1 row in 20 on llc_cpu.toml."""
         t_max, n = ro.done.shape
         same = torch.zeros(t_max, n, dtype=torch.bool)
         same[:-1] = ~ro.done[:-1] & (ro.src_clip[1:] == ro.src_clip[:-1]) & (ro.src_end[1:] == ro.src_end[:-1])
