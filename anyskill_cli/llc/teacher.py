@@ -150,12 +150,12 @@ class Sources:
 
 
 VALIDATION_SCORES = ("motion", "retrieval", "held_up_s", "tracked_up_s")  # a validation's entries that are not fall counts
+ALIGN_SETTLE = 5  # steps after a new window before a rollout's frames count as following it
 
 
 def validation_key(r: int, kind: str) -> str:
     """The metric a round's validation entry is logged as (fall counts get a `_falls` suffix)."""
     return f"teacher/round{r}_val_{kind}" + ("" if kind in VALIDATION_SCORES else "_falls")
-ALIGN_SETTLE = 5  # steps after a new window before a rollout's frames count as following it
 
 
 @dataclass
@@ -295,8 +295,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     stands still never falls, and the first round's encoder barely tells its latents apart). With
     `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
     are labelled (and in round 0 driven) by it instead, each anchored where it stands whenever it
-    starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the envs draw, and go on along, only those windows
-    (`balanced_windows`). An env that draws a new window rather than going on switches latents
+    starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the
+    envs draw, and go on along, only those windows (`balanced_windows`). An env that draws a new window rather than going on switches latents
     where it stands (`redraw` 'jump'), or starts at the new window's reference state, as after a
     fall ('restart'). With `save`, the fit's state
     after each round (`FitState`: the labels so far, the networks, the optimiser and every random

@@ -1,4 +1,4 @@
-"""Session 39: timing two train-llc settings side by side in one process (gp_rows_ab.py, stride_ab.py).
+"""Session 39: timing two train-llc settings side by side in one process (gp_rows_ab.py, setting_ab.py).
 
 `alternate(sides, rounds)`: `sides` maps a name to (trainer, config); the sides take turns update by
 update (each trainer run under its config), so the machine's load falls on both alike, then each

@@ -1,6 +1,7 @@
 """Session 41: train-llc updates (llc_cpu.toml, the bench library, this machine's precision) under two
 values of one setting, two trainers in one process alternating update by update (alternate.py), so
-the machine's load falls on both alike; then each one's minibatches alone.
+the machine's load falls on both alike; then each one's minibatches alone (session 39's
+stride_ab.py was `setting_ab.py enc_frame_stride=1 enc_frame_stride=3`).
 
     python docs/results/2026-12-25/setting_ab.py KEY=OLD KEY=NEW [ROUNDS]
     e.g. python docs/results/2026-12-25/setting_ab.py disc_frame_stride=1 disc_frame_stride=2 10
