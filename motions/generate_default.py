@@ -264,7 +264,63 @@ def jump(t: float) -> dict:
     return out
 
 
-CLIPS = {"idle": (idle, 4.0), "walk": (walk, WALK_DURATION), "raise_arms": (raise_arms, 3.6), "wave": (wave, 4.0), "squat": (squat, 3.8), "jump": (jump, 2.6)}
+def arms_sides(t: float) -> dict:
+    """Both arms raised out to the sides to shoulder height, held, and lowered (a T)."""
+    up = smooth((t - 0.4) / 0.9) - smooth((t - 2.6) / 0.9)
+    return {
+        "Hips": (0, 0, 0), "pos": (0, HIPS_Y, 0),
+        "LeftArm": (6 + 76 * up, 0, 0), "RightArm": (-6 - 76 * up, 0, 0),
+        "LeftForeArm": (0, -10 * (1 - up), 0), "RightForeArm": (0, -10 * (1 - up), 0),
+    }
+
+
+def reach_forward(t: float) -> dict:
+    """Both arms raised straight forward to shoulder height, held, and lowered; the hips move back
+    a little so the centre of mass stays over the feet."""
+    up = smooth((t - 0.4) / 0.9) - smooth((t - 2.6) / 0.9)
+    flex = 6.0 * up  # the legs lean back from the ankles (degrees)
+    lp = legs_planted(flex, 0.0)
+    out = {"Hips": (0, 0, 0), "pos": (0, lp["height"], -lp["back"]), "Spine": (0, 4 * up, 0)}
+    for side, sign in (("Left", 1), ("Right", -1)):
+        out[f"{side}UpLeg"] = (0, -flex, 0)
+        out[f"{side}Foot"] = (0, lp["ankle"], 0)
+        out[f"{side}Arm"] = (sign * 6 * (1 - up), -88 * up, 0)
+        out[f"{side}ForeArm"] = (0, -10 * (1 - up), 0)
+    return out
+
+
+def bow(t: float) -> dict:
+    """A bow from the hips: the trunk tips forward about 45 degrees, holds, and straightens, the legs
+    straight and leaning back from the ankles so that the centre of mass stays over the feet."""
+    d = smooth((t - 0.4) / 1.1) - smooth((t - 2.5) / 1.1)
+    tilt, flex = 35 * d, 14 * d  # pelvis forward tilt; the legs' lean back from the ankles (degrees)
+    lp = legs_planted(flex, 0.0)
+    out = {"Hips": (0, tilt, 0), "pos": (0, lp["height"], -lp["back"]), "Spine": (0, 12 * d, 0),
+           "Spine1": (0, 8 * d, 0), "Neck": (0, -15 * d, 0)}
+    for side, sign in (("Left", 1), ("Right", -1)):
+        out[f"{side}UpLeg"] = (0, -flex - tilt, 0)  # the pelvis tilt is undone at the hip
+        out[f"{side}Foot"] = (0, lp["ankle"], 0)
+        out[f"{side}Arm"] = (sign * 6, -20 * d, 0)  # the arms hang
+        out[f"{side}ForeArm"] = (0, -10, 0)
+    return out
+
+
+def twist(t: float) -> dict:
+    """The upper body turns to the left, to the right and back to the front about the spine, the
+    elbows bent and the hands in front of the belly, the hips and feet still."""
+    u = math.sin(2 * math.pi * (t - 0.5) / 3.0) * (smooth((t - 0.5) / 0.6) - smooth((t - 3.0) / 0.5))
+    arms = smooth((t - 0.2) / 0.5) - smooth((t - 3.3) / 0.5)
+    out = {"Hips": (0, 0, 0), "pos": (0, HIPS_Y, 0), "Spine": (0, 0, 22 * u), "Spine1": (0, 0, 18 * u),
+           "Neck": (0, 0, 10 * u)}
+    for side, sign in (("Left", 1), ("Right", -1)):
+        out[f"{side}Arm"] = (sign * (6 + 24 * arms), -20 * arms, 0)
+        out[f"{side}ForeArm"] = (0, -10 - 60 * arms, 0)
+    return out
+
+
+CLIPS = {"idle": (idle, 4.0), "walk": (walk, WALK_DURATION), "raise_arms": (raise_arms, 3.6), "wave": (wave, 4.0), "squat": (squat, 3.8), "jump": (jump, 2.6),
+         "arms_sides": (arms_sides, 3.8), "reach_forward": (reach_forward, 3.8), "bow": (bow, 4.0),
+         "twist": (twist, 3.8)}
 
 
 def hierarchy() -> list[str]:

@@ -48,3 +48,40 @@ def test_the_walk_moves_like_a_walk(bundled_library):
     assert 0.6 < middle.mean() < 1.2 and middle.min() > 0.9 * middle.mean(), middle  # a steady pace, no stops
     assert np.abs(np.diff(speed)).max() < 0.1, speed  # no sudden start or stop (3 m/s^2)
     assert clip.contacts.any(axis=1).all() and clip.contacts.all(axis=1).mean() > 0.1  # never airborne; double support
+
+
+def test_each_pose_check_finds_its_own_clip(bundled_library):
+    """The state checks of arms out, arms forward, bowed and hands above the head, on the bundled
+    clips that perform them: each is true in its own clip's held middle and false through the
+    clips that do something else (the squat reaches forward at its bottom: arms forward there)."""
+    from anyskill_cli.eval.pose_checks import arm_poses, hands_above_head
+
+    own = {"arms_sides": "arms_out_to_sides", "reach_forward": "arms_forward", "bow": "bowed", "raise_arms": "above"}
+    shares = {}
+    for path in sorted((bundled_library / "clips").glob("*.npz")):
+        pos = load_clip(path).body_pos.astype(float)
+        checks = {**arm_poses(pos), "above": hands_above_head(pos)}
+        mid = len(pos) // 2
+        shares[path.stem] = {k: float(v.mean()) for k, v in checks.items()}
+        if path.stem in own:
+            assert checks[own[path.stem]][mid - 5:mid + 5].all(), (path.stem, shares[path.stem])
+    for clip, share in shares.items():
+        for check, value in share.items():
+            if own.get(clip) == check:
+                assert value > 0.4, (clip, share)
+            elif check != "arms_forward" or clip not in ("squat", "raise_arms", "twist", "jump"):
+                assert value < 0.3 if check == "above" and clip == "jump" else value == 0.0, (clip, check, share)
+
+
+def test_the_standing_clips_keep_the_centre_of_mass_over_the_feet_throughout(bundled_library):
+    """Every frame of the clips a controller holds in place (bow, reach forward: the hips move back
+    to balance the trunk and the arms), not only the still ones: the centre of mass over the soles."""
+    from anyskill_cli.humanoid import kinematics
+
+    for name in ("arms_sides", "reach_forward", "bow", "twist"):
+        clip = load_clip(bundled_library / "clips" / f"{name}.npz")
+        pos, rot = clip.body_pos.astype(float), quat_to_matrix(clip.body_quat.astype(float))
+        com = kinematics.centre_of_mass(pos, rot)
+        out = [kinematics.distance_outside(com[t, :2], kinematics.support_polygon(pos[t], rot[t], spec.FOOT_IDS))
+               for t in range(len(pos))]
+        assert clip.contacts.all() and max(out) < 0.01, (name, max(out))

@@ -132,9 +132,9 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     assert counters["fit_steps"] == 2 * 6 * 4 and counters["fit_seconds"] > 0  # rounds x steps x envs
     rows = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
     assert {"teacher/round0_falls_per_1k_steps", "teacher/round1_mse", "teacher/round1_val_tracked_falls"} <= set(rows[0])
-    # each held rollout's one full window, encoded at its last step: a share of 6 clips x 4 envs
+    # each held rollout's one full window, encoded at its last step: a share of 10 clips x 4 envs
     share = rows[0]["teacher/round1_val_retrieval"]
-    assert 0.0 <= share <= 1.0 and round(share * 24) == share * 24, share
+    assert 0.0 <= share <= 1.0 and round(share * 40) == share * 40, share
     assert "teacher/round1_val_retrieval_falls" not in rows[0]
     for kind in ("held", "tracked"):  # mean seconds up of 60-step rollouts: all 2 s exactly when none fell
         up, fell = rows[0][f"teacher/round1_val_{kind}_up_s"], rows[0][f"teacher/round1_val_{kind}_falls"]

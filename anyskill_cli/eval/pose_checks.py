@@ -1,7 +1,8 @@
 """Text checks measured from the simulator state, independent of any reward model.
 
 "Raise both arms above the head" is checked by whether both hands are above the head; "squat down
-low" by the pelvis height against standing. Pure functions of recorded qpos (T, N, 35); the
+low" by the pelvis height against standing; arms out to the sides, arms forward and a bow by where
+the hands and the head are in the body's heading frame. Pure functions of recorded qpos (T, N, 35); the
 first second is left out of shares (the character needs time to get there). Also: a recorded
 trajectory as motion clips (`anyskill.motion/1`), so rollouts are evaluated like any motion file.
 """
@@ -17,6 +18,12 @@ from anyskill_cli.humanoid import spec
 HAND_IDS = (spec.BODY_NAMES.index("right_hand"), spec.BODY_NAMES.index("left_hand"))
 STANDING_PELVIS = spec.SPAWN_HEIGHT  # m, the rest pose's root height
 SQUAT_PELVIS = 0.70  # m: a pelvis below this is well below standing (about 20 cm lower)
+HEAD_CENTRE_M = spec.BODIES[spec.HEAD_ID].geoms[0].pos[2]  # m above the head's origin (the neck), upright
+THIGH_IDS = (spec.BODY_NAMES.index("right_thigh"), spec.BODY_NAMES.index("left_thigh"))
+ARM_BAND = (-0.25, 0.15)  # m: a hand this far below/above the head origin is at about shoulder height
+SIDE_REACH = 0.5  # m: a hand this far out to its side of the pelvis (arms out: 0.72)
+FORWARD_REACH = 0.3  # m: a hand this far in front of the pelvis (arms forward: 0.54)
+BOW_DEG = 30.0  # degrees: the pelvis-to-head line tipped forward this far from vertical (the bundled bow: 46)
 
 
 def body_positions(qpos: np.ndarray) -> np.ndarray:
@@ -28,15 +35,45 @@ def body_positions(qpos: np.ndarray) -> np.ndarray:
     return body_state(flat, np.zeros((t * n, 34))).body_pos.reshape(t, n, spec.NUM_BODIES, 3)
 
 
-def hands_above_head(body_pos: np.ndarray, margin: float = 0.0) -> np.ndarray:
-    """(..., 15, 3) -> (...) bool: both hands higher than the head origin plus `margin` (m)."""
+def hands_above_head(body_pos: np.ndarray, margin: float = HEAD_CENTRE_M) -> np.ndarray:
+    """(..., 15, 3) -> (...) bool: both hands higher than the head origin (the neck) plus `margin`
+    (m; by default the head sphere's centre, so arms held out level at shoulder height do not count)."""
     head = body_pos[..., spec.HEAD_ID, 2]
     return (body_pos[..., HAND_IDS[0], 2] > head + margin) & (body_pos[..., HAND_IDS[1], 2] > head + margin)
 
 
+def heading_offsets(body_pos: np.ndarray) -> np.ndarray:
+    """(..., 15, 3) -> (..., 15, 3): every body's position relative to the pelvis in the heading
+    frame (x forward, y to the left, z up), the heading taken from the line between the hips."""
+    left = body_pos[..., THIGH_IDS[1], :2] - body_pos[..., THIGH_IDS[0], :2]
+    left = left / np.maximum(np.linalg.norm(left, axis=-1, keepdims=True), 1e-9)
+    fwd = np.stack([left[..., 1], -left[..., 0]], axis=-1)  # left x up
+    rel = body_pos - body_pos[..., :1, :]
+    return np.stack([(rel[..., :2] * fwd[..., None, :]).sum(-1), (rel[..., :2] * left[..., None, :]).sum(-1),
+                     rel[..., 2]], axis=-1)
+
+
+def arm_poses(body_pos: np.ndarray) -> dict[str, np.ndarray]:
+    """(..., 15, 3) -> (...) bools: both arms out to the sides (both hands at about shoulder height,
+    each at least SIDE_REACH out on its own side), both arms forward (at shoulder height, at least
+    FORWARD_REACH in front, no wider than the shoulders' reach to the side) and bowed (the
+    pelvis-to-head line at least BOW_DEG forward of vertical, the pelvis above SQUAT_PELVIS)."""
+    rel = heading_offsets(body_pos)
+    head_z = rel[..., spec.HEAD_ID, 2]
+    hands = rel[..., list(HAND_IDS), :]  # right, left
+    level = ((hands[..., 2] > head_z[..., None] + ARM_BAND[0]) & (hands[..., 2] < head_z[..., None] + ARM_BAND[1])).all(-1)
+    sides = level & (hands[..., 0, 1] < -SIDE_REACH) & (hands[..., 1, 1] > SIDE_REACH)
+    forward = level & (hands[..., 0] > FORWARD_REACH).all(-1) & (np.abs(hands[..., 1]) < SIDE_REACH).all(-1)
+    head = rel[..., spec.HEAD_ID, :]
+    tip = np.degrees(np.arctan2(head[..., 0], np.maximum(head[..., 2], 1e-9)))
+    bowed = (tip > BOW_DEG) & (head[..., 2] > 0) & (body_pos[..., 0, 2] > SQUAT_PELVIS)
+    return {"arms_out_to_sides": sides, "arms_forward": forward, "bowed": bowed}
+
+
 def pose_checks(qpos: np.ndarray, fallen: np.ndarray, dt: float, skip_s: float = 1.0) -> dict[str, Any]:
-    """Shares over the frames after `skip_s`, over all episodes: both hands above the head, pelvis
-    height (mean) and below SQUAT_PELVIS, plus falls. qpos (T, N, 35), fallen (T, N)."""
+    """Shares over the frames after `skip_s`, over all episodes: both hands above the head, the
+    poses of `arm_poses`, pelvis height (mean) and below SQUAT_PELVIS, plus falls. qpos (T, N, 35),
+    fallen (T, N)."""
     pos = body_positions(qpos)
     k = min(int(round(skip_s / dt)), max(0, len(qpos) - 1))
     pos, down = pos[k:], fallen[k:]
@@ -47,12 +84,25 @@ def pose_checks(qpos: np.ndarray, fallen: np.ndarray, dt: float, skip_s: float =
         "episodes": int(qpos.shape[1]), "frames": int(pos.shape[0]), "skip_s": skip_s,
         "hands_above_head": float(hands.mean()),
         "hands_above_head_per_episode": [round(float(x), 3) for x in per_ep],
+        **{name: float(v.mean()) for name, v in arm_poses(pos).items()},
         "pelvis_height_m": float(pelvis.mean()),
         "pelvis_below_squat": float((pelvis < SQUAT_PELVIS).mean()),
         "standing_pelvis_m": float(STANDING_PELVIS),
         "upright": float(1.0 - down.mean()),
         "fell": int(fallen.any(0).sum()),
     }
+
+
+def describe(checks: dict[str, Any]) -> str:
+    """One line of `pose_checks`' shares: 'hands above head 1.00, arms out 0.00, arms forward 0.00,
+    bowed 0.00, pelvis 0.88 m (standing 0.89), fell 0/4' (the arm poses where recorded)."""
+    parts = [f"hands above head {checks['hands_above_head']:.2f}"]
+    for key, label in (("arms_out_to_sides", "arms out"), ("arms_forward", "arms forward"), ("bowed", "bowed")):
+        if key in checks:
+            parts.append(f"{label} {checks[key]:.2f}")
+    parts.append(f"pelvis {checks['pelvis_height_m']:.2f} m (standing {checks['standing_pelvis_m']:.2f})")
+    parts.append(f"fell {checks['fell']}/{checks['episodes']}")
+    return ", ".join(parts)
 
 
 def trajectory_to_clips(qpos: np.ndarray, fps: float, meta: dict[str, Any]) -> list[Any]:

@@ -375,7 +375,7 @@ def _open_recorder(cfg: EvalConfig, scorer: Any, texts: list[str]) -> Any:
 def _write_tables(out: Path, rows: list[dict], scorers: list[str], absent: dict[str, str]) -> None:
     cols = ["method", "text"] + [f"CLIP_S {s}" for s in scorers] + [f"retrieval {s}" for s in scorers] + \
         ["fell", "foot skating m/s", "ground pen. max m", "self pen. frames", "jerk m/s^3", "torque effort",
-         "hands above head", "pelvis m"]
+         "hands above head", "arms out", "arms forward", "bowed", "pelvis m"]
     table = []
     fmt = lambda v, f="{:.3f}": "-" if v is None else f.format(v)  # noqa: E731
     for r in rows:
@@ -386,7 +386,8 @@ def _write_tables(out: Path, rows: list[dict], scorers: list[str], absent: dict[
                      + [f"{r['scores'][s]['retrieval']:.2f} (chance {r['scores'][s]['retrieval_chance']:.2f})" for s in scorers]
                      + [f"{m['fell_episodes']}/{r['episodes']}", fmt(m["foot_skating_mps"]), fmt(m["ground_penetration_max_m"]),
                         fmt(m["self_penetration_frames"]), fmt(m["mean_jerk_mps3"], "{:.1f}"), fmt(m.get("torque_effort")),
-                        fmt(c["hands_above_head"], "{:.2f}"), fmt(c["pelvis_height_m"], "{:.2f}")])
+                        fmt(c["hands_above_head"], "{:.2f}"), fmt(c.get("arms_out_to_sides"), "{:.2f}"),
+                        fmt(c.get("arms_forward"), "{:.2f}"), fmt(c.get("bowed"), "{:.2f}"), fmt(c["pelvis_height_m"], "{:.2f}")])
     if any(r.get("fidelity") for r in rows):  # low-level controller rows: fidelity to their clip
         cols += ["pose error m", "joint speed x"]
         for t, r in zip(table, rows):

@@ -6,7 +6,8 @@ controller) for `steps` high-level steps. Written to OUT/<which>/: each episode 
 (`anyskill.motion/1`, readable by `motions render` and eval), one H.264 video per episode with the
 instruction as a caption, a contact sheet, and play_info.json with
 - state checks measured from the simulator (not from any reward model): the share of frames after
-  the first second with both hands above the head, the pelvis height, and falls (`eval.pose_checks`);
+  the first second with both hands above the head, the arms out to the sides or forward, bowed, the
+  pelvis height, and falls (`eval.pose_checks`);
 - the scorer's mean similarity of the rendered frames to the run's text and to contrasting texts,
   and whether the run's own text scores highest.
 """
@@ -47,11 +48,12 @@ class PlayHLCResult:
     info: dict[str, Any]
 
     def summary(self) -> str:
+        from anyskill_cli.eval.pose_checks import describe
+
         lines = [f"play-hlc: {self.info['text']!r}"]
         for which, r in self.info["policies"].items():
             c = r["checks"]
-            line = (f"  {which:6s} hands above head {c['hands_above_head']:.2f}, pelvis {c['pelvis_height_m']:.2f} m "
-                    f"(standing {c['standing_pelvis_m']:.2f}), fell {c['fell']}/{c['episodes']}")
+            line = f"  {which:6s} {describe(c)}"
             if r.get("scores"):
                 s = r["scores"]
                 line += f"; similarity own {s['own']:.3f} vs others max {s['others_max']:.3f}"

@@ -284,6 +284,7 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
     if recorder is not None:
         extra["states"] = f"{recorder.records} records in {cfg.record_states} (finetune-projection {cfg.record_states})"
     if cfg.play and not outcome.interrupted and trainer.counters["update"] > 0:
+        from anyskill_cli.eval.pose_checks import describe
         from anyskill_cli.stages.play_hlc import PlayHLCConfig, run as play
 
         res = play(PlayHLCConfig(run=str(run_dir), out=str(run_dir / "play"), episodes=min(4, cfg.num_envs),
@@ -291,9 +292,7 @@ def run(cfg: TrainHLCConfig, argv: list[str] | None = None) -> TrainResult:
                    scorer=scorer, llc=llc)
         extra["play"] = str(res.out)
         c = res.info["policies"]["latest"]["checks"]
-        extra["state check"] = (f"hands above head {c['hands_above_head']:.2f} of frames, pelvis {c['pelvis_height_m']:.2f} m "
-                                f"(standing {c['standing_pelvis_m']:.2f}), fell {c['fell']}/{c['episodes']} (the final "
-                                "policy, from the simulator state)")
+        extra["state check"] = f"{describe(c)} (shares of frames; the final policy, from the simulator state)"
     return TrainResult("train-hlc", run_dir, outcome.checkpoint, run_dir / "metrics.jsonl",
                        run_dir / "learning_curves.png", trainer.counters["update"], trainer.counters["steps"],
                        outcome.seconds, outcome.interrupted, exact, outcome.last, outcome.time_limited,
