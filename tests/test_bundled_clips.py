@@ -54,13 +54,13 @@ def test_each_pose_check_finds_its_own_clip(bundled_library):
     """The state checks of arms out, arms forward, bowed and hands above the head, on the bundled
     clips that perform them: each is true in its own clip's held middle and false through the
     clips that do something else (the squat reaches forward at its bottom: arms forward there)."""
-    from anyskill_cli.eval.pose_checks import arm_poses, hands_above_head
+    from anyskill_cli.eval.pose_checks import body_poses, hands_above_head
 
     own = {"arms_sides": "arms_out_to_sides", "reach_forward": "arms_forward", "bow": "bowed", "raise_arms": "above"}
     shares = {}
     for path in sorted((bundled_library / "clips").glob("*.npz")):
         pos = load_clip(path).body_pos.astype(float)
-        checks = {**arm_poses(pos), "above": hands_above_head(pos)}
+        checks = {**body_poses(pos), "above": hands_above_head(pos)}
         mid = len(pos) // 2
         shares[path.stem] = {k: float(v.mean()) for k, v in checks.items()}
         if path.stem in own:

@@ -10,15 +10,17 @@ import torch
 from anyskill_cli.humanoid import spec
 from anyskill_cli.llc import balance, teacher
 from anyskill_cli.llc.fit import fit_actor
+from conftest import BUNDLED
 
 
 TOY = dict(num_envs=4, horizon=8, enc_hidden=[32], style_hidden=[16], style_dim=8, actor_hidden=[64], critic_hidden=[16],
            disc_hidden=[16], latent_dim=16, actor_init="teacher", log_std=-4.4)
 
 
-def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
-    """Two rounds on the bundled clips at toy size: the fit's error falls below what the actor
-    started with, and the actor's actions then follow its latent."""
+def test_dagger_fit_hands_the_teacher_to_the_actor(tmp_path):
+    """Two rounds on the first six bundled clips at toy size: the fit's error falls below what the
+    actor started with, and the actor's actions then follow its latent. (On all ten, 8 envs seldom
+    draw the two clips compared: a toy fit of 640 samples then barely tells them apart.)"""
     from anyskill_cli.config import load_config
     from anyskill_cli.envs.config import EnvConfig
     from anyskill_cli.envs.mujoco_env import make_mujoco_env
@@ -27,7 +29,11 @@ def test_dagger_fit_hands_the_teacher_to_the_actor(bundled_library):
     from anyskill_cli.llc.trainer import Trainer
     from anyskill_cli.motion.library import MotionLibrary
 
-    lib = MotionLibrary.load(bundled_library)
+    from anyskill_cli.stages.retarget import RetargetConfig, run
+
+    six = [str(BUNDLED / f"{c}.bvh") for c in ("idle", "jump", "raise_arms", "squat", "walk", "wave")]
+    run(RetargetConfig(inputs=six, out=str(tmp_path / "six"), jobs=1), progress=False)
+    lib = MotionLibrary.load(tmp_path / "six")
     cfg = load_config(TrainLLCConfig, None, TOY)
     env_cfg = dict(num_threads=1, init_fall_prob=0.0)
     train_env = make_mujoco_env(EnvConfig(num_envs=4, **env_cfg), lib)

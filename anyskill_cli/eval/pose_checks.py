@@ -53,7 +53,7 @@ def heading_offsets(body_pos: np.ndarray) -> np.ndarray:
                      rel[..., 2]], axis=-1)
 
 
-def arm_poses(body_pos: np.ndarray) -> dict[str, np.ndarray]:
+def body_poses(body_pos: np.ndarray) -> dict[str, np.ndarray]:
     """(..., 15, 3) -> (...) bools: both arms out to the sides (both hands at about shoulder height,
     each at least SIDE_REACH out on its own side), both arms forward (at shoulder height, at least
     FORWARD_REACH in front, no wider than the shoulders' reach to the side) and bowed (the
@@ -72,7 +72,7 @@ def arm_poses(body_pos: np.ndarray) -> dict[str, np.ndarray]:
 
 def pose_checks(qpos: np.ndarray, fallen: np.ndarray, dt: float, skip_s: float = 1.0) -> dict[str, Any]:
     """Shares over the frames after `skip_s`, over all episodes: both hands above the head, the
-    poses of `arm_poses`, pelvis height (mean) and below SQUAT_PELVIS, plus falls. qpos (T, N, 35),
+    poses of `body_poses`, pelvis height (mean) and below SQUAT_PELVIS, plus falls. qpos (T, N, 35),
     fallen (T, N)."""
     pos = body_positions(qpos)
     k = min(int(round(skip_s / dt)), max(0, len(qpos) - 1))
@@ -84,7 +84,7 @@ def pose_checks(qpos: np.ndarray, fallen: np.ndarray, dt: float, skip_s: float =
         "episodes": int(qpos.shape[1]), "frames": int(pos.shape[0]), "skip_s": skip_s,
         "hands_above_head": float(hands.mean()),
         "hands_above_head_per_episode": [round(float(x), 3) for x in per_ep],
-        **{name: float(v.mean()) for name, v in arm_poses(pos).items()},
+        **{name: float(v.mean()) for name, v in body_poses(pos).items()},
         "pelvis_height_m": float(pelvis.mean()),
         "pelvis_below_squat": float((pelvis < SQUAT_PELVIS).mean()),
         "standing_pelvis_m": float(STANDING_PELVIS),
