@@ -62,6 +62,18 @@ def test_policy_crosscheck_in_both_engines(tiny_run, tmp_path, capsys):
         assert math.isfinite(clip["divergence"]["body_pos_m"]["mean"])
 
 
+def test_the_shipped_controller_crosschecks_on_its_own_library(tmp_path, capsys):
+    """`--checkpoint default`: the library it was trained on lies beside its checkpoint in the
+    package (its config names it relatively), found from any working directory."""
+    from anyskill_cli.cli import main
+
+    out = tmp_path / "cc"
+    assert main(["crosscheck", "--checkpoint", "default", "--clips", "1", "--seconds", "0.5", "--out", str(out)]) == 0
+    data = json.loads((out / "crosscheck.json").read_text())
+    assert Path(data["motions"]).is_dir() and data["clips"][0]["name"] == "idle"
+    assert data["clips"][0]["engines"]["mujoco"]["fall_time_s"] is None
+
+
 def test_bad_checkpoints_are_refused_clearly(tiny_run, tmp_path, capsys):
     from anyskill_cli.cli import main
 

@@ -194,7 +194,7 @@ def _policy_setup(cfg: CrosscheckConfig) -> tuple[_Setup, np.ndarray]:
 
     policy, ckpt = load_checkpoint_policy(cfg.checkpoint)
     saved = policy.meta["config"]
-    motions = cfg.motions or saved.get("motions", "")
+    motions = cfg.motions or policy.motions  # an export's (`default`'s) library lies beside its checkpoint
     if not motions:
         raise AnyskillError(f"--motions DIR is required: the run of {ckpt} does not name its motion library")
     lib = MotionLibrary.load(motions)
