@@ -53,7 +53,9 @@ def test_the_walk_moves_like_a_walk(bundled_library):
 def test_each_pose_check_finds_its_own_clip(bundled_library):
     """The state checks of arms out, arms forward, bowed and hands above the head, on the bundled
     clips that perform them: each is true in its own clip's held middle and false through the
-    clips that do something else (the squat reaches forward at its bottom: arms forward there)."""
+    clips that do something else, but for arms forward where the arms pass through or hold a
+    forward reach (raising the arms, the squat's bottom, the twist, the jump's swing) and the
+    jump's arms swinging above the head."""
     from anyskill_cli.eval.pose_checks import body_poses, hands_above_head
 
     own = {"arms_sides": "arms_out_to_sides", "reach_forward": "arms_forward", "bow": "bowed", "raise_arms": "above"}
@@ -69,8 +71,12 @@ def test_each_pose_check_finds_its_own_clip(bundled_library):
         for check, value in share.items():
             if own.get(clip) == check:
                 assert value > 0.4, (clip, share)
-            elif check != "arms_forward" or clip not in ("squat", "raise_arms", "twist", "jump"):
-                assert value < 0.3 if check == "above" and clip == "jump" else value == 0.0, (clip, check, share)
+            elif check == "arms_forward" and clip in ("raise_arms", "squat", "twist", "jump"):
+                assert value < 0.3, (clip, share)
+            elif check == "above" and clip == "jump":
+                assert value < 0.3, (clip, share)
+            else:
+                assert value == 0.0, (clip, check, share)
 
 
 def test_the_standing_clips_keep_the_centre_of_mass_over_the_feet_throughout(bundled_library):
