@@ -55,10 +55,12 @@ def test_each_pose_check_finds_its_own_clip(bundled_library):
     clips that perform them: each is true in its own clip's held middle and false through the
     clips that do something else, but for arms forward where the arms pass through or hold a
     forward reach (raising the arms, the squat's bottom, the twist, the jump's swing) and the
-    jump's arms swinging above the head."""
+    jump's arms swinging above the head. The right hand alone is up in the wave (raised beside the
+    head, above its centre); no bundled clip raises the left alone."""
     from anyskill_cli.eval.pose_checks import body_poses, hands_above_head
 
-    own = {"arms_sides": "arms_out_to_sides", "reach_forward": "arms_forward", "bow": "bowed", "raise_arms": "above"}
+    own = {"arms_sides": "arms_out_to_sides", "reach_forward": "arms_forward", "bow": "bowed", "raise_arms": "above",
+           "wave": "right_hand_up"}
     shares = {}
     for path in sorted((bundled_library / "clips").glob("*.npz")):
         pos = load_clip(path).body_pos.astype(float)

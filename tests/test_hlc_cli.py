@@ -28,7 +28,8 @@ def test_two_updates_write_a_complete_run_and_play_it(llc_run, tmp_path, capsys)
     printed = capsys.readouterr()
     assert "RANDOM weights" in printed.err and "RANDOM weights" in printed.out  # said wherever it was used
     state = next(line for line in printed.out.splitlines() if "state check:" in line)
-    assert all(f"{what} " in state for what in ("hands above head", "arms out", "arms forward", "bowed", "pelvis", "fell"))
+    assert all(f"{what} " in state for what in ("hands above head", "arms out", "arms forward", "bowed", "right hand up", "pelvis",
+                                                 "fell"))
     rows = [json.loads(x) for x in (out / "metrics.jsonl").read_text().splitlines()]
     assert [r["update"] for r in rows] == [1, 2]
     for key in ("reward/clip", "reward/latent", "reward/total", "similarity/mean", "et/head_rate", "et/decrease_rate",
@@ -43,7 +44,7 @@ def test_two_updates_write_a_complete_run_and_play_it(llc_run, tmp_path, capsys)
     for which in ("latest", "best"):
         p = info["policies"][which]
         assert 0.0 <= p["checks"]["hands_above_head"] <= 1.0 and p["checks"]["episodes"] == 4
-        assert all(0.0 <= p["checks"][k] <= 1.0 for k in ("arms_out_to_sides", "arms_forward", "bowed"))
+        assert all(0.0 <= p["checks"][k] <= 1.0 for k in ("arms_out_to_sides", "arms_forward", "bowed", "right_hand_up"))
         assert p["scores"]["is_random"] and set(p["scores"]["others"]) >= {"squat down low"}
         assert all(Path(f).is_file() for f in p["motion_files"]) and Path(p["videos"][0]).stat().st_size > 1000
     # The rollouts are motion files that the motion tools read.

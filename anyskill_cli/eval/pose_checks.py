@@ -56,8 +56,9 @@ def heading_offsets(body_pos: np.ndarray) -> np.ndarray:
 def body_poses(body_pos: np.ndarray) -> dict[str, np.ndarray]:
     """(..., 15, 3) -> (...) bools: both arms out to the sides (both hands at about shoulder height,
     each at least SIDE_REACH out on its own side), both arms forward (at shoulder height, at least
-    FORWARD_REACH in front, no wider than the shoulders' reach to the side) and bowed (the
-    pelvis-to-head line at least BOW_DEG forward of vertical, the pelvis above SQUAT_PELVIS)."""
+    FORWARD_REACH in front, no wider than the shoulders' reach to the side), bowed (the
+    pelvis-to-head line at least BOW_DEG forward of vertical, the pelvis above SQUAT_PELVIS), and
+    the right or the left hand alone above the head (as `hands_above_head` counts it)."""
     rel = heading_offsets(body_pos)
     head_z = rel[..., spec.HEAD_ID, 2]
     hands = rel[..., list(HAND_IDS), :]  # right, left
@@ -67,7 +68,9 @@ def body_poses(body_pos: np.ndarray) -> dict[str, np.ndarray]:
     head = rel[..., spec.HEAD_ID, :]
     tip = np.degrees(np.arctan2(head[..., 0], np.maximum(head[..., 2], 1e-9)))
     bowed = (tip > BOW_DEG) & (head[..., 2] > 0) & (body_pos[..., 0, 2] > SQUAT_PELVIS)
-    return {"arms_out_to_sides": sides, "arms_forward": forward, "bowed": bowed}
+    above = hands[..., 2] > head_z[..., None] + HEAD_CENTRE_M  # (..., 2): right, left
+    return {"arms_out_to_sides": sides, "arms_forward": forward, "bowed": bowed,
+            "right_hand_up": above[..., 0] & ~above[..., 1], "left_hand_up": above[..., 1] & ~above[..., 0]}
 
 
 def pose_checks(qpos: np.ndarray, fallen: np.ndarray, dt: float, skip_s: float = 1.0) -> dict[str, Any]:
@@ -95,9 +98,11 @@ def pose_checks(qpos: np.ndarray, fallen: np.ndarray, dt: float, skip_s: float =
 
 def describe(checks: dict[str, Any]) -> str:
     """One line of `pose_checks`' shares: 'hands above head 1.00, arms out 0.00, arms forward 0.00,
-    bowed 0.00, pelvis 0.88 m (standing 0.89), fell 0/4' (the arm poses where recorded)."""
+    bowed 0.00, right hand up 0.00, left hand up 0.00, pelvis 0.88 m (standing 0.89), fell 0/4'
+    (the body poses where recorded)."""
     parts = [f"hands above head {checks['hands_above_head']:.2f}"]
-    for key, label in (("arms_out_to_sides", "arms out"), ("arms_forward", "arms forward"), ("bowed", "bowed")):
+    for key, label in (("arms_out_to_sides", "arms out"), ("arms_forward", "arms forward"), ("bowed", "bowed"),
+                       ("right_hand_up", "right hand up"), ("left_hand_up", "left hand up")):
         if key in checks:
             parts.append(f"{label} {checks[key]:.2f}")
     parts.append(f"pelvis {checks['pelvis_height_m']:.2f} m (standing {checks['standing_pelvis_m']:.2f})")
