@@ -239,7 +239,8 @@ def test_the_model_card_names_the_rules_that_chose_the_kept_round():
     from anyskill_cli.stages.play_llc import model_card
 
     lib = SimpleNamespace(names=["idle"], entries=[{"primary": "idle"}], durations=[4.0], weights=[1.0])
-    result = SimpleNamespace(info={"config": {"track_every": 5}}, summary=lambda: "play-llc: ...")
+    asked = []  # the card leaves out where this machine wrote the play's files
+    result = SimpleNamespace(info={"config": {"track_every": 5}}, summary=lambda outputs=True: asked.append(outputs) or "play-llc: ...")
 
     def card(**cfg):
         policy = SimpleNamespace(meta={"counters": {"update": 0, "fit_kept_round": 3, "fit_steps": 96000,
@@ -255,3 +256,4 @@ def test_the_model_card_names_the_rules_that_chose_the_kept_round():
     assert "teacher_keep_retrieval = 0.9" in both and "0.20 h" in both
     plain = " ".join(card().split())
     assert "(`teacher_keep_best`)." in plain and "among the rounds" not in plain
+    assert asked == [False, False]

@@ -67,7 +67,8 @@ class PlayLLCResult:
     videos: list[Path]
     sheet: Path | None = None
 
-    def summary(self) -> str:
+    def summary(self, outputs: bool = True) -> str:
+        """The measurements, then (with `outputs`) where the videos, sheet and report were written."""
         r = self.info["retrieval"]
         lines = [f"play-llc: latent retrieval accuracy {r['accuracy']:.3f} (chance {r['chance']:.3f}) over "
                  f"{r['windows']} rollout windows, {self.info['clips']} clips"]
@@ -85,6 +86,8 @@ class PlayLLCResult:
                          f"  root speed {ratio(c['root_speed_ratio'])} (clip {c['root_speed_clip']:.2f} m/s)"
                          f"  pelvis range {ratio(c['pelvis_range_ratio'])} (clip {c['pelvis_range_clip']:.2f} m)")
         lines.append("  (x: the rollouts' as a multiple of the clip's; '-': the clip does not move, travel or go down)")
+        if not outputs:
+            return "\n".join(lines)
         lines.append(f"  videos: {len(self.videos)} in {self.out}" if self.videos else "  videos: none")
         if self.sheet:
             lines.append(f"  sheet:  {self.sheet} (reference and policy frames per clip)")
@@ -348,7 +351,7 @@ train-hlc's latent bank reads), this card. It is not resumable (no critic, discr
 ## Measured by play-llc (deterministic actions, standing starts, {LATENT_WORDS[latent].format(every=result.info["config"]["track_every"])})
 
 ```
-{result.summary()}
+{result.summary(outputs=False)}
 ```
 
 Licence: the clips and this model are the project's own, under the project's licence.
