@@ -240,7 +240,8 @@ def test_the_model_card_names_the_rules_that_chose_the_kept_round():
 
     lib = SimpleNamespace(names=["idle"], entries=[{"primary": "idle"}], durations=[4.0], weights=[1.0])
     asked = []  # the card leaves out where this machine wrote the play's files
-    result = SimpleNamespace(info={"config": {"track_every": 5}}, summary=lambda outputs=True: asked.append(outputs) or "play-llc: ...")
+    result = SimpleNamespace(info={"config": {"track_every": 5}},
+                             summary=lambda outputs=True: asked.append(outputs) or "play-llc: ...")
 
     def card(**cfg):
         policy = SimpleNamespace(meta={"counters": {"update": 0, "fit_kept_round": 3, "fit_steps": 96000,
