@@ -35,11 +35,16 @@ def body_positions(qpos: np.ndarray) -> np.ndarray:
     return body_state(flat, np.zeros((t * n, 34))).body_pos.reshape(t, n, spec.NUM_BODIES, 3)
 
 
+def each_hand_above_head(body_pos: np.ndarray, margin: float = HEAD_CENTRE_M) -> np.ndarray:
+    """(..., 15, 3) -> (..., 2) bool, right hand then left: higher than the head origin (the neck)
+    plus `margin` (m; by default the head sphere's centre, so arms held out level at shoulder
+    height do not count)."""
+    return body_pos[..., list(HAND_IDS), 2] > body_pos[..., spec.HEAD_ID, None, 2] + margin
+
+
 def hands_above_head(body_pos: np.ndarray, margin: float = HEAD_CENTRE_M) -> np.ndarray:
-    """(..., 15, 3) -> (...) bool: both hands higher than the head origin (the neck) plus `margin`
-    (m; by default the head sphere's centre, so arms held out level at shoulder height do not count)."""
-    head = body_pos[..., spec.HEAD_ID, 2]
-    return (body_pos[..., HAND_IDS[0], 2] > head + margin) & (body_pos[..., HAND_IDS[1], 2] > head + margin)
+    """(..., 15, 3) -> (...) bool: both hands above the head (`each_hand_above_head`)."""
+    return each_hand_above_head(body_pos, margin).all(-1)
 
 
 def heading_offsets(body_pos: np.ndarray) -> np.ndarray:
@@ -68,7 +73,7 @@ def body_poses(body_pos: np.ndarray) -> dict[str, np.ndarray]:
     head = rel[..., spec.HEAD_ID, :]
     tip = np.degrees(np.arctan2(head[..., 0], np.maximum(head[..., 2], 1e-9)))
     bowed = (tip > BOW_DEG) & (head[..., 2] > 0) & (body_pos[..., 0, 2] > SQUAT_PELVIS)
-    above = hands[..., 2] > head_z[..., None] + HEAD_CENTRE_M  # (..., 2): right, left
+    above = each_hand_above_head(body_pos)
     return {"arms_out_to_sides": sides, "arms_forward": forward, "bowed": bowed,
             "right_hand_up": above[..., 0] & ~above[..., 1], "left_hand_up": above[..., 1] & ~above[..., 0]}
 

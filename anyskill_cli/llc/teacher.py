@@ -296,9 +296,9 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     `sampler` (llc/mpc.py's SamplingTeacher) the envs on the clips marked in `sampled_clips` (K,)
     are labelled (and in round 0 driven) by it instead, each anchored where it stands whenever it
     starts a window. `tick` is called once per rollout step (a progress bar). With `windows` the
-    envs draw, and go on along, only those windows (`balanced_windows`). An env that draws a new window rather than going on switches latents
-    where it stands (`redraw` 'jump'), or starts at the new window's reference state, as after a
-    fall ('restart'). With `save`, the fit's state
+    envs draw, and go on along, only those windows (`balanced_windows`). An env that draws a new
+    window rather than going on switches latents where it stands (`redraw` 'jump'), or starts at the
+    new window's reference state, as after a fall ('restart'). With `save`, the fit's state
     after each round (`FitState`: the labels so far, the networks, the optimiser and every random
     generator) is handed to it; `resume`, such a state, goes on from the round after it as the
     unbroken fit does (each round starts every env afresh), and a state of every round goes
