@@ -184,7 +184,8 @@ def test_balanced_windows_keep_the_standing_clips_and_leave_out_the_walk(bundled
 def test_the_teacher_follows_the_standing_clips_for_3_s_and_falls_on_the_walk_and_the_jump(bundled_library):
     """clip_falls (train-llc's line on what the fit can teach): of 4 starts per bundled clip, 3 s
     each, at most one of each standing clip's falls (measured: raise_arms from frame 94, near its
-    end, whose last frame is then held), half or more of the jump's and 3 or more of the walk's (measured: 3)."""
+    end, whose last frame is then held), half or more of the jump's and of the walk's (measured: 2;
+    before each start was made a new episode, an episode's timeout could stand a body up mid-check)."""
     from anyskill_cli.envs.config import EnvConfig
     from anyskill_cli.envs.mujoco_env import make_mujoco_env
     from anyskill_cli.motion.library import MotionLibrary
@@ -197,7 +198,30 @@ def test_the_teacher_follows_the_standing_clips_for_3_s_and_falls_on_the_walk_an
     finally:
         env.close()
     assert all(falls[n] <= 1 for n in ("idle", "raise_arms", "squat", "wave")) and falls["idle"] == 0, falls
-    assert falls["jump"] >= 2 and falls["walk"] >= 3, falls
+    assert falls["jump"] >= 2 and falls["walk"] >= 2, falls
+
+
+def test_teacher_falls_do_not_depend_on_what_the_env_ran_before(bundled_library):
+    """Each start is a new episode: after the env has run past its episode length (300 steps) the
+    same starts fall the same way (its timeout once reset bodies to standing in mid-check, so the
+    walk's count depended on how many clips came before it in the library)."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    walk, idle = lib.names.index("walk"), lib.names.index("idle")
+    pairs = np.array([[walk, round((j + 0.5) / 4 * (int(lib.num_frames[walk]) - 1))] for j in range(4)])
+    env = make_mujoco_env(EnvConfig(num_envs=4, num_threads=1, terminate=False, init_ref_prob=0.0, init_fall_prob=0.0,
+                                    recovery_episode_prob=0.0), lib)
+    gains = balance.BalanceGains(kh=5.0)
+    try:
+        first = balance.teacher_falls(env, lib, 1 / 30, gains, pairs, 90)
+        balance.teacher_falls(env, lib, 1 / 30, gains, np.array([[idle, 0]] * 4), 160)  # the next check crosses step 300
+        again = balance.teacher_falls(env, lib, 1 / 30, gains, pairs, 90)
+    finally:
+        env.close()
+    assert first.any() and (first == again).all(), (first, again)
 
 
 def test_teacher_falls_from_standing_starts_at_the_standing_pose_not_the_window(bundled_library):

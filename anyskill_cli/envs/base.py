@@ -340,10 +340,14 @@ class HumanoidVecEnv:
         """World kinematic state of all N characters after the last step or reset."""
         return self.backend.body_state()
 
-    def set_states(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
-        """Place characters kinematically (no physics step) and refresh their observations."""
+    def set_states(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray, restart: bool = False) -> None:
+        """Place characters kinematically (no physics step) and refresh their observations. With
+        `restart` they also start a new episode there (step count 0), so that the episode's
+        timeout does not reset them in the middle of what the caller runs next."""
         ids = np.asarray(ids, dtype=np.int64)
         self.backend.set_state(ids, qpos, qvel)
+        if restart:
+            self.progress[ids] = 0
         obs, amp = O.frames_from_body_state(self.backend.body_state(ids))
         self._obs, self._amp, self._hist = self._obs.copy(), self._amp.copy(), self._hist.copy()
         self._obs[ids], self._amp[ids] = obs, amp

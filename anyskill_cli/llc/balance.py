@@ -89,7 +89,7 @@ def teacher_falls(env: Any, lib: Any, dt: float, gains: BalanceGains, pairs: np.
         if from_standing:
             env.reset_idx(ids)
         else:
-            env.set_states(ids, *qpos_qvel_from_state(lib.state(clip, frame * dt)))
+            env.set_states(ids, *qpos_qvel_from_state(lib.state(clip, frame * dt)), restart=True)
         fell = np.zeros(n, dtype=bool)
         for _ in range(steps):
             ref = lib.state(clip, np.minimum((frame + 1) * dt, lib.durations[clip]))
