@@ -22,11 +22,13 @@ from anyskill_cli.errors import AnyskillError
 T = TypeVar("T")
 
 
-def field(default: Any, help: str, **kw: Any) -> Any:
-    """A dataclass field with a help string (used for --help and docs)."""
+def field(default: Any, help: str, metavar: str | None = None, **kw: Any) -> Any:
+    """A dataclass field with a help string (used for --help and docs); `metavar` names its value in
+    --help (default: the field's name in capitals)."""
+    meta = {"help": help, **({"metavar": metavar} if metavar else {})}
     if isinstance(default, (list, dict)):
-        return dataclasses.field(default_factory=lambda d=default: json.loads(json.dumps(d)), metadata={"help": help}, **kw)
-    return dataclasses.field(default=default, metadata={"help": help}, **kw)
+        return dataclasses.field(default_factory=lambda d=default: json.loads(json.dumps(d)), metadata=meta, **kw)
+    return dataclasses.field(default=default, metadata=meta, **kw)
 
 
 def nested(cls: type, help: str, exclude: tuple[str, ...] = ()) -> Any:
@@ -306,7 +308,7 @@ def add_dataclass_flags(parser: argparse.ArgumentParser, cls: type, skip: tuple[
         if tp is bool:
             parser.add_argument(flag, dest=f.name, default=None, action=argparse.BooleanOptionalAction, help=help_)
         elif tp in (int, float, str):
-            parser.add_argument(flag, dest=f.name, default=None, metavar=f.name.upper(), help=help_)
+            parser.add_argument(flag, dest=f.name, default=None, metavar=f.metadata.get("metavar", f.name.upper()), help=help_)
         elif origin in (list, tuple):
             parser.add_argument(flag, dest=f.name, default=None, metavar="A,B,...", help=help_ + "; comma-separated or a JSON list")
         elif origin is dict:

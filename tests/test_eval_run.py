@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 
 from anyskill_cli.cli import main
 
@@ -110,6 +111,12 @@ inputs = ["clips/{{index}}.npz"]
     table = (out / "summary.md").read_text()
     assert "**reference** (mean of 2)" in table and "pose error m" in table
     assert (out / "summary.png").stat().st_size > 5000 and info["plot"].endswith("summary.png")
+
+
+def test_the_video_folder_flag_says_it_takes_a_folder(capsys):
+    with pytest.raises(SystemExit):
+        main(["eval", "run", "--help"])
+    assert "[--export-videos DIR]" in capsys.readouterr().out
 
 
 def test_text_file_gives_the_instructions(bundled_library, tmp_path):

@@ -51,7 +51,7 @@ class EvalConfig:
     llc_steps: int = field(300, "control steps of a low-level controller's rollouts (10 s at 30 Hz)")
     plot: bool = field(False, "also draw OUT/summary.png: bar charts of the summary table")
     frame_stride: int = field(5, "score every this many frames")
-    export_videos: str = field("", "folder for captioned H.264 videos (one evaluation's only)")
+    export_videos: str = field("", "folder for captioned H.264 videos (one evaluation's only)", metavar="DIR")
     max_videos: int = field(8, "at most this many videos in all")
     overwrite: bool = field(False, "replace an existing evaluation in --out / --export-videos")
     seed: int = field(1, "env seed of the rollouts")
