@@ -318,9 +318,46 @@ def twist(t: float) -> dict:
     return out
 
 
+def _arms_held(t: float) -> float:
+    """0 -> 1 -> 0: the arms move to their pose from 0.4 s, hold it from about 1.3 s to 2.8 s and
+    come back down by about 3.7 s."""
+    return smooth((t - 0.4) / 0.9) - smooth((t - 2.8) / 0.9)
+
+
+def hands_on_hips(t: float) -> dict:
+    """Both hands move to the hips, the elbows bent and out to the sides, held, and back down."""
+    up = _arms_held(t)
+    out = {"Hips": (0, 0, 0), "pos": (0, HIPS_Y, 0)}
+    for side, sign in (("Left", 1), ("Right", -1)):
+        out[f"{side}Arm"] = (sign * (6 + 45 * up), 0, -sign * 90 * up)  # out to the side, turned in
+        out[f"{side}ForeArm"] = (0, -10 - 90 * up, 0)
+    return out
+
+
+def hands_on_head(t: float) -> dict:
+    """Both hands move up onto the top of the head, the elbows out wide, held, and back down."""
+    up = _arms_held(t)
+    out = {"Hips": (0, 0, 0), "pos": (0, HIPS_Y, 0)}
+    for side, sign in (("Left", 1), ("Right", -1)):
+        out[f"{side}Arm"] = (sign * (6 + 140 * up), -20 * up, sign * 60 * up)  # up and out, turned out
+        out[f"{side}ForeArm"] = (0, -10 - 130 * up, 0)
+    return out
+
+
+def right_arm_up(t: float) -> dict:
+    """The right arm alone raised straight up above the head, held, and lowered; the left hangs."""
+    up = smooth((t - 0.4) / 1.0) - smooth((t - 2.6) / 1.0)
+    return {
+        "Hips": (0, 0, 0), "pos": (0, HIPS_Y, 0), "Spine": (0, -2 * up, 0),
+        "RightArm": (-6 - 4 * up, -165 * up, 0), "RightForeArm": (0, -10 * (1 - up), 0),
+        "LeftArm": (6, 0, 0), "LeftForeArm": (0, -10, 0), "Neck": (0, -6 * up, 0),
+    }
+
+
 CLIPS = {"idle": (idle, 4.0), "walk": (walk, WALK_DURATION), "raise_arms": (raise_arms, 3.6), "wave": (wave, 4.0), "squat": (squat, 3.8), "jump": (jump, 2.6),
          "arms_sides": (arms_sides, 3.8), "reach_forward": (reach_forward, 3.8), "bow": (bow, 4.0),
-         "twist": (twist, 3.8)}
+         "twist": (twist, 3.8), "hands_on_hips": (hands_on_hips, 3.8), "hands_on_head": (hands_on_head, 3.8),
+         "right_arm_up": (right_arm_up, 3.6)}
 
 
 def hierarchy() -> list[str]:

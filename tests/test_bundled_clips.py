@@ -51,16 +51,17 @@ def test_the_walk_moves_like_a_walk(bundled_library):
 
 
 def test_each_pose_check_finds_its_own_clip(bundled_library):
-    """The state checks of arms out, arms forward, bowed and hands above the head, on the bundled
-    clips that perform them: each is true in its own clip's held middle and false through the
+    """The state checks of arms out, arms forward, bowed, hands above the head, on the hips and on
+    the head, on the bundled clips that perform them: each is true in its own clip's held middle and false through the
     clips that do something else, but for arms forward where the arms pass through or hold a
     forward reach (raising the arms, the squat's bottom, the twist, the jump's swing) and the
-    jump's arms swinging above the head. The right hand alone is up in the wave (raised beside the
-    head, above its centre); no bundled clip raises the left alone."""
+    jump's arms swinging above the head, and the hands out and over the head on their way to it and from it. The right hand alone is up in right_arm_up and in the wave
+    (raised beside the head, above its centre); no bundled clip raises the left alone."""
     from anyskill_cli.eval.pose_checks import body_poses, hands_above_head
 
     own = {"arms_sides": "arms_out_to_sides", "reach_forward": "arms_forward", "bow": "bowed", "raise_arms": "above",
-           "wave": "right_hand_up"}
+           "wave": "right_hand_up", "right_arm_up": "right_hand_up", "hands_on_hips": "hands_on_hips",
+           "hands_on_head": "hands_on_head"}
     shares = {}
     for path in sorted((bundled_library / "clips").glob("*.npz")):
         pos = load_clip(path).body_pos.astype(float)
@@ -77,6 +78,8 @@ def test_each_pose_check_finds_its_own_clip(bundled_library):
                 assert value < 0.3, (clip, share)
             elif check == "above" and clip == "jump":
                 assert value < 0.3, (clip, share)
+            elif check in ("arms_out_to_sides", "above") and clip == "hands_on_head":  # on the way up and down
+                assert value < 0.15, (clip, share)
             else:
                 assert value == 0.0, (clip, check, share)
 
@@ -86,7 +89,7 @@ def test_the_standing_clips_keep_the_centre_of_mass_over_the_feet_throughout(bun
     to balance the trunk and the arms), not only the still ones: the centre of mass over the soles."""
     from anyskill_cli.humanoid import kinematics
 
-    for name in ("arms_sides", "reach_forward", "bow", "twist"):
+    for name in ("arms_sides", "reach_forward", "bow", "twist", "hands_on_hips", "hands_on_head", "right_arm_up"):
         clip = load_clip(bundled_library / "clips" / f"{name}.npz")
         pos, rot = clip.body_pos.astype(float), quat_to_matrix(clip.body_quat.astype(float))
         com = kinematics.centre_of_mass(pos, rot)

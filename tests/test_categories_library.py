@@ -44,7 +44,7 @@ def test_weights_favour_rare_groups():
 
 def test_library_sampling_and_interpolation(bundled_library):
     lib = MotionLibrary.load(bundled_library)
-    assert lib.num_clips == 10 and np.isclose(lib.weights.sum(), 1)
+    assert lib.num_clips == 13 and np.isclose(lib.weights.sum(), 1)
     rng = np.random.default_rng(0)
     ids = lib.sample_clips(20000, rng)
     freq = np.bincount(ids, minlength=lib.num_clips) / len(ids)

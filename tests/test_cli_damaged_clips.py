@@ -61,7 +61,7 @@ def test_validate_reports_a_damaged_clip_and_checks_the_others(damaged_library, 
     out, err = capsys.readouterr()
     assert "walk.npz" in out and "damaged" in out
     assert "wave: " in out and "outside their ranges" in out  # checked after the damaged one
-    assert "2 of 10 clips invalid" in one_line(err)
+    assert "2 of 13 clips invalid" in one_line(err)
 
 
 def test_motions_info_names_the_damaged_file(damaged_library, capsys):

@@ -132,9 +132,9 @@ def test_a_teacher_fitted_run_records_the_fit_and_its_card_says_so(bundled_libra
     assert counters["fit_steps"] == 2 * 6 * 4 and counters["fit_seconds"] > 0  # rounds x steps x envs
     rows = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
     assert {"teacher/round0_falls_per_1k_steps", "teacher/round1_mse", "teacher/round1_val_tracked_falls"} <= set(rows[0])
-    # each held rollout's one full window, encoded at its last step: a share of 10 clips x 4 envs
+    # each held rollout's one full window, encoded at its last step: a share of 13 clips x 4 envs
     share = rows[0]["teacher/round1_val_retrieval"]
-    assert 0.0 <= share <= 1.0 and round(share * 40) == share * 40, share
+    assert 0.0 <= share <= 1.0 and round(share * 52) == share * 52, share
     assert "teacher/round1_val_retrieval_falls" not in rows[0]
     for kind in ("held", "tracked"):  # mean seconds up of 60-step rollouts: all 2 s exactly when none fell
         up, fell = rows[0][f"teacher/round1_val_{kind}_up_s"], rows[0][f"teacher/round1_val_{kind}_falls"]
@@ -182,6 +182,32 @@ def test_windows_past_a_clips_end_hold_its_last_frame():
     table = DemoTable([torch.arange(10.0)[:, None]], torch.ones(1))
     w = table.windows(torch.tensor([0]), torch.tensor([12]), 5)[0, :, 0]
     assert w.tolist() == [8.0, 9.0, 9.0, 9.0, 9.0]
+
+
+def test_the_looped_reference_windows_are_the_clips_frames_played_round_and_round():
+    """The ceiling of tracked retrieval: clip k's own frames looped (frame t mod n at step t), one
+    window at each encoding step; those inside one pass are the clip's windows, those across the
+    seam run from its end into its start; and retrieved against the clips' windows, the ones inside
+    a pass find their own clip (an encoder that keeps the frames) while the seam's need not."""
+    import torch
+
+    from anyskill_cli.llc.buffers import DemoTable
+    from anyskill_cli.llc.evaluation import Retrieval, looped_windows
+
+    table = DemoTable([torch.arange(10.0)[:, None], 100 + torch.arange(7.0)[:, None]], torch.ones(2))
+    w = looped_windows(table, 0, steps=25, every=2, frames=4)[..., 0]  # ends 3, 5, ..., 23
+    assert w.shape == (11, 4) and w[0].tolist() == [0.0, 1.0, 2.0, 3.0] and w[3].tolist() == [6.0, 7.0, 8.0, 9.0]
+    assert w[4].tolist() == [8.0, 9.0, 0.0, 1.0] and w[-1].tolist() == [0.0, 1.0, 2.0, 3.0]  # the seam; step 23 is frame 3
+    assert looped_windows(table, 1, steps=9, every=1, frames=4)[..., 0][-1].tolist() == [105.0, 106.0, 100.0, 101.0]
+
+    def encode(x):  # a "latent" that keeps the window's frames, scaled to unit length
+        return torch.nn.functional.normalize(x.flatten(1), dim=-1)
+
+    bank = [encode(table.windows(torch.full((n - 3,), k), torch.arange(3, n), 4)) for k, n in enumerate((10, 7))]
+    ret = Retrieval(bank)
+    for k in (0, 1):
+        ret.add(encode(looped_windows(table, k, steps=int(table.lengths[k]), every=1, frames=4)), torch.full((7 if k == 0 else 4,), k))
+    assert ret.overall()["accuracy"] == 1.0  # one pass: every window is one of its clip's
 
 
 def test_a_run_stopped_during_the_teacher_fit_resumes_after_its_last_round(bundled_library, tmp_path, capsys, monkeypatch):

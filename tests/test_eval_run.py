@@ -100,7 +100,8 @@ inputs = ["clips/{{index}}.npz"]
     info = json.loads((out / "eval_info.json").read_text())
     rows = info["methods"]
     ctrl = [r for r in rows if r["method"].startswith("controller")]
-    bundled = ("arms_sides", "bow", "idle", "jump", "raise_arms", "reach_forward", "squat", "twist", "walk", "wave")
+    bundled = ("arms_sides", "bow", "hands_on_head", "hands_on_hips", "idle", "jump", "raise_arms", "reach_forward",
+               "right_arm_up", "squat", "twist", "walk", "wave")
     assert len(ctrl) == 2 * len(bundled) and {r["method"] for r in ctrl} == {f"controller:{c}" for c in bundled}
     assert all(r["frames"] == 12 and r["fidelity"]["pose_error"] >= 0 for r in ctrl)
     assert all(0.0 < r["motion"]["torque_effort"] <= 1.0 for r in ctrl)  # torques recorded in the rollouts

@@ -91,7 +91,7 @@ def test_a_projection_learns_on_held_out_clips_and_fine_tunes(hc_data, tmp_path,
     printed = capsys.readouterr().out
     assert "held-out:" in printed and "top-1" in printed and "mean baseline:" in printed
     rep = json.loads((out / "heldout.json").read_text())
-    assert len(rep["heldout_groups"]) == 3 and rep["damaged_chunks"] == 0  # a third of the ten bundled clips
+    assert len(rep["heldout_groups"]) == 4 and rep["damaged_chunks"] == 0  # a third of the 13 bundled clips
     assert rep["heldout"]["mse"] < 0.5 * rep["initial"]["mse"] and rep["heldout"]["cosine"] > rep["initial"]["cosine"]
     assert rep["heldout"]["records"] > 0 and 0 <= rep["heldout"]["top1"] <= 1
     meta = json.loads((out / "checkpoints" / "latest.json").read_text())

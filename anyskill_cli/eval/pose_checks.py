@@ -1,8 +1,8 @@
 """Text checks measured from the simulator state, independent of any reward model.
 
 "Raise both arms above the head" is checked by whether both hands are above the head; "squat down
-low" by the pelvis height against standing; arms out to the sides, arms forward and a bow by where
-the hands and the head are in the body's heading frame. Pure functions of recorded qpos (T, N, 35); the
+low" by the pelvis height against standing; arms out to the sides, arms forward, a bow and hands
+on the hips or the head by where the hands, elbows and head are in the body's heading frame. Pure functions of recorded qpos (T, N, 35); the
 first second is left out of shares (the character needs time to get there). Also: a recorded
 trajectory as motion clips (`anyskill.motion/1`), so rollouts are evaluated like any motion file.
 """
@@ -24,6 +24,12 @@ ARM_BAND = (-0.25, 0.15)  # m: a hand this far below/above the head origin is at
 SIDE_REACH = 0.5  # m: a hand this far out to its side of the pelvis (arms out: 0.72)
 FORWARD_REACH = 0.3  # m: a hand this far in front of the pelvis (arms forward: 0.54)
 BOW_DEG = 30.0  # degrees: the pelvis-to-head line tipped forward this far from vertical (the bundled bow: 46)
+ELBOW_IDS = (spec.BODY_NAMES.index("right_lower_arm"), spec.BODY_NAMES.index("left_lower_arm"))
+HIP_BAND = (0.0, 0.28)  # m above the pelvis: a wrist at the waist (hands on hips: 0.14; hanging: -0.05)
+HIP_HAND_X = 0.15  # m: a wrist on the hip is no further than this in front of or behind the pelvis
+ELBOW_OUT = 0.32  # m: hands on hips hold the elbows this far out to their side (0.40; hanging: 0.21)
+ELBOW_TUCK = 0.1  # m: ... and each wrist at least this much nearer the middle than its elbow (0.20)
+HEAD_TOUCH = 0.22  # m: a wrist this close to the head sphere's centre is on the head (hands on head: 0.13)
 
 
 def body_positions(qpos: np.ndarray) -> np.ndarray:
@@ -63,7 +69,9 @@ def body_poses(body_pos: np.ndarray) -> dict[str, np.ndarray]:
     each at least SIDE_REACH out on its own side), both arms forward (at shoulder height, at least
     FORWARD_REACH in front, no wider than the shoulders' reach to the side), bowed (the
     pelvis-to-head line at least BOW_DEG forward of vertical, the pelvis above SQUAT_PELVIS), and
-    the right or the left hand alone above the head (as `hands_above_head` counts it)."""
+    the right or the left hand alone above the head (as `hands_above_head` counts it), both hands
+    on the hips (each wrist at the waist beside the pelvis, its elbow out to its side) and both
+    hands on the head (each wrist within HEAD_TOUCH of the head sphere's centre)."""
     rel = heading_offsets(body_pos)
     head_z = rel[..., spec.HEAD_ID, 2]
     hands = rel[..., list(HAND_IDS), :]  # right, left
@@ -74,8 +82,16 @@ def body_poses(body_pos: np.ndarray) -> dict[str, np.ndarray]:
     tip = np.degrees(np.arctan2(head[..., 0], np.maximum(head[..., 2], 1e-9)))
     bowed = (tip > BOW_DEG) & (head[..., 2] > 0) & (body_pos[..., 0, 2] > SQUAT_PELVIS)
     above = each_hand_above_head(body_pos)
+    outward = np.array([-1.0, 1.0])  # right, left: the sign of y on each hand's own side
+    elbow_y, hand_y = rel[..., list(ELBOW_IDS), 1] * outward, hands[..., 1] * outward
+    elbows_out = ((elbow_y > ELBOW_OUT) & (hand_y < elbow_y - ELBOW_TUCK)).all(-1)  # bent back in, not a straight arm
+    at_waist = ((hands[..., 2] > HIP_BAND[0]) & (hands[..., 2] < HIP_BAND[1]) & (np.abs(hands[..., 0]) < HIP_HAND_X)
+                & (hand_y > 0)).all(-1)
+    centre = head + np.array([0.0, 0.0, HEAD_CENTRE_M])
+    on_head = (np.linalg.norm(hands - centre[..., None, :], axis=-1) < HEAD_TOUCH).all(-1)
     return {"arms_out_to_sides": sides, "arms_forward": forward, "bowed": bowed,
-            "right_hand_up": above[..., 0] & ~above[..., 1], "left_hand_up": above[..., 1] & ~above[..., 0]}
+            "right_hand_up": above[..., 0] & ~above[..., 1], "left_hand_up": above[..., 1] & ~above[..., 0],
+            "hands_on_hips": at_waist & elbows_out, "hands_on_head": on_head}
 
 
 def pose_checks(qpos: np.ndarray, fallen: np.ndarray, dt: float, skip_s: float = 1.0) -> dict[str, Any]:
@@ -103,11 +119,12 @@ def pose_checks(qpos: np.ndarray, fallen: np.ndarray, dt: float, skip_s: float =
 
 def describe(checks: dict[str, Any]) -> str:
     """One line of `pose_checks`' shares: 'hands above head 1.00, arms out 0.00, arms forward 0.00,
-    bowed 0.00, right hand up 0.00, left hand up 0.00, pelvis 0.88 m (standing 0.89), fell 0/4'
-    (the body poses where recorded)."""
+    bowed 0.00, right hand up 0.00, left hand up 0.00, hands on hips 0.00, hands on head 0.00,
+    pelvis 0.88 m (standing 0.89), fell 0/4' (the body poses where recorded)."""
     parts = [f"hands above head {checks['hands_above_head']:.2f}"]
     for key, label in (("arms_out_to_sides", "arms out"), ("arms_forward", "arms forward"), ("bowed", "bowed"),
-                       ("right_hand_up", "right hand up"), ("left_hand_up", "left hand up")):
+                       ("right_hand_up", "right hand up"), ("left_hand_up", "left hand up"),
+                       ("hands_on_hips", "hands on hips"), ("hands_on_head", "hands on head")):
         if key in checks:
             parts.append(f"{label} {checks[key]:.2f}")
     parts.append(f"pelvis {checks['pelvis_height_m']:.2f} m (standing {checks['standing_pelvis_m']:.2f})")

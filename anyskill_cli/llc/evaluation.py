@@ -50,6 +50,18 @@ def clip_encodings(policy: Any, table: Any, stride: int) -> list[Any]:
     return out
 
 
+def looped_windows(table: Any, k: int, steps: int, every: int, frames: int) -> Any:
+    """(M, frames, A) windows of clip k's own frames played looped for `steps` steps (frame t mod n
+    at step t, as `play-llc --latent track` drives a rollout along it), one ending at each step t
+    with (t + 1) a multiple of `every` and at least `frames`: the windows a tracked rollout that
+    performed its clip exactly would give (those across the loop's seam are in no clip)."""
+    n, first = int(table.lengths[k]), int(table.starts[k])
+    ends = torch.arange(frames - 1, max(steps, frames - 1))  # none when the rollout is shorter than a window
+    ends = ends[(ends + 1) % max(1, every) == 0]
+    t = ends[:, None] + torch.arange(1 - frames, 1)[None, :]
+    return table.data[first + t % n]
+
+
 def clip_latents(encodings: list[Any]) -> Any:
     """(K, Z) per-clip latents: z_k = normalise(mean of clip k's window encodings (M_k, Z))."""
     return torch.nn.functional.normalize(torch.stack([e.mean(0) for e in encodings]), dim=-1)

@@ -10,7 +10,10 @@ current frame (the clip looped from its first frame at step 0; a clip's envs swi
 steps), which is what a latent stands for in the teacher fit (the window's motion from its first
 frame). Every `stride`
 steps, once an env has 60 frames of its own motion, its window is encoded and matched to the
-nearest demo window encoding (`llc.evaluation.Retrieval`). Falls are the env's own rule, hand
+nearest demo window encoding (`llc.evaluation.Retrieval`). Tracked, the clips' own frames looped
+the same way are retrieved too (`llc.evaluation.looped_windows`): the windows across the loop's
+seam are in no clip, so even an exact performance scores below 1 (the bundled eight: 0.855).
+Falls are the env's own rule, hand
 speed compares the rollouts' motion with the clip's, and `eval.fidelity` measures how closely they
 perform it: DTW-aligned body-position error, and joint-speed, root-speed and pelvis-range ratios
 for the clips that move, travel or go down. One video per clip shows the first of its envs.
@@ -72,6 +75,10 @@ class PlayLLCResult:
         r = self.info["retrieval"]
         lines = [f"play-llc: latent retrieval accuracy {r['accuracy']:.3f} (chance {r['chance']:.3f}) over "
                  f"{r['windows']} rollout windows, {self.info['clips']} clips"]
+        ref = self.info.get("reference_retrieval")
+        if ref:
+            lines.append(f"  the clips' own frames, looped the same way, retrieve at {ref['accuracy']:.3f}: the most an exact "
+                         f"performance gets (windows across the loop's seam are in no clip)")
         falls = sum(c["falls"] for c in self.info["per_clip"].values())
         n = self.info["clips"] * self.info["envs_per_clip"]
         lines.append(f"  fell {falls}/{n} in {self.info['steps'] * self.info['control_dt']:.0f} s; motion while standing "
@@ -80,7 +87,8 @@ class PlayLLCResult:
         for name, c in self.info["per_clip"].items():
             lines.append(f"  {name[:40]:40s} acc {c['accuracy']:.2f}  cos own {c['cos_own']:.2f} / other {c['cos_other']:.2f}"
                          f"  fell {c['falls']}/{self.info['envs_per_clip']}"
-                         f"  hand speed {c['hand_speed']:.2f} m/s (clip {c['hand_speed_clip']:.2f})")
+                         f"  hand speed {c['hand_speed']:.2f} m/s (clip {c['hand_speed_clip']:.2f})"
+                         + (f"  (own frames looped: acc {c['reference_accuracy']:.2f})" if "reference_accuracy" in c else ""))
             lines.append(f"  {'':40s} pose error {c['pose_error']:.3f} m (DTW)  joint speed {ratio(c['joint_speed_ratio'])}"
                          f" (clip {c['joint_speed_clip']:.2f} rad/s)"
                          f"  root speed {ratio(c['root_speed_ratio'])} (clip {c['root_speed_clip']:.2f} m/s)"
@@ -201,7 +209,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
     from anyskill_cli.envs.observations import AMP_HANDS
     from anyskill_cli.eval.fidelity import clip_fidelity, clip_qpos, standing_motion
     from anyskill_cli.eval.rollout import latent_policy, rollout
-    from anyskill_cli.llc.evaluation import Retrieval, clip_encodings, clip_hand_speeds, hand_speed
+    from anyskill_cli.llc.evaluation import Retrieval, clip_encodings, clip_hand_speeds, hand_speed, looped_windows
     from anyskill_cli.llc.policy import FrozenLLC
     from anyskill_cli.llc.setup import build_demo_table, make_play_env
     from anyskill_cli.progress import Progress
@@ -261,6 +269,15 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
         sheet = write_sheet(lib, references, firsts, dt, out / "sheet.png", n_videos)
 
     per_clip = retrieval.per_clip(lib.names)
+    reference = None
+    if cfg.latent == "track" and cfg.steps >= ENC_FRAMES:  # the same retrieval of the clips' own frames, looped as the rollouts were driven
+        reference = Retrieval(retrieval.encodings)
+        with torch.no_grad():
+            for k in range(k_clips):
+                w = looped_windows(table, k, cfg.steps, cfg.stride, ENC_FRAMES)
+                reference.add(policy.encode(w).cpu(), torch.full((len(w),), k))
+        for name, c in reference.per_clip(lib.names).items():
+            per_clip[name]["reference_accuracy"] = c["accuracy"]
     hands = traj.amp[..., AMP_HANDS]  # (T, N, 6)
     clip_speed = clip_hand_speeds(table, dt)
     fell = traj.fell
@@ -274,6 +291,7 @@ def run(cfg: PlayLLCConfig) -> PlayLLCResult:
         "checkpoint": str(ckpt), "motions": str(motions), "clips": k_clips, "steps": cfg.steps,
         "envs_per_clip": per, "control_dt": dt, "counters": policy.meta.get("counters", {}),
         "retrieval": retrieval.overall(),
+        "reference_retrieval": reference.overall() if reference else None,
         "standing_motion": standing_motion(traj.qpos, traj.fallen, env_clip.numpy(), references, dt),
         "per_clip": per_clip, "videos": [str(v) for v in videos],
         "sheet": str(sheet) if sheet else None, "config": dataclasses.asdict(cfg),
