@@ -28,7 +28,7 @@ def test_help_is_instant_and_imports_nothing_heavy():
 def test_info_never_fails():
     res = anyskill("info", "--no-probe")
     assert res.returncode == 0 and "mujoco" in res.stdout
-    assert "--llc default: shipped (arms_sides, bow, idle, raise_arms, reach_forward, squat, twist, wave;" in res.stdout
+    assert "--llc default: shipped (arms_sides, bow, hands_on_head, hands_on_hips, idle, raise_arms, reach_forward, right_arm_up," in res.stdout
 
 
 def test_the_shipped_controller_loads_and_acts():
@@ -40,7 +40,8 @@ def test_the_shipped_controller_loads_and_acts():
 
     llc = FrozenLLC.load("default")
     assert llc.is_default and list(MotionLibrary.load(llc.motions).names) == [
-        "idle", "raise_arms", "squat", "wave", "arms_sides", "reach_forward", "bow", "twist"]
+        "idle", "raise_arms", "squat", "wave", "arms_sides", "reach_forward", "bow", "twist", "hands_on_hips",
+        "hands_on_head", "right_arm_up"]
     obs = np.random.default_rng(0).normal(size=(2, 223)).astype(np.float32)
     z = torch.nn.functional.normalize(torch.randn(2, llc.latent_dim), dim=-1)
     a = llc.act(obs, z)

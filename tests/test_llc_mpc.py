@@ -420,6 +420,8 @@ def test_the_fit_labels_the_sampled_clips_envs_with_the_sampling_teacher(bundled
     from anyskill_cli.motion.library import MotionLibrary
 
     lib = MotionLibrary.load(bundled_library)
+    walk_clip = np.array([n == "walk" for n in lib.names])
+    lib.weights = np.where(walk_clip, 0.5, 0.5 / (lib.num_clips - 1))  # half the windows on the walk, whatever the library's size
     trainer, env = _toy_trainer(lib)
     fit_env = make_mujoco_env(EnvConfig(num_envs=6, num_threads=1, terminate=False, init_ref_prob=0.0,
                                         recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
@@ -430,7 +432,7 @@ def test_the_fit_labels_the_sampled_clips_envs_with_the_sampling_teacher(bundled
         return [0.0], []
 
     monkeypatch.setattr(teacher, "fit_actor", fit_actor)
-    sampled = np.array([n == "walk" for n in lib.names])
+    sampled = walk_clip
     sampler = _ConstantSampler(6)
     try:
         teacher.distil(trainer, fit_env, rounds=1, steps=12, fit_steps=1, lr=1e-3, gains=balance.BalanceGains(), batch=8,

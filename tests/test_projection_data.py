@@ -147,6 +147,9 @@ def test_datasets_of_another_scorer_or_camera_are_refused_naming_the_file(tmp_pa
 
     a, same = folder("a"), folder("same")
     assert D.check_compatible([a, same])[0]["version"] == "0123456789"
+    a.scorer["image_version"] = "tower"  # a fine-tune asks for its init's scorer; a text-only retraining of it
+    init = {**a.scorer, "version": "older"}  # has the same image tower, and the data's scorer is what gets recorded
+    assert D.check_compatible([a], init)[0]["version"] == "0123456789"
     with pytest.raises(InputFileError, match=r"b/dataset.json: recorded with the scorer humanoid-clip:default "
                                              r"\(version ffff\), but .*a/dataset.json asks for .*version 0123456789"):
         D.check_compatible([a, folder("b", scorer_version="ffff")])

@@ -332,7 +332,8 @@ def camera_key(camera: dict[str, Any]) -> tuple:
 
 def check_compatible(datasets: list[Dataset], scorer: dict[str, Any] | None = None, camera: dict[str, Any] | None = None,
                      wanted_by: str = "") -> tuple[dict[str, Any], dict[str, Any]]:
-    """The one scorer and camera all `datasets` share (and `scorer` / `camera` ask for, when given);
+    """The one scorer and camera all `datasets` share (and `scorer` / `camera` ask for, when given),
+    as the data recorded them (a projection fine-tuned on newer data names the scorer that made it);
     a one-line error naming the file and the mismatch otherwise."""
     want_s = scorer or datasets[0].scorer
     want_c = camera or datasets[0].camera
@@ -346,7 +347,7 @@ def check_compatible(datasets: list[Dataset], scorer: dict[str, Any] | None = No
             raise InputFileError(d.where, f"recorded with the camera {_camera_text(d.camera)} at "
                                           f"{d.scorer.get('image_size')} px, but {by} asks for {_camera_text(want_c)} at "
                                           f"{want_s.get('image_size')} px; collect the data with that camera")
-    return want_s, want_c
+    return dict(datasets[0].scorer), want_c
 
 
 def _camera_text(c: dict[str, Any]) -> str:
