@@ -181,6 +181,7 @@ def test_an_exported_projection_predicts_as_its_run_without_training_state(rnd_p
     assert RANDOM in card and "Trained with:" in card
     data = json.loads((out / "latest.json").read_text())["data"]["paths"]
     assert data and all("/" not in p for p in data)  # the data folders by name, no path of this machine
+    assert str(tmp_path.parent) not in (out / "latest.json").read_text()  # nor in the config (data, --out)
     q = np.zeros((3, 35))
     q[:, 2], q[:, 3] = 0.9, 1.0
     a, b = load_projection(str(rnd_projection)), load_projection(str(out))

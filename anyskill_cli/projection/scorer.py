@@ -110,13 +110,31 @@ def export(run: str | Path, out: str | Path) -> Path:
     tmp = out / "latest.pt.tmp"
     torch.save(keep, tmp)
     tmp.replace(out / "latest.pt")
-    data = meta.get("data")
-    if isinstance(data, dict) and data.get("paths"):  # the data folders by name: no path of this machine in the model
-        meta = dict(meta, data=dict(data, paths=[Path(p).name for p in data["paths"]]))
+    meta = _without_machine_paths(meta)
     (out / "latest.json").write_text(json.dumps(meta, indent=1) + "\n")
     cmd = checkpoint.resolve(run, "projection").parent.parent / "command.txt"
     (out / "README.md").write_text(model_card(meta, cmd.read_text().strip() if cmd.is_file() else ""))
     return out / "latest.pt"
+
+
+def _without_machine_paths(meta: dict[str, Any]) -> dict[str, Any]:
+    """A run's metadata with no absolute path of this machine: data folders by name, the init and
+    output by their last two parts (`oldproj/latest.pt`), relative paths as they were."""
+    def short(p: Any, parts: int) -> Any:
+        return "/".join(Path(p).parts[-parts:]) if isinstance(p, str) and Path(p).is_absolute() else p
+
+    meta = dict(meta)
+    data = meta.get("data")
+    if isinstance(data, dict) and data.get("paths"):
+        meta["data"] = dict(data, paths=[Path(p).name for p in data["paths"]])
+    meta["init"] = short(meta.get("init", ""), 2)
+    if isinstance(meta.get("config"), dict):
+        c = dict(meta["config"])
+        c["data"] = [short(p, 1) for p in c.get("data", [])]
+        for key in ("init", "resume", "out"):
+            c[key] = short(c.get(key, ""), 2)
+        meta["config"] = c
+    return meta
 
 
 def model_card(meta: dict[str, Any], command: str = "") -> str:
