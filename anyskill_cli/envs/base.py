@@ -346,8 +346,10 @@ class HumanoidVecEnv:
         timeout does not reset them in the middle of what the caller runs next."""
         ids = np.asarray(ids, dtype=np.int64)
         self.backend.set_state(ids, qpos, qvel)
-        if restart:
+        if restart:  # as reset_idx leaves a standing start: no fall-recovery countdown carried over
             self.progress[ids] = 0
+            self.recovery[ids] = 0
+            self._had_recovery[ids] = False
         obs, amp = O.frames_from_body_state(self.backend.body_state(ids))
         self._obs, self._amp, self._hist = self._obs.copy(), self._amp.copy(), self._hist.copy()
         self._obs[ids], self._amp[ids] = obs, amp
