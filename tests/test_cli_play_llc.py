@@ -73,6 +73,7 @@ def test_export_writes_a_self_contained_controller_that_acts_like_the_run(tiny_r
     assert sorted(p.name for p in pkg.iterdir()) == ["README.md", "motions", "policy.json", "policy.pt"]
     card = (pkg / "README.md").read_text()
     assert "pose error" in card and "| squat |" in card and "Updates 1," in card
+    assert "no latent retrieval (rollouts of 4 steps are shorter than one 60-frame window" in card  # not 'nan'
     a, b = FrozenLLC.load(tiny_run), FrozenLLC.load(pkg)
     assert Path(b.motions) == pkg / "motions" and (pkg / "motions" / "library.toml").is_file()
     obs = np.random.default_rng(0).normal(size=(3, 223)).astype(np.float32)

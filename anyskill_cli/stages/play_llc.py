@@ -72,9 +72,13 @@ class PlayLLCResult:
 
     def summary(self, outputs: bool = True) -> str:
         """The measurements, then (with `outputs`) where the videos, sheet and report were written."""
+        from anyskill_cli.envs.interface import ENC_FRAMES
+
         r = self.info["retrieval"]
         lines = [f"play-llc: latent retrieval accuracy {r['accuracy']:.3f} (chance {r['chance']:.3f}) over "
-                 f"{r['windows']} rollout windows, {self.info['clips']} clips"]
+                 f"{r['windows']} rollout windows, {self.info['clips']} clips" if r["windows"] else
+                 f"play-llc: no latent retrieval (rollouts of {self.info['steps']} steps are shorter than one "
+                 f"{ENC_FRAMES}-frame window; use --steps {ENC_FRAMES} or more), {self.info['clips']} clips"]
         ref = self.info.get("reference_retrieval")
         if ref:
             lines.append(f"  the clips' own frames, looped the same way, retrieve at {ref['accuracy']:.3f}: the most an exact "
