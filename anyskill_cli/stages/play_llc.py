@@ -12,7 +12,7 @@ frame). Every `stride`
 steps, once an env has 60 frames of its own motion, its window is encoded and matched to the
 nearest demo window encoding (`llc.evaluation.Retrieval`). Tracked, the clips' own frames looped
 the same way are retrieved too (`llc.evaluation.looped_windows`): the windows across the loop's
-seam are in no clip, so even an exact performance scores below 1 (the bundled eight: 0.855).
+seam are in no clip, so even an exact performance scores below 1 (the eleven standing clips: 0.836).
 Falls are the env's own rule, hand
 speed compares the rollouts' motion with the clip's, and `eval.fidelity` measures how closely they
 perform it: DTW-aligned body-position error, and joint-speed, root-speed and pelvis-range ratios
