@@ -80,6 +80,44 @@ def test_going_on_along_a_clip_takes_the_window_that_starts_at_the_teachers_fram
     assert src.can_go_on(np.arange(3)).tolist() == [True, True, False]
 
 
+def test_pingpong_holds_play_their_window_back_and_forth():
+    """teacher_pingpong_prob: such a hold keeps its latent's window and plays it forward to its last
+    frame (or the clip's, where the window runs past it) and back to its first, one frame per step;
+    the frames it looks ahead are the ones it then steps to; once it has turned, the window its
+    recent frames perform is its own; and with the share at 0 nothing changes, random draws included."""
+    from types import SimpleNamespace
+
+    from anyskill_cli.envs.interface import ENC_FRAMES
+
+    table = SimpleNamespace(lengths=torch.tensor([100, 50]))
+    src = teacher.Sources(table, None, 2, 1 / 30, torch.Generator(), np.random.default_rng(0), hold=(5, 6),
+                          pingpong=(1.0, 200, 201))
+    src.clip[:] = torch.tensor([0, 1])
+    src.frame[:] = [20, 30]
+    src.go_on(np.arange(2))  # windows [20, 79] and [30, 89], the second past its clip's last frame 49
+    assert src.bounce.tolist() == [True, True] and src.left.tolist() == [200, 200]
+    assert src.lo.tolist() == [20, 30] and src.hi.tolist() == [20 + ENC_FRAMES - 1, 49]
+    seen = []
+    for _ in range(150):
+        ahead = src.frames_ahead(np.arange(2), np.arange(1, 4)[None, :])
+        src.advance()
+        seen.append(src.frame.copy())
+        assert (ahead[:, 0] == src.frame).all()
+    seen = np.array(seen)
+    assert (np.abs(np.diff(seen, axis=0)) == 1).all()  # one frame a step, never a jump
+    assert seen[:, 0].min() == 20 and seen[:, 0].max() == 79 and seen[:, 1].min() == 30 and seen[:, 1].max() == 49
+    assert seen[59 - 1, 0] == 79 and seen[59, 0] == 78  # turned back at the window's last frame
+    assert src.reflected.all() and src.followed_ends().tolist() == [79, 49]
+    assert src.left.tolist() == [50, 50]
+
+    off = teacher.Sources(table, None, 4, 1 / 30, torch.Generator(), rng := np.random.default_rng(3), hold=(5, 30),
+                          pingpong=(0.0, 60, 300))
+    off.go_on(np.arange(4))
+    direct = np.random.default_rng(3)
+    assert off.left.tolist() == direct.integers(5, 30, 4).tolist() and rng.random() == direct.random()
+    assert not off.bounce.any() and off.followed_ends().tolist() == off.frame.tolist()
+
+
 def test_followed_windows_pair_each_rollout_window_with_the_clip_window_it_followed():
     """teacher_align_coef: only envs that followed one clip for a full window (plus the settling
     steps) make pairs; a pair's rollout window is that env's last 60 recorded frames, oldest first,

@@ -79,6 +79,12 @@ class TrainLLCConfig:
     teacher_hold_steps: list[int] = field([30, 60], "actor_init 'teacher': an env runs each source window for U[lo, hi) "
                                                      "control steps (from its first frame on along the clip, then its last "
                                                      "frame held) before it draws another")
+    teacher_pingpong_prob: float = field(0.0, "actor_init 'teacher': the share of holds (each new window, and each "
+                                              "going on along a clip) that last teacher_pingpong_steps instead and "
+                                              "play their window back and forth, so that a latent held for seconds "
+                                              "stands for its own window's motion, over and over; 0: off")
+    teacher_pingpong_steps: list[int] = field([60, 300], "teacher_pingpong_prob: such a hold's length, U[lo, hi) "
+                                                          "control steps")
     teacher_mix: float = field(0.0, "actor_init 'teacher': in round r >= 1 each env's action at each step is the "
                                    "teacher's with probability teacher_mix ** r, else the actor's (DAgger's mixture; 0: "
                                    "the actor alone)")
@@ -255,6 +261,9 @@ class TrainLLCConfig:
         need(len(self.teacher_hold_steps) == 2 and 1 <= self.teacher_hold_steps[0] < self.teacher_hold_steps[1],
              "teacher_hold_steps must be [lo, hi] with 1 <= lo < hi")
         need(0.0 <= self.teacher_continue_prob <= 1.0, "teacher_continue_prob must be in [0, 1]")
+        need(0.0 <= self.teacher_pingpong_prob <= 1.0, "teacher_pingpong_prob must be in [0, 1]")
+        need(len(self.teacher_pingpong_steps) == 2 and 1 <= self.teacher_pingpong_steps[0] < self.teacher_pingpong_steps[1],
+             "teacher_pingpong_steps must be [lo, hi] with 1 <= lo < hi")
         need(0.0 <= self.teacher_mix < 1.0, "teacher_mix must be in [0, 1)")
         need(len(self.teacher_blocks) == 2 and min(self.teacher_blocks) >= 0
              and (self.teacher_blocks[0] > 0) == (self.teacher_blocks[1] > 0),

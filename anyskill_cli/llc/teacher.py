@@ -68,13 +68,54 @@ class Sources:
     teacher follows (the window's first frame when drawn, one frame per control step)."""
 
     def __init__(self, table: Any, lib: Any, n: int, dt: float, gen: torch.Generator, rng: np.random.Generator,
-                 hold: tuple[int, int] = (30, 60), windows: Windows | None = None):
+                 hold: tuple[int, int] = (30, 60), windows: Windows | None = None,
+                 pingpong: tuple[float, int, int] = (0.0, 60, 300)):
         self.table, self.lib, self.dt, self.gen, self.rng, self.hold = table, lib, dt, gen, rng, hold
         self.windows = windows  # None: any window of any clip
+        self.pingpong = pingpong  # (share of holds, [lo, hi) steps) played back and forth inside their window
         self.clip = torch.zeros(n, dtype=torch.long)
         self.end = torch.zeros(n, dtype=torch.long)
         self.frame = np.zeros(n, dtype=np.int64)
         self.left = np.zeros(n, dtype=np.int64)
+        self.bounce = np.zeros(n, dtype=bool)  # this hold plays its window back and forth
+        self.step = np.ones(n, dtype=np.int64)  # +1 forward along the clip, -1 back (bouncing holds)
+        self.lo = np.zeros(n, dtype=np.int64)  # a bouncing hold's window: its first and last frame in the clip
+        self.hi = np.zeros(n, dtype=np.int64)
+        self.reflected = np.zeros(n, dtype=bool)  # a bouncing hold has turned back at least once
+
+    def _new_holds(self, ids: np.ndarray) -> None:
+        """Hold lengths for envs `ids` starting a window at their teacher frame; with `pingpong`, a
+        share of them play the window back and forth for a long hold instead of on along the clip
+        (a held latent then stands for its own window's motion, over and over)."""
+        self.left[ids] = self.rng.integers(self.hold[0], self.hold[1], len(ids))
+        self.bounce[ids], self.step[ids], self.reflected[ids] = False, 1, False
+        share, lo, hi = self.pingpong
+        if share <= 0 or len(ids) == 0:
+            return
+        b = ids[self.rng.random(len(ids)) < share]
+        last = (self.table.lengths[self.clip[torch.from_numpy(b)]] - 1).numpy()
+        self.lo[b] = self.frame[b]
+        self.hi[b] = np.minimum(self.end.numpy()[b], last)
+        b = b[self.hi[b] > self.lo[b]]  # a window of one frame has nothing to play
+        self.bounce[b] = True
+        self.left[b] = self.rng.integers(lo, hi, len(b))
+
+    def frames_ahead(self, ids: Any, k: Any) -> np.ndarray:
+        """The teacher frames k steps after the current ones of envs `ids` (k broadcasts against
+        them): on along the clip, or for a bouncing hold back and forth between its window's ends."""
+        f = self.frame[ids] if np.ndim(k) == 0 else self.frame[ids][:, None]
+        on = f + k
+        bounce = self.bounce[ids]
+        if not bounce.any():
+            return on
+        lo, hi, step = self.lo[ids], self.hi[ids], self.step[ids]
+        if np.ndim(k) != 0:
+            lo, hi, step, bounce = lo[:, None], hi[:, None], step[:, None], bounce[:, None]
+        span = np.maximum(hi - lo, 1)
+        # unfold the back-and-forth onto a line of period 2 * span, move k along it, fold back
+        u = np.where(step > 0, f - lo, 2 * span - (f - lo)) + k
+        u = np.mod(u, 2 * span)
+        return np.where(bounce, lo + np.where(u <= span, u, 2 * span - u), on)
 
     def draw(self, ids: np.ndarray) -> None:
         if len(ids) == 0:
@@ -86,13 +127,13 @@ class Sources:
             clips, ends = self.windows.sample(self.table, len(ids), self.gen)
         self.clip[t], self.end[t] = clips, ends
         self.frame[ids] = np.maximum(ends.numpy() - (ENC_FRAMES - 1), 0)
-        self.left[ids] = self.rng.integers(self.hold[0], self.hold[1], len(ids))
+        self._new_holds(ids)
 
     def _clip_state(self, ids: Any, steps_ahead: int) -> Any:
         """The clip's reference state `steps_ahead` steps after the teacher frames of envs `ids`
         (held at the clip's end)."""
         c = self.clip.numpy()[ids]
-        return self.lib.state(c, np.minimum((self.frame[ids] + steps_ahead) * self.dt, self.lib.durations[c]))
+        return self.lib.state(c, np.minimum(self.frames_ahead(ids, steps_ahead) * self.dt, self.lib.durations[c]))
 
     def start_states(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Reference states (qpos, qvel) at each env's current teacher frame."""
@@ -115,7 +156,7 @@ class Sources:
         of envs `ids` (the clip's last frame where they run past its end)."""
         c = self.clip[torch.from_numpy(ids)]
         last = (self.table.lengths[c] - 1).numpy()
-        ahead = np.minimum(self.frame[ids, None] + 1 + np.arange(horizon)[None, :], last[:, None])
+        ahead = np.minimum(self.frames_ahead(ids, 1 + np.arange(horizon)[None, :]), last[:, None])
         return self.table.starts[c].numpy()[:, None] + ahead
 
     def roots(self, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -131,7 +172,7 @@ class Sources:
             return
         t = torch.from_numpy(ids)
         self.end[t] = torch.from_numpy(self.frame[ids]) + (ENC_FRAMES - 1)
-        self.left[ids] = self.rng.integers(self.hold[0], self.hold[1], len(ids))
+        self._new_holds(ids)
 
     def can_go_on(self, ids: np.ndarray) -> np.ndarray:
         """Whether each env's teacher frame is still inside its clip (not holding the last frame) and,
@@ -144,9 +185,19 @@ class Sources:
 
     def advance(self) -> np.ndarray:
         """One control step on; returns the envs whose window ran out (drawn again by the caller)."""
-        self.frame += 1
+        nxt = self.frames_ahead(slice(None), 1)
+        b = self.bounce
+        turned = b & (nxt - self.frame != self.step)  # the last step met an end of the window
+        self.step[turned] *= -1
+        self.reflected |= turned
+        self.frame = nxt
         self.left -= 1
         return np.flatnonzero(self.left <= 0)
+
+    def followed_ends(self) -> np.ndarray:
+        """Per env, the last frame of the clip window its recent frames perform (`FollowedWindows`):
+        the teacher frame, or once a bouncing hold has turned back, the window it plays."""
+        return np.where(self.reflected, self.hi, self.frame)
 
 
 VALIDATION_SCORES = ("motion", "retrieval", "held_up_s", "tracked_up_s")  # a validation's entries that are not fall counts
@@ -274,7 +325,8 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
            keep_retrieval: float = 0.0, sampler: Any = None,
            sampled_clips: np.ndarray | None = None, tick: Callable[[], None] | None = None,
            windows: Windows | None = None, redraw: str = "jump", resume: dict | None = None,
-           save: Callable[[dict], None] | None = None) -> dict[str, float]:
+           save: Callable[[dict], None] | None = None,
+           pingpong: tuple[float, int, int] = (0.0, 60, 300)) -> dict[str, float]:
     """Fit trainer's actor and encoder to the teacher by DAgger (module doc). `env` is a
     non-terminating env over the trainer's motion library; falls are restarted here from a new
     source's reference state. In round r >= 1 the actor acts, each env at each step taking the
@@ -302,11 +354,12 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
     after each round (`FitState`: the labels so far, the networks, the optimiser and every random
     generator) is handed to it; `resume`, such a state, goes on from the round after it as the
     unbroken fit does (each round starts every env afresh), and a state of every round goes
-    straight to choosing the kept round. Returns the fit's metrics
+    straight to choosing the kept round. With `pingpong` (share, lo, hi), that share of the holds
+    last U[lo, hi) steps and play their window back and forth (`Sources`). Returns the fit's metrics
     (also logged with the first update)."""
     lib, n = env.motion_lib, env.num_envs
     rng = np.random.default_rng(trainer.cfg.seed + 2)
-    src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold, windows)
+    src = Sources(trainer.table, lib, n, trainer.dt, trainer.gen, rng, hold, windows, pingpong)
     opt = fit_optimizer(trainer, lr)
     obs_all, clip_all, end_all, act_all = [], [], [], []
     amp_all, frame_all, run_all = [], [], []  # for align_coef only
@@ -366,7 +419,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             obs = o["obs"]
             if align_coef:
                 amp_all.append(o["amp"].copy())
-                frame_all.append(src.frame.copy())
+                frame_all.append(src.followed_ends())
                 run_all.append(run.copy())
             pose, ref_pelvis = src.targets()
             now = env.body_states
@@ -409,6 +462,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             fell = np.flatnonzero(info["fallen"])
             falls += len(fell)
             expired = np.setdiff1d(src.advance(), fell)
+            unbounced = expired[src.bounce[expired]]  # their last frames went back and forth: not along the clip
             go_on = expired[(rng.random(len(expired)) < continue_prob) & src.can_go_on(expired)] if continue_prob > 0 \
                 else expired[:0]
             src.go_on(go_on)
@@ -416,6 +470,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             src.draw(drawn)
             run += 1
             run[drawn] = 0
+            run[unbounced] = 0
             changed = np.union1d(expired, fell)  # every env whose latent changed
             if len(changed):
                 with torch.no_grad():

@@ -319,7 +319,8 @@ def model_card(policy: Any, lib: Any, result: PlayLLCResult, latent: str = "mean
                        f"| {float(lib.weights[k]):.3f} |" for k, n in enumerate(lib.names))
     fit_only = c.get("update", 1) == 0
     keys = (("num_envs", "log_std", "enc_frame_stride", "actor_init", "teacher_rounds", "teacher_steps",
-             "teacher_fit_steps", "teacher_hold_steps", "teacher_continue_prob", "teacher_kh", "teacher_align_coef",
+             "teacher_fit_steps", "teacher_hold_steps", "teacher_continue_prob", "teacher_pingpong_prob",
+             "teacher_pingpong_steps", "teacher_kh", "teacher_align_coef",
              "teacher_keep_best", "teacher_keep_retrieval", "teacher_keep_motion", "teacher_sampling", "teacher_horizon",
              "imitate_lr") if fit_only else
             ("num_envs", "horizon", "lr", "actor_lr_bounds", "track_reward_weight", "ref_start_latent", "disc_loss",

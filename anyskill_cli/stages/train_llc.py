@@ -267,7 +267,8 @@ def _fit_to_teacher(cfg: TrainLLCConfig, trainer: Trainer, env: Any, run_dir: Pa
                              validate=_fit_validator(cfg, trainer, lib) if cfg.teacher_keep_best else None,
                              keep_motion=cfg.teacher_keep_motion, keep_retrieval=cfg.teacher_keep_retrieval,
                              sampler=sampler, sampled_clips=sampled, tick=None if bar is None else bar.update,
-                             windows=windows, redraw=cfg.teacher_redraw, resume=resume, save=save)
+                             windows=windows, redraw=cfg.teacher_redraw, resume=resume, save=save,
+                             pingpong=(cfg.teacher_pingpong_prob, *cfg.teacher_pingpong_steps))
     except KeyboardInterrupt:
         if done[0]:
             saved = f"round 1 of {cfg.teacher_rounds} is" if done[0] == 1 else f"rounds 1-{done[0]} of {cfg.teacher_rounds} are"
