@@ -310,6 +310,41 @@ def _applied_and_labelled(lib, rounds: int = 2, steps: int = 10, **kw) -> tuple[
     return np.concatenate(applied).reshape(shape), labels[-1].reshape(shape)
 
 
+def test_after_a_turn_the_alignment_pairs_the_rollout_with_the_window_played_back_and_forth(bundled_library):
+    """teacher_pingpong_prob with teacher_align_coef: once a back-and-forth hold has turned, each of
+    its rollout windows pairs with the window being played (one clip window, step after step);
+    going on along the clip instead, with the window that ends one frame later at each step."""
+    from anyskill_cli.envs.config import EnvConfig
+    from anyskill_cli.envs.mujoco_env import make_mujoco_env
+    from anyskill_cli.motion.library import MotionLibrary
+
+    lib = MotionLibrary.load(bundled_library)
+    n, steps = 8, 90
+
+    def pair_steps(pingpong: tuple) -> np.ndarray:
+        """Per env and pair after the first, the change in the paired clip window's last frame."""
+        trainer, env = _toy_trainer(lib)
+        fit_env = make_mujoco_env(EnvConfig(num_envs=n, num_threads=1, terminate=False, init_ref_prob=0.0,
+                                            recovery_episode_prob=0.0, init_fall_prob=0.0), lib)
+        seen = []
+        teacher.fit_actor = lambda *a, followed=None, **k: (seen.append(followed), fit_actor(*a, followed=followed, **k))[1]
+        try:
+            teacher.distil(trainer, fit_env, rounds=1, steps=steps, fit_steps=1, lr=1e-3, gains=balance.BalanceGains(),
+                           batch=16, hold=(300, 301), align_coef=1.0, pingpong=pingpong)
+        finally:
+            teacher.fit_actor = fit_actor
+            env.close()
+            fit_env.close()
+        fw = seen[0]
+        env_of, ends = (fw.rows % n).numpy(), fw.ends.numpy()
+        return np.concatenate([np.diff(ends[env_of == e]) for e in range(n)])
+
+    bounced, along = pair_steps((1.0, 300, 301)), pair_steps((0.0, 60, 300))
+    assert len(bounced) > 100 and len(along) > 100
+    assert (bounced == 0).mean() > 0.9, np.unique(bounced, return_counts=True)
+    assert ((along == 1) | (along == 0)).all() and (along == 1).mean() > 0.5  # 0: a clip's last frame held
+
+
 def test_the_mixture_lets_the_teacher_act_in_later_rounds_with_probability_mix_to_the_round(bundled_library):
     """teacher_mix: in round 1 an env takes the teacher's labelled action with probability mix; with
     mix near 1 every action applied is the label, with 0 none is (the actor acts), and with 0.5
