@@ -462,7 +462,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             fell = np.flatnonzero(info["fallen"])
             falls += len(fell)
             expired = np.setdiff1d(src.advance(), fell)
-            unbounced = expired[src.bounce[expired]]  # their last frames went back and forth: not along the clip
+            was_bouncing = expired[src.bounce[expired]]  # their last frames went back and forth: not along the clip
             go_on = expired[(rng.random(len(expired)) < continue_prob) & src.can_go_on(expired)] if continue_prob > 0 \
                 else expired[:0]
             src.go_on(go_on)
@@ -470,7 +470,7 @@ def distil(trainer: Any, env: Any, rounds: int, steps: int, fit_steps: int, lr: 
             src.draw(drawn)
             run += 1
             run[drawn] = 0
-            run[unbounced] = 0
+            run[was_bouncing] = 0
             changed = np.union1d(expired, fell)  # every env whose latent changed
             if len(changed):
                 with torch.no_grad():
